@@ -1,0 +1,8 @@
+add_executable(gmix_cli main.cpp)
+set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
+target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(gmix_cli PRIVATE OpenMP::OpenMP_CXX)
+  target_compile_definitions(gmix_cli PRIVATE GMIX_HAVE_OPENMP=1)
+endif()
+install(TARGETS gmix_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,221 @@
+// gmix: the command-line program. Plugins are loaded at run time; gmix links none of them.
+#include <gmix/core/version.hpp>
+#include <gmix/plugin/build_id.hpp>
+#include <gmix/scene/scene.hpp>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#ifdef GMIX_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace fs = std::filesystem;
+using namespace gmix;
+
+namespace {
+
+const char* kUsage = R"(usage: gmix <command> [options]
+
+commands:
+  run CONFIG [--set key.path=value]... [--out DIR] [--threads N]
+                      build the scene from CONFIG (YAML) and run it; results go to DIR
+                      (default out/<config name>): results.h5, resolved.yaml
+  check CONFIG [--set key.path=value]...
+                      validate everything (plugins, keys, placement, time step), run nothing
+  plugins             list every loaded component: kind, name, version, file, summary
+  describe NAME [--markdown]
+                      the YAML keys of component NAME: type, default, constraint, meaning
+  version             print the version and build id
+
+Plugins are searched in GMIX_PLUGIN_PATH and in lib/gmix/plugins next to the gmix library.
+Exit codes: 0 success, 2 bad input (config, plugin, command line), 3 the run became unstable.
+)";
+
+struct Cli {
+    std::string command, config;
+    std::vector<std::string> sets;
+    std::string out;
+    int threads = 0;
+    bool markdown = false;
+};
+
+Cli parse(int argc, char** argv) {
+    Cli c;
+    if (argc < 2) throw ConfigError("no command given; try 'gmix --help'");
+    c.command = argv[1];
+    for (int k = 2; k < argc; ++k) {
+        std::string a = argv[k];
+        auto value = [&](const char* opt) {
+            if (k + 1 >= argc) throw ConfigError(fmt::format("option {} needs a value", opt));
+            return std::string(argv[++k]);
+        };
+        if (a == "--set")
+            c.sets.push_back(value("--set"));
+        else if (a.rfind("--set=", 0) == 0)
+            c.sets.push_back(a.substr(6));
+        else if (a == "--out")
+            c.out = value("--out");
+        else if (a == "--threads") {
+            const std::string v = value("--threads");
+            try {
+                c.threads = std::stoi(v);
+            } catch (...) {
+                throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
+            }
+            if (c.threads < 1)
+                throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
+        } else if (a == "--markdown")
+            c.markdown = true;
+        else if (!a.empty() && a[0] == '-')
+            throw ConfigError(fmt::format("unknown option '{}'; try 'gmix --help'", a));
+        else if (c.config.empty())
+            c.config = a;
+        else
+            throw ConfigError(fmt::format("unexpected argument '{}'", a));
+    }
+    return c;
+}
+
+void load_plugins(PluginRegistry& reg) {
+    reg.scan(PluginRegistry::default_dirs());
+    for (const auto& w : reg.warnings()) fmt::print(stderr, "gmix: warning: {}\n", w);
+}
+
+int cmd_plugins() {
+    PluginRegistry reg;
+    load_plugins(reg);
+    fmt::print("{:<11} {:<24} {:<8} {}\n", "kind", "name", "version", "summary");
+    for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer})
+        for (const auto& c : reg.components())
+            if (c.kind == k)
+                fmt::print("{:<11} {:<24} {:<8} {}\n{:<45}file: {}\n", kind_name(c.kind), c.name,
+                           c.version, c.summary, "", c.file);
+    if (reg.components().empty())
+        fmt::print("(no plugins found; searched: {})\n", fmt::join(PluginRegistry::default_dirs(), ", "));
+    return 0;
+}
+
+int cmd_describe(const Cli& cli) {
+    if (cli.config.empty()) throw ConfigError("usage: gmix describe NAME");
+    PluginRegistry reg;
+    load_plugins(reg);
+    const ComponentInfo* info = nullptr;
+    for (const auto& c : reg.components())
+        if (c.name == cli.config) info = &c;
+    if (!info) {
+        std::vector<std::string> all;
+        for (const auto& c : reg.components()) all.push_back(c.name);
+        const std::string n = nearest(cli.config, all);
+        throw ConfigError(fmt::format("no component named '{}'{}; 'gmix plugins' lists them",
+                                      cli.config, n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
+    }
+    Params p = Params::describe_mode(info->name);
+    std::string note;
+    try {
+        ComponentPtr c = reg.create(info->kind, info->name, p);
+    } catch (const std::exception& e) {
+        note = e.what();
+    }
+    if (cli.markdown) {
+        fmt::print("### `{}` ({})\n\n{}\n\n", info->name, kind_name(info->kind), info->summary);
+        fmt::print("| key | type | default | constraint | meaning |\n|---|---|---|---|---|\n");
+        for (const auto& d : p.docs())
+            fmt::print("| `{}` | {} | {} | {} | {} |\n", d.path, d.type, d.def, d.check, d.doc);
+        fmt::print("\n");
+    } else {
+        fmt::print("{} ({}, plugin {} {}, {})\n  {}\n\n", info->name, kind_name(info->kind),
+                   info->plugin, info->version, info->file, info->summary);
+        for (const auto& d : p.docs()) {
+            fmt::print("  {:<26} {:<12} default {:<16} {}\n", d.path, d.type, d.def, d.check);
+            if (!d.doc.empty()) fmt::print("  {:<26} {}\n", "", d.doc);
+        }
+    }
+    if (!note.empty()) fmt::print(stderr, "gmix: note: describe stopped early: {}\n", note);
+    return 0;
+}
+
+int cmd_run(const Cli& cli, bool check_only) {
+    if (cli.config.empty())
+        throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
+    Params root = Params::from_file(cli.config);
+    for (const auto& s : cli.sets) root.set_override(s);
+    PluginRegistry reg;
+    load_plugins(reg);
+    BuildOptions opt;
+    opt.check_only = check_only;
+    opt.threads = cli.threads;
+    if (!check_only)
+        opt.out_dir = cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
+#ifdef GMIX_HAVE_OPENMP
+    if (cli.threads > 0) omp_set_num_threads(cli.threads);
+#endif
+    auto scene = Scene::build(root, reg, opt);
+    std::cout << scene->composition_report();
+    std::cout.flush();
+    if (check_only) {
+        fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
+                   scene->particles().size(), scene->total_steps(), scene->dt());
+        return 0;
+    }
+    const RunSummary s = scene->run();
+    const auto [npp, npw] = scene->active_contacts();
+    fmt::print("\nrun '{}' finished\n", scene->name());
+    fmt::print("  particles            {}\n", scene->particles().size());
+    fmt::print("  steps                {} (dt = {:.4g} s, t = {:.6g} s)\n", s.steps, scene->dt(), s.t_end);
+    fmt::print("  wall time            {:.3f} s\n", s.wall_seconds);
+    fmt::print("  particle-steps/s     {:.4g}\n", s.particle_steps_per_second);
+    fmt::print("  ns per particle-step {:.1f}\n",
+               s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0);
+    fmt::print("  neighbour rebuilds   {}\n", s.rebuilds);
+    fmt::print("  contacts at end      {} particle-particle, {} particle-wall (max {})\n", npp, npw,
+               s.max_contacts);
+    std::string ph;
+    for (int k = 0; k < static_cast<int>(Phase::count); ++k)
+        if (s.phase_seconds[static_cast<std::size_t>(k)] > 0)
+            ph += fmt::format(" {} {:.2f}s", phase_name(static_cast<Phase>(k)),
+                              s.phase_seconds[static_cast<std::size_t>(k)]);
+    fmt::print("  time per phase      {}\n", ph);
+    fmt::print("  results              {}/results.h5\n", opt.out_dir);
+    fmt::print("  resolved config      {}/resolved.yaml\n", opt.out_dir);
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    try {
+        if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+                          !std::strcmp(argv[1], "help"))) {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+        const Cli cli = parse(argc, argv);
+        if (cli.command == "run") return cmd_run(cli, false);
+        if (cli.command == "check") return cmd_run(cli, true);
+        if (cli.command == "plugins") return cmd_plugins();
+        if (cli.command == "describe") return cmd_describe(cli);
+        if (cli.command == "version" || cli.command == "--version") {
+            fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
+            return 0;
+        }
+        const std::string n = nearest(cli.command, {"run", "check", "plugins", "describe", "version"});
+        throw ConfigError(fmt::format("unknown command '{}'{}; try 'gmix --help'", cli.command,
+                                      n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 2;
+    } catch (const RuntimeError& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 1;
+    }
+}

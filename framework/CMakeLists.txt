@@ -1,0 +1,34 @@
+# The gmix kernel: libgmix.so (not named libgmix_*, which is the plugin pattern).
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/gmix/core/version.hpp @ONLY)
+
+add_library(gmix SHARED
+  src/params.cpp
+  src/stores.cpp
+  src/loader.cpp
+  src/result_sink.cpp
+  src/engine.cpp
+  src/insert.cpp
+  src/scene.cpp)
+add_library(gmix::gmix ALIAS gmix)
+target_include_directories(gmix PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gmix PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt hdf5::hdf5 ${CMAKE_DL_LIBS})
+target_compile_definitions(gmix PRIVATE GMIX_GIT_COMMIT="${GMIX_GIT_COMMIT}")
+set_target_properties(gmix PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME gmix)
+
+install(TARGETS gmix EXPORT gmixTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/gmix DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/gmix/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gmix/core)
+install(EXPORT gmixTargets NAMESPACE gmix:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gmix)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/gmixConfig.cmake.in ${PROJECT_BINARY_DIR}/gmixConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gmix)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
+  COMPATIBILITY ExactVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gmixConfig.cmake ${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
+  cmake/GmixPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gmix)

@@ -1,0 +1,53 @@
+#pragma once
+// ContactStore: the candidate contacts of one family (particle-particle or particle-geometry),
+// built by the neighbour search, with persistent history columns that exist only for the
+// declared HistorySpecs. History lives while the contact overlaps: it is zeroed at the first step
+// with overlap <= 0 and carried over (by key) on every neighbour rebuild.
+#include <gmix/contact/batch.hpp>
+#include <gmix/core/types.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gmix {
+
+struct HistorySpec {
+    std::string name;   // e.g. "tangential_spring"
+    int width = 3;      // number of Reals per contact
+    std::string owner;  // component
+};
+
+class GMIX_API ContactStore {
+public:
+    /// Key: particle-particle (id_i << 32 | id_j) with id_i < id_j;
+    /// particle-geometry (id_i << 32 | geometry << 20 | element).
+    std::vector<std::uint64_t> key;
+    std::vector<Index> i, j;     // particle indices (j = geometry index for walls)
+    std::vector<Index> element;  // wall element (walls only)
+    std::vector<std::uint8_t> touching; // overlapped at the last evaluation
+
+    void set_specs(const std::vector<HistorySpec>& specs);
+    const std::vector<HistorySpec>& specs() const { return specs_; }
+    std::size_t size() const { return key.size(); }
+    Real* history(int h) { return hist_[h].data(); }
+    const Real* history(int h) const { return hist_[h].data(); }
+    int width(int h) const { return specs_[h].width; }
+    std::size_t bytes_per_contact() const;
+
+    /// Replace the candidate list by (sorted) new entries and carry history over by key from the
+    /// entries that were touching. The new_* vectors are swapped in (no copy).
+    void replace(std::vector<std::uint64_t>& new_key, std::vector<Index>& new_i,
+                 std::vector<Index>& new_j, std::vector<Index>& new_element);
+    /// Zero the history of contact c (contact ended).
+    void clear_history(std::size_t c);
+
+private:
+    std::vector<HistorySpec> specs_;
+    std::vector<std::vector<Real>> hist_;
+    std::vector<std::vector<Real>> scratch_;
+    std::vector<std::uint64_t> old_key_;
+    std::vector<Index> old_i_, old_j_, old_e_;
+    std::vector<std::uint8_t> old_touch_;
+};
+
+} // namespace gmix

@@ -1,0 +1,154 @@
+#pragma once
+// The four plugin kinds and what they declare. One virtual call per batch, never per contact.
+#include <gmix/config/params.hpp>
+#include <gmix/contact/batch.hpp>
+#include <gmix/data/contact_store.hpp>
+#include <gmix/data/particle_store.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gmix {
+
+class SceneView;
+class ResultSink;
+
+enum class Kind { contact = 1, geometry = 2, integrator = 3, observer = 4 };
+GMIX_API const char* kind_name(Kind k);
+
+/// What a component needs; resolve() merges these and allocates exactly that.
+struct GMIX_API Requirements {
+    bool rotation = false;              // omega, torque, inertia columns
+    std::vector<HistorySpec> history;   // per-contact history (both families)
+    struct Column {
+        std::string name;
+        ColumnType type;
+    };
+    std::vector<Column> columns;        // extra per-particle columns
+    bool contact_energy = false;        // contact models asked for their stored energy
+
+    void need_rotation() { rotation = true; }
+    void add_history(const std::string& name, int width) { history.push_back({name, width, {}}); }
+    void add_column(const std::string& name, ColumnType t) { columns.push_back({name, t}); }
+};
+
+struct Species {
+    std::string name;
+    Real density = 0; // kg/m^3
+};
+
+class Geometry;
+
+/// Handed to bind(): the resolved scene data a component may keep pointers into.
+struct GMIX_API BindContext {
+    ParticleStore* particles = nullptr;
+    const std::vector<Species>* species = nullptr;
+    const std::vector<Geometry*>* geometries = nullptr;
+    const std::vector<HistorySpec>* history = nullptr;
+    Real dt = 0;
+    Real t_end = 0;
+    Vec3 gravity{0, 0, 0};
+    std::string out_dir;
+    /// Index of a declared history column (throws if it was not declared).
+    int history_id(const std::string& name) const;
+    /// Species index by name, or -1.
+    int species_id(const std::string& name) const;
+    std::size_t n_species() const { return species->size(); }
+};
+
+class GMIX_API Component {
+public:
+    virtual ~Component();
+    virtual void declare(Requirements&) const {}
+    virtual void bind(const BindContext&) {}
+    /// Shown in the composition report (e.g. the mixed pair table).
+    virtual std::string report() const { return {}; }
+};
+
+class GMIX_API ContactModel : public Component {
+public:
+    ~ContactModel() override;
+    /// Bitmask of Slot values this model fills.
+    virtual unsigned slots() const = 0;
+    virtual void compute(ContactBatch&) = 0;
+    /// Elastic energy stored in the batch's contacts (J). Only called when an observer asks.
+    virtual Real potential_energy(const ContactBatch&) const { return 0; }
+    /// Shortest collision time this model expects for the bound particles (s), for the dt check.
+    virtual Real collision_time() const { return kInf; }
+};
+
+/// Spheres queried against one geometry: entry k is particle x[k], radius[k], element[k].
+struct SphereBatch {
+    std::size_t n = 0;
+    const Vec3* x = nullptr;
+    const Real* radius = nullptr;
+    const Index* element = nullptr;
+};
+/// Per entry: distance from the sphere centre to the element's surface (signed: negative behind a
+/// half-space), unit normal from the surface towards the centre, and the velocity of the wall
+/// material at the contact point.
+struct SurfaceHits {
+    Real* distance = nullptr;
+    Vec3* normal = nullptr;
+    Vec3* velocity = nullptr;
+};
+/// Loads the particles exert on one geometry during a step: force and torque about the origin.
+struct WallLoads {
+    Vec3 force{0, 0, 0};
+    Vec3 torque{0, 0, 0};
+};
+
+class GMIX_API Geometry : public Component {
+public:
+    ~Geometry() override;
+    virtual Aabb bounds(Real t) const = 0;
+    /// Number of primitives; each gives at most one contact per particle.
+    virtual int elements() const = 0;
+    virtual std::string element_name(int e) const { return std::to_string(e); }
+    virtual void query(const SphereBatch&, SurfaceHits&) const = 0;
+    /// Prescribed motion to time t + dt.
+    virtual void advance(Real /*t*/, Real /*dt*/) {}
+    virtual void accept_loads(const WallLoads&) {}
+    /// Fastest speed of any surface point (m/s): for the time-step and speed checks.
+    virtual Real max_surface_speed() const { return 0; }
+    /// Angular velocity of the wall material (rad/s), for rolling resistance against walls.
+    virtual Vec3 angular_velocity() const { return Vec3::Zero(); }
+};
+
+class GMIX_API Integrator : public Component {
+public:
+    ~Integrator() override;
+    /// Half kick with the previous forces, then drift.
+    virtual void pre(ParticleStore&, Real dt) = 0;
+    /// Second half kick with the new forces.
+    virtual void post(ParticleStore&, Real dt) = 0;
+};
+
+struct Schedule {
+    std::int64_t every_steps = 0; // 0: use every_time
+    Real every_time = 0;          // s; 0 and every_steps 0: every step
+    bool at_start = true;         // sample the initial state
+    bool at_end = true;           // sample the final state
+};
+
+struct StepInfo {
+    std::int64_t step = 0;
+    std::int64_t total_steps = 0;
+    Real t = 0;
+    Real dt = 0;
+    Real t_end = 0;
+    double wall_seconds = 0; // since the time loop started
+};
+
+/// Reads the common schedule keys of an observer: every (steps) or interval (s).
+GMIX_API Schedule parse_schedule(Params& p, std::int64_t default_every);
+
+class GMIX_API Observer : public Component {
+public:
+    ~Observer() override;
+    virtual Schedule schedule() const = 0;
+    virtual void sample(const SceneView&, const StepInfo&) = 0;
+    virtual void finish(ResultSink&) = 0;
+};
+
+} // namespace gmix

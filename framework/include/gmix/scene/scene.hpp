@@ -1,0 +1,112 @@
+#pragma once
+// Scene: owns the stores, species, components and time; Stepper runs the fixed phase list.
+#include <gmix/plugin/registry.hpp>
+#include <gmix/scene/component.hpp>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gmix {
+
+class ContactEngine;
+class SceneView;
+
+/// Phases of a step, in order.
+enum class Phase {
+    integrate_pre,
+    move_geometry,
+    neighbor,
+    contact_kinematics,
+    contact_slots,
+    assemble,
+    body_forces,
+    integrate_post,
+    observe,
+    output,
+    count
+};
+GMIX_API const char* phase_name(Phase p);
+
+struct RunSummary {
+    std::int64_t steps = 0;
+    Real t_end = 0;
+    double wall_seconds = 0;
+    double particle_steps_per_second = 0;
+    std::int64_t rebuilds = 0;
+    std::size_t max_contacts = 0;
+    std::array<double, static_cast<int>(Phase::count)> phase_seconds{};
+};
+
+struct BuildOptions {
+    std::string out_dir;           // where results go ("" = no output files)
+    int threads = 0;               // 0: leave OpenMP's default
+    bool check_only = false;       // gmix check: build and resolve, do not run
+};
+
+class GMIX_API Scene {
+public:
+    /// Build a scene from the configuration root. Loads the config's plugins: into reg.
+    static std::unique_ptr<Scene> build(Params root, PluginRegistry& reg, const BuildOptions& opt);
+    ~Scene();
+
+    /// Run the time loop to the end; writes results.h5 (if out_dir is set) and returns a summary.
+    RunSummary run();
+    /// Advance n steps without observers or output (tests).
+    void advance(std::int64_t n);
+
+    SceneView view() const;
+    /// The composition report (text, also stored in results.h5).
+    std::string composition_report() const;
+    /// The configuration with every default filled in.
+    std::string resolved_yaml() const;
+
+    ParticleStore& particles();
+    const ParticleStore& particles() const;
+    const std::vector<Species>& species() const;
+    const std::vector<Geometry*>& geometries() const;
+    const ContactStore& pp_contacts() const;
+    const ContactStore& pw_contacts() const;
+    Real time() const;
+    Real dt() const;
+    std::int64_t step() const;
+    std::int64_t total_steps() const;
+    Vec3 gravity() const;
+    /// Elastic energy stored in all contacts (J), from the contact models.
+    Real contact_potential_energy() const;
+    /// Number of overlapping contacts at the last force evaluation (pp, pw).
+    std::pair<std::size_t, std::size_t> active_contacts() const;
+    std::int64_t rebuilds() const;
+    const std::string& name() const;
+
+    struct Impl;
+
+private:
+    explicit Scene(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+/// The read-only face of a Scene given to observers.
+class GMIX_API SceneView {
+public:
+    explicit SceneView(const Scene& s) : s_(&s) {}
+    const ParticleStore& particles() const { return s_->particles(); }
+    const std::vector<Species>& species() const { return s_->species(); }
+    const std::vector<Geometry*>& geometries() const { return s_->geometries(); }
+    const ContactStore& pp_contacts() const { return s_->pp_contacts(); }
+    const ContactStore& pw_contacts() const { return s_->pw_contacts(); }
+    Real time() const { return s_->time(); }
+    Real dt() const { return s_->dt(); }
+    std::int64_t step() const { return s_->step(); }
+    Vec3 gravity() const { return s_->gravity(); }
+    Real contact_potential_energy() const { return s_->contact_potential_energy(); }
+    std::pair<std::size_t, std::size_t> active_contacts() const { return s_->active_contacts(); }
+
+private:
+    const Scene* s_;
+};
+
+inline SceneView Scene::view() const { return SceneView(*this); }
+
+} // namespace gmix

@@ -1,0 +1,60 @@
+#pragma once
+// ContactEngine (kernel-private): cell-grid neighbour search with a Verlet skin, contact
+// kinematics into SoA batches, and force/torque assembly in a fixed order.
+#include <gmix/scene/component.hpp>
+
+#include <array>
+#include <vector>
+
+namespace gmix {
+
+/// SoA storage behind one ContactBatch (capacity = candidate count, set at rebuild).
+struct BatchData {
+    std::vector<Index> i, j, row, pair;
+    std::vector<Vec3> normal, vt, wrel, ft, tr;
+    std::vector<Real> overlap, rstar, mstar, vn, fn;
+    std::size_t n = 0;
+    void reserve(std::size_t cap, bool rotation);
+    ContactBatch view(bool wall, Real dt, ContactStore& store, bool rotation);
+};
+
+class ContactEngine {
+public:
+    Real skin = 0;
+    std::int64_t rebuilds = 0;
+
+    /// True when some particle moved more than skin/2 since the last build, or a moving
+    /// geometry's surface may have moved more than skin/2.
+    bool needs_rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t) const;
+    void rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t, ContactStore& pp,
+                 ContactStore& pw);
+
+    /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
+    void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
+                    const std::vector<int>& geom_species, int n_species, ContactStore& pp,
+                    ContactStore& pw);
+    /// Scatter slot outputs into f (and torque) in candidate order; loads on geometries.
+    void assemble(ParticleStore& P, const std::vector<Geometry*>& G);
+
+    BatchData pp_batch, pw_batch;
+
+private:
+    std::vector<Vec3> x_build_;
+    Real t_build_ = 0;
+    // scratch (kept to avoid per-step allocation)
+    std::vector<std::int64_t> cell_of_;
+    std::vector<Index> cell_start_, cell_items_;
+    std::vector<std::uint64_t> key_;
+    std::vector<Index> ki_, kj_, ke_;
+    std::vector<std::pair<std::uint64_t, std::array<Index, 3>>> tmp_;
+    std::vector<Vec3> qx_, qn_, qv_;
+    std::vector<Real> qr_, qd_;
+    std::vector<Index> qe_;
+    std::vector<WallLoads> loads_;
+};
+
+/// Brute-force candidate pairs (tests): all (a, b), id_a < id_b, with gap < skin.
+std::vector<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const ParticleStore& P,
+                                                                     Real skin);
+
+} // namespace gmix

@@ -1,0 +1,148 @@
+// ParticleStore and ContactStore.
+#include <gmix/data/contact_store.hpp>
+#include <gmix/data/particle_store.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace gmix {
+
+std::size_t ExtraColumn::bytes_per_particle() const {
+    switch (type) {
+    case ColumnType::real: return sizeof(Real);
+    case ColumnType::integer: return sizeof(std::int64_t);
+    case ColumnType::vec3: return sizeof(Vec3);
+    }
+    return 0;
+}
+
+void ParticleStore::resize(std::size_t n) {
+    id.resize(n);
+    x.resize(n, Vec3::Zero());
+    v.resize(n, Vec3::Zero());
+    f.resize(n, Vec3::Zero());
+    radius.resize(n, 0);
+    mass.resize(n, 0);
+    inv_mass.resize(n, 0);
+    species.resize(n, 0);
+    if (rotation_) {
+        omega.resize(n, Vec3::Zero());
+        torque.resize(n, Vec3::Zero());
+        inertia.resize(n, 0);
+        inv_inertia.resize(n, 0);
+    }
+    for (auto& [name, c] : extra_) {
+        if (c.type == ColumnType::real) c.real.resize(n, 0);
+        if (c.type == ColumnType::integer) c.integer.resize(n, 0);
+        if (c.type == ColumnType::vec3) c.vec3.resize(n, Vec3::Zero());
+    }
+}
+
+void ParticleStore::enable_rotation() {
+    rotation_ = true;
+    resize(size());
+}
+
+ExtraColumn& ParticleStore::add_column(const std::string& name, ColumnType type,
+                                       const std::string& owner) {
+    auto it = extra_.find(name);
+    if (it != extra_.end()) {
+        if (it->second.type != type)
+            throw ConfigError(fmt::format("per-particle column '{}' is declared by '{}' and '{}' "
+                                          "with different types",
+                                          name, it->second.owner, owner));
+        return it->second;
+    }
+    ExtraColumn& c = extra_[name];
+    c.type = type;
+    c.owner = owner;
+    resize(size());
+    return c;
+}
+
+ExtraColumn* ParticleStore::column(const std::string& name) {
+    auto it = extra_.find(name);
+    return it == extra_.end() ? nullptr : &it->second;
+}
+const ExtraColumn* ParticleStore::column(const std::string& name) const {
+    auto it = extra_.find(name);
+    return it == extra_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::pair<std::string, std::size_t>> ParticleStore::column_bytes() const {
+    std::vector<std::pair<std::string, std::size_t>> out = {
+        {"id", sizeof(std::int64_t)}, {"x", sizeof(Vec3)},        {"v", sizeof(Vec3)},
+        {"f", sizeof(Vec3)},          {"radius", sizeof(Real)},   {"mass", sizeof(Real)},
+        {"inv_mass", sizeof(Real)},   {"species", sizeof(std::int32_t)}};
+    if (rotation_) {
+        out.push_back({"omega", sizeof(Vec3)});
+        out.push_back({"torque", sizeof(Vec3)});
+        out.push_back({"inertia", sizeof(Real)});
+        out.push_back({"inv_inertia", sizeof(Real)});
+    }
+    for (const auto& [name, c] : extra_) out.push_back({name, c.bytes_per_particle()});
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void ContactStore::set_specs(const std::vector<HistorySpec>& specs) {
+    if (specs.size() > static_cast<std::size_t>(kMaxHistory))
+        throw ConfigError("too many contact history columns declared");
+    specs_ = specs;
+    hist_.assign(specs_.size(), {});
+    scratch_.assign(specs_.size(), {});
+    for (std::size_t h = 0; h < specs_.size(); ++h)
+        hist_[h].assign(size() * static_cast<std::size_t>(specs_[h].width), 0.0);
+}
+
+std::size_t ContactStore::bytes_per_contact() const {
+    std::size_t b = sizeof(std::uint64_t) + 3 * sizeof(Index) + sizeof(std::uint8_t);
+    for (const auto& s : specs_) b += static_cast<std::size_t>(s.width) * sizeof(Real);
+    return b;
+}
+
+void ContactStore::clear_history(std::size_t c) {
+    for (std::size_t h = 0; h < specs_.size(); ++h) {
+        const std::size_t w = static_cast<std::size_t>(specs_[h].width);
+        std::fill_n(hist_[h].begin() + static_cast<std::ptrdiff_t>(c * w), w, 0.0);
+    }
+}
+
+void ContactStore::replace(std::vector<std::uint64_t>& new_key, std::vector<Index>& new_i,
+                           std::vector<Index>& new_j, std::vector<Index>& new_element) {
+    // Keep the old lists to carry history over; both are sorted by key.
+    old_key_.swap(key);
+    old_i_.swap(i);
+    old_j_.swap(j);
+    old_e_.swap(element);
+    old_touch_.swap(touching);
+    key.swap(new_key);
+    i.swap(new_i);
+    j.swap(new_j);
+    element.swap(new_element);
+    const std::size_t n = key.size();
+    touching.assign(n, 0);
+    for (std::size_t h = 0; h < specs_.size(); ++h) {
+        const std::size_t w = static_cast<std::size_t>(specs_[h].width);
+        scratch_[h].assign(n * w, 0.0);
+        std::size_t a = 0;
+        for (std::size_t b = 0; b < n; ++b) {
+            while (a < old_key_.size() && old_key_[a] < key[b]) ++a;
+            if (a < old_key_.size() && old_key_[a] == key[b] && old_touch_[a])
+                std::copy_n(hist_[h].begin() + static_cast<std::ptrdiff_t>(a * w), w,
+                            scratch_[h].begin() + static_cast<std::ptrdiff_t>(b * w));
+        }
+        hist_[h].swap(scratch_[h]);
+    }
+    // touching carries over too (a contact that persists through a rebuild keeps its state)
+    std::size_t a = 0;
+    for (std::size_t b = 0; b < n; ++b) {
+        while (a < old_key_.size() && old_key_[a] < key[b]) ++a;
+        if (a < old_key_.size() && old_key_[a] == key[b]) touching[b] = old_touch_[a];
+    }
+}
+
+} // namespace gmix

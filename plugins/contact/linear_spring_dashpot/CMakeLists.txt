@@ -1,0 +1,1 @@
+gmix_add_plugin(linear_spring_dashpot src/linear_spring_dashpot.cpp)

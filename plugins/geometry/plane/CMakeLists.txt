@@ -1,0 +1,1 @@
+gmix_add_plugin(plane src/plane.cpp)

@@ -1,0 +1,1 @@
+gmix_add_plugin(velocity_verlet src/velocity_verlet.cpp)
