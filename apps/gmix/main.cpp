@@ -98,7 +98,8 @@ int cmd_plugins() {
                 fmt::print("{:<11} {:<24} {:<8} {}\n{:<45}file: {}\n", kind_name(c.kind), c.name,
                            c.version, c.summary, "", c.file);
     if (reg.components().empty())
-        fmt::print("(no plugins found; searched: {})\n", fmt::join(PluginRegistry::default_dirs(), ", "));
+        fmt::print("(no plugins found; searched: {})\n",
+                   fmt::join(PluginRegistry::default_dirs(), ", "));
     return 0;
 }
 
@@ -114,7 +115,8 @@ int cmd_describe(const Cli& cli) {
         for (const auto& c : reg.components()) all.push_back(c.name);
         const std::string n = nearest(cli.config, all);
         throw ConfigError(fmt::format("no component named '{}'{}; 'gmix plugins' lists them",
-                                      cli.config, n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
+                                      cli.config,
+                                      n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
     }
     Params p = Params::describe_mode(info->name);
     std::string note;
@@ -152,7 +154,8 @@ int cmd_run(const Cli& cli, bool check_only) {
     opt.check_only = check_only;
     opt.threads = cli.threads;
     if (!check_only)
-        opt.out_dir = cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
+        opt.out_dir =
+            cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
@@ -168,7 +171,8 @@ int cmd_run(const Cli& cli, bool check_only) {
     const auto [npp, npw] = scene->active_contacts();
     fmt::print("\nrun '{}' finished\n", scene->name());
     fmt::print("  particles            {}\n", scene->particles().size());
-    fmt::print("  steps                {} (dt = {:.4g} s, t = {:.6g} s)\n", s.steps, scene->dt(), s.t_end);
+    fmt::print("  steps                {} (dt = {:.4g} s, t = {:.6g} s)\n", s.steps, scene->dt(),
+               s.t_end);
     fmt::print("  wall time            {:.3f} s\n", s.wall_seconds);
     fmt::print("  particle-steps/s     {:.4g}\n", s.particle_steps_per_second);
     fmt::print("  ns per particle-step {:.1f}\n",
@@ -205,7 +209,8 @@ int main(int argc, char** argv) {
             fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
             return 0;
         }
-        const std::string n = nearest(cli.command, {"run", "check", "plugins", "describe", "version"});
+        const std::string n =
+            nearest(cli.command, {"run", "check", "plugins", "describe", "version"});
         throw ConfigError(fmt::format("unknown command '{}'{}; try 'gmix --help'", cli.command,
                                       n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
     } catch (const ConfigError& e) {

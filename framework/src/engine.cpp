@@ -44,7 +44,8 @@ ContactBatch BatchData::view(bool wall, Real dt, ContactStore& store, bool rotat
     b.vn = vn.data();
     b.vt = vt.data();
     b.wrel = rotation ? wrel.data() : nullptr;
-    for (std::size_t h = 0; h < store.specs().size(); ++h) b.history[h] = store.history(static_cast<int>(h));
+    for (std::size_t h = 0; h < store.specs().size(); ++h)
+        b.history[h] = store.history(static_cast<int>(h));
     b.fn = fn.data();
     b.ft = ft.data();
     b.tr = rotation ? tr.data() : nullptr;
@@ -106,26 +107,32 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
             ++cell_start_[static_cast<std::size_t>(c + 1)];
         }
         for (std::int64_t c = 0; c < ncell; ++c)
-            cell_start_[static_cast<std::size_t>(c + 1)] += cell_start_[static_cast<std::size_t>(c)];
+            cell_start_[static_cast<std::size_t>(c + 1)] +=
+                cell_start_[static_cast<std::size_t>(c)];
         cell_items_.resize(n);
         {
             std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
             for (std::size_t a = 0; a < n; ++a)
-                cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[a])]++)] =
-                    static_cast<Index>(a);
+                cell_items_[static_cast<std::size_t>(
+                    fill[static_cast<std::size_t>(cell_of_[a])]++)] = static_cast<Index>(a);
         }
         for (std::size_t a = 0; a < n; ++a) {
             const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1), cz = coord(P.x[a], 2);
-            for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(d[2] - 1, cz + 1); ++z)
-                for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(d[1] - 1, cy + 1); ++y)
-                    for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(d[0] - 1, cx + 1); ++x) {
+            for (std::int64_t z = std::max<std::int64_t>(0, cz - 1);
+                 z <= std::min(d[2] - 1, cz + 1); ++z)
+                for (std::int64_t y = std::max<std::int64_t>(0, cy - 1);
+                     y <= std::min(d[1] - 1, cy + 1); ++y)
+                    for (std::int64_t x = std::max<std::int64_t>(0, cx - 1);
+                         x <= std::min(d[0] - 1, cx + 1); ++x) {
                         const std::int64_t c = (z * d[1] + y) * d[0] + x;
                         for (Index q = cell_start_[static_cast<std::size_t>(c)];
                              q < cell_start_[static_cast<std::size_t>(c + 1)]; ++q) {
                             const Index b = cell_items_[static_cast<std::size_t>(q)];
                             if (P.id[static_cast<std::size_t>(b)] <= P.id[a]) continue;
-                            const Real cut = P.radius[a] + P.radius[static_cast<std::size_t>(b)] + skin;
-                            if ((P.x[a] - P.x[static_cast<std::size_t>(b)]).squaredNorm() < cut * cut) {
+                            const Real cut =
+                                P.radius[a] + P.radius[static_cast<std::size_t>(b)] + skin;
+                            if ((P.x[a] - P.x[static_cast<std::size_t>(b)]).squaredNorm() <
+                                cut * cut) {
                                 const std::uint64_t k =
                                     (static_cast<std::uint64_t>(P.id[a]) << 32) |
                                     static_cast<std::uint64_t>(P.id[static_cast<std::size_t>(b)]);
@@ -181,7 +188,8 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
     {
         std::vector<std::size_t> perm(key_.size());
         for (std::size_t c = 0; c < perm.size(); ++c) perm[c] = c;
-        std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return key_[a] < key_[b]; });
+        std::sort(perm.begin(), perm.end(),
+                  [&](std::size_t a, std::size_t b) { return key_[a] < key_[b]; });
         std::vector<std::uint64_t> k2(perm.size());
         std::vector<Index> i2(perm.size()), j2(perm.size()), e2(perm.size());
         for (std::size_t c = 0; c < perm.size(); ++c) {

@@ -15,7 +15,9 @@ namespace {
 class PlacedGrid {
 public:
     explicit PlacedGrid(Real h) : h_(h) {}
-    void add(const Vec3& x, Real r, std::size_t idx) { cells_[key(cell(x))].push_back({x, r, idx}); }
+    void add(const Vec3& x, Real r, std::size_t idx) {
+        cells_[key(cell(x))].push_back({x, r, idx});
+    }
     bool overlaps(const Vec3& x, Real r, Real rmax) const {
         const auto c = cell(x);
         const int reach = static_cast<int>(std::ceil((r + rmax) / h_));
@@ -46,7 +48,8 @@ private:
     static std::uint64_t key(const std::array<std::int64_t, 3>& c) {
         const std::uint64_t m = (1u << 21) - 1;
         return ((static_cast<std::uint64_t>(c[0]) & m) << 42) |
-               ((static_cast<std::uint64_t>(c[1]) & m) << 21) | (static_cast<std::uint64_t>(c[2]) & m);
+               ((static_cast<std::uint64_t>(c[1]) & m) << 21) |
+               (static_cast<std::uint64_t>(c[2]) & m);
     }
     Real h_;
     std::unordered_map<std::uint64_t, std::vector<S>> cells_;
@@ -97,20 +100,22 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             const std::string n = nearest(sp, names);
             std::string all;
             for (const auto& s : names) all += (all.empty() ? "" : ", ") + s;
-            p.fail_key("species", fmt::format("unknown species '{}'{}; defined: {}", sp,
-                                              n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n),
-                                              all.empty() ? "(none: add a species: list)" : all));
+            p.fail_key("species",
+                       fmt::format("unknown species '{}'{}; defined: {}", sp,
+                                   n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n),
+                                   all.empty() ? "(none: add a species: list)" : all));
         }
         g.count = p.get<std::int64_t>("count", gt(0), "number of particles");
         // radius: a number (fixed) or {uniform: [r_min, r_max]}
         Params rp = p.child("radius", "m: a number, or {uniform: [r_min, r_max]}");
-        if (!p.has("radius")) p.fail("missing required key 'radius' (m: a number or {uniform: [min, max]})");
+        if (!p.has("radius"))
+            p.fail("missing required key 'radius' (m: a number or {uniform: [min, max]})");
         if (rp.is_scalar()) {
             const Real r = p.get<Real>("radius", gt(0), "radius (m)");
             g.radii.assign(static_cast<std::size_t>(g.count), r);
         } else {
-            const std::vector<Real> u =
-                rp.get<std::vector<Real>>("uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
+            const std::vector<Real> u = rp.get<std::vector<Real>>(
+                "uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
             if (u.size() != 2 || u[0] > u[1])
                 rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
             std::uniform_real_distribution<Real> dist(u[0], u[1]);
@@ -126,8 +131,8 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
         g.vel = p.get<Vec3>("velocity", Vec3::Zero(), any(), "initial velocity (m/s)");
         g.attempts = p.get<std::int64_t>("max_attempts", 2000, gt(0),
                                          "random placement: tries per particle before giving up");
-        g.spacing = p.get<Real>("spacing", 0.0, ge(0),
-                                "lattice spacing (m); 0: 2.02 x the largest radius");
+        g.spacing =
+            p.get<Real>("spacing", 0.0, ge(0), "lattice spacing (m); 0: 2.02 x the largest radius");
         for (Real r : g.radii) rmax_all = std::max(rmax_all, r);
         gs.push_back(std::move(g));
     }
@@ -147,14 +152,18 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             const Real r0 = radii.front();
             std::array<std::int64_t, 3> nd{};
             for (int k = 0; k < 3; ++k)
-                nd[k] = std::max<std::int64_t>(0, static_cast<std::int64_t>(
-                                                      std::floor((g.hi[k] - g.lo[k] - 2 * r0) / a)) + 1);
-            if (g.hi[0] - g.lo[0] < 2 * r0 || g.hi[1] - g.lo[1] < 2 * r0 || g.hi[2] - g.lo[2] < 2 * r0)
+                nd[k] = std::max<std::int64_t>(
+                    0, static_cast<std::int64_t>(std::floor((g.hi[k] - g.lo[k] - 2 * r0) / a)) + 1);
+            if (g.hi[0] - g.lo[0] < 2 * r0 || g.hi[1] - g.lo[1] < 2 * r0 ||
+                g.hi[2] - g.lo[2] < 2 * r0)
                 nd = {0, 0, 0};
             // fill bottom-up along y, then x, then z
-            for (std::int64_t y = 0; y < nd[1] && static_cast<std::int64_t>(pos.size()) < g.count; ++y)
-                for (std::int64_t z = 0; z < nd[2] && static_cast<std::int64_t>(pos.size()) < g.count; ++z)
-                    for (std::int64_t x = 0; x < nd[0] && static_cast<std::int64_t>(pos.size()) < g.count; ++x) {
+            for (std::int64_t y = 0; y < nd[1] && static_cast<std::int64_t>(pos.size()) < g.count;
+                 ++y)
+                for (std::int64_t z = 0;
+                     z < nd[2] && static_cast<std::int64_t>(pos.size()) < g.count; ++z)
+                    for (std::int64_t x = 0;
+                         x < nd[0] && static_cast<std::int64_t>(pos.size()) < g.count; ++x) {
                         const Vec3 c = g.lo + Vec3(r0 + a * static_cast<Real>(x),
                                                    r0 + a * static_cast<Real>(y),
                                                    r0 + a * static_cast<Real>(z));
@@ -164,10 +173,11 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                         pos.push_back(c);
                     }
             if (static_cast<std::int64_t>(pos.size()) < g.count)
-                g.p.fail(fmt::format("cannot place {} particles on a lattice of spacing {} m in the "
-                                     "region: only {} fit ({} x {} x {} sites, less those blocked "
-                                     "by walls or particles); enlarge the region or lower count",
-                                     g.count, a, pos.size(), nd[0], nd[1], nd[2]));
+                g.p.fail(
+                    fmt::format("cannot place {} particles on a lattice of spacing {} m in the "
+                                "region: only {} fit ({} x {} x {} sites, less those blocked "
+                                "by walls or particles); enlarge the region or lower count",
+                                g.count, a, pos.size(), nd[0], nd[1], nd[2]));
         } else {
             for (std::size_t k = 0; k < radii.size(); ++k) {
                 const Real r = radii[k];

@@ -17,10 +17,14 @@ namespace gmix {
 
 const char* kind_name(Kind k) {
     switch (k) {
-    case Kind::contact: return "contact";
-    case Kind::geometry: return "geometry";
-    case Kind::integrator: return "integrator";
-    case Kind::observer: return "observer";
+    case Kind::contact:
+        return "contact";
+    case Kind::geometry:
+        return "geometry";
+    case Kind::integrator:
+        return "integrator";
+    case Kind::observer:
+        return "observer";
     }
     return "?";
 }
@@ -62,7 +66,8 @@ void PluginRegistry::scan(const std::vector<std::string>& dirs) {
         std::vector<fs::path> files;
         for (const auto& e : fs::directory_iterator(d, ec)) {
             const std::string n = e.path().filename().string();
-            if (n.rfind("libgmix_", 0) == 0 && e.path().extension() == ".so") files.push_back(e.path());
+            if (n.rfind("libgmix_", 0) == 0 && e.path().extension() == ".so")
+                files.push_back(e.path());
         }
         std::sort(files.begin(), files.end());
         for (const auto& f : files) {
@@ -76,7 +81,9 @@ void PluginRegistry::scan(const std::vector<std::string>& dirs) {
     }
 }
 
-void PluginRegistry::load(const std::string& path) { load_impl(path, false); }
+void PluginRegistry::load(const std::string& path) {
+    load_impl(path, false);
+}
 
 void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
     std::error_code ec;
@@ -104,8 +111,8 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
     auto entry = reinterpret_cast<gmix_plugin_entry_fn>(sym);
     const gmix_plugin_desc* d = entry();
     if (!d)
-        throw PluginError(fmt::format("not a gmix plugin: '{}': {}() returned no descriptor",
-                                      path, GMIX_PLUGIN_ENTRY_SYMBOL));
+        throw PluginError(fmt::format("not a gmix plugin: '{}': {}() returned no descriptor", path,
+                                      GMIX_PLUGIN_ENTRY_SYMBOL));
     if (d->abi_version != GMIX_ABI_VERSION)
         throw PluginError(fmt::format("plugin ABI mismatch: '{}' was built for gmix plugin ABI {}, "
                                       "this gmix has ABI {}; rebuild the plugin against this "
@@ -124,10 +131,16 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
     for (std::uint32_t k = 0; k < d->n_components; ++k) {
         const gmix_component_desc& c = d->components[k];
         if (c.kind < 1 || c.kind > 4 || !c.name || !c.create || !c.destroy)
-            throw PluginError(fmt::format("not a gmix plugin: '{}' component {} is malformed", path, k));
-        ComponentInfo info{static_cast<Kind>(c.kind), c.name, c.slots,
-                           c.summary ? c.summary : "", d->name ? d->name : "?",
-                           d->version ? d->version : "?", canon, &c};
+            throw PluginError(
+                fmt::format("not a gmix plugin: '{}' component {} is malformed", path, k));
+        ComponentInfo info{static_cast<Kind>(c.kind),
+                           c.name,
+                           c.slots,
+                           c.summary ? c.summary : "",
+                           d->name ? d->name : "?",
+                           d->version ? d->version : "?",
+                           canon,
+                           &c};
         for (const auto& e : components_)
             if (e.kind == info.kind && e.name == info.name)
                 throw PluginError(fmt::format("duplicate {} '{}': provided by both '{}' and '{}'; "
@@ -160,7 +173,9 @@ std::vector<std::string> PluginRegistry::names(Kind kind) const {
     return out;
 }
 
-std::vector<std::array<std::string, 3>> PluginRegistry::plugins() const { return plugins_; }
+std::vector<std::array<std::string, 3>> PluginRegistry::plugins() const {
+    return plugins_;
+}
 
 ComponentPtr PluginRegistry::create(Kind kind, const std::string& name, Params& p) const {
     const ComponentInfo* info = find(kind, name);

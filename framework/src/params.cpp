@@ -19,26 +19,40 @@ RuntimeError::~RuntimeError() = default;
 
 bool Bound::ok(Real v) const {
     switch (kind) {
-    case Kind::none: return true;
-    case Kind::ge: return v >= lo;
-    case Kind::gt: return v > lo;
-    case Kind::le: return v <= hi;
-    case Kind::lt: return v < hi;
-    case Kind::range: return v >= lo && v <= hi;
-    case Kind::range_open_lo: return v > lo && v <= hi;
+    case Kind::none:
+        return true;
+    case Kind::ge:
+        return v >= lo;
+    case Kind::gt:
+        return v > lo;
+    case Kind::le:
+        return v <= hi;
+    case Kind::lt:
+        return v < hi;
+    case Kind::range:
+        return v >= lo && v <= hi;
+    case Kind::range_open_lo:
+        return v > lo && v <= hi;
     }
     return true;
 }
 
 std::string Bound::text() const {
     switch (kind) {
-    case Kind::none: return "";
-    case Kind::ge: return fmt::format(">= {}", lo);
-    case Kind::gt: return fmt::format("> {}", lo);
-    case Kind::le: return fmt::format("<= {}", hi);
-    case Kind::lt: return fmt::format("< {}", hi);
-    case Kind::range: return fmt::format("in [{}, {}]", lo, hi);
-    case Kind::range_open_lo: return fmt::format("in ({}, {}]", lo, hi);
+    case Kind::none:
+        return "";
+    case Kind::ge:
+        return fmt::format(">= {}", lo);
+    case Kind::gt:
+        return fmt::format("> {}", lo);
+    case Kind::le:
+        return fmt::format("<= {}", hi);
+    case Kind::lt:
+        return fmt::format("< {}", hi);
+    case Kind::range:
+        return fmt::format("in [{}, {}]", lo, hi);
+    case Kind::range_open_lo:
+        return fmt::format("in ({}, {}]", lo, hi);
     }
     return "";
 }
@@ -109,9 +123,13 @@ YAML::Node lookup(const YAML::Node& n, std::string_view key) {
     return v;
 }
 
-bool present(const YAML::Node& n) { return n.IsDefined() && !n.IsNull(); }
+bool present(const YAML::Node& n) {
+    return n.IsDefined() && !n.IsNull();
+}
 
-std::string fmt_real(Real v) { return fmt::format("{}", v); }
+std::string fmt_real(Real v) {
+    return fmt::format("{}", v);
+}
 
 template <class T>
 struct Traits;
@@ -166,11 +184,21 @@ struct Traits<std::vector<std::string>> {
     }
 };
 
-YAML::Node to_node(Real v) { return YAML::Node(v); }
-YAML::Node to_node(std::int64_t v) { return YAML::Node(static_cast<long long>(v)); }
-YAML::Node to_node(int v) { return YAML::Node(v); }
-YAML::Node to_node(bool v) { return YAML::Node(v); }
-YAML::Node to_node(const std::string& v) { return YAML::Node(v); }
+YAML::Node to_node(Real v) {
+    return YAML::Node(v);
+}
+YAML::Node to_node(std::int64_t v) {
+    return YAML::Node(static_cast<long long>(v));
+}
+YAML::Node to_node(int v) {
+    return YAML::Node(v);
+}
+YAML::Node to_node(bool v) {
+    return YAML::Node(v);
+}
+YAML::Node to_node(const std::string& v) {
+    return YAML::Node(v);
+}
 YAML::Node to_node(const Vec3& v) {
     YAML::Node n(YAML::NodeType::Sequence);
     for (int k = 0; k < 3; ++k) n.push_back(v[k]);
@@ -209,11 +237,21 @@ Params::~Params() = default;
 Params::Params(const Params&) = default;
 Params& Params::operator=(const Params&) = default;
 
-std::string Params::path() const { return impl_->path.empty() ? "<root>" : impl_->path; }
-std::string Params::file() const { return impl_->doc->file; }
-bool Params::describing() const { return impl_->describe; }
-const std::vector<KeyDoc>& Params::docs() const { return impl_->doc->docs; }
-void Params::set_component(std::string_view name) { impl_->component = std::string(name); }
+std::string Params::path() const {
+    return impl_->path.empty() ? "<root>" : impl_->path;
+}
+std::string Params::file() const {
+    return impl_->doc->file;
+}
+bool Params::describing() const {
+    return impl_->describe;
+}
+const std::vector<KeyDoc>& Params::docs() const {
+    return impl_->doc->docs;
+}
+void Params::set_component(std::string_view name) {
+    impl_->component = std::string(name);
+}
 
 static std::string where_of(const Params::Impl& im, const YAML::Mark& m) {
     std::string s = im.path.empty() ? std::string("the top level") : im.path;
@@ -225,7 +263,9 @@ static std::string where_of(const Params::Impl& im, const YAML::Mark& m) {
     return s;
 }
 
-std::string Params::where() const { return where_of(*impl_, impl_->mark); }
+std::string Params::where() const {
+    return where_of(*impl_, impl_->mark);
+}
 
 void Params::fail(std::string_view msg) const {
     throw ConfigError(fmt::format("{} in {}", msg, where()));
@@ -237,11 +277,21 @@ void Params::fail_key(std::string_view key, std::string_view msg) const {
     throw ConfigError(fmt::format("'{}' in {}: {}", key, where_of(*impl_, m), msg));
 }
 
-bool Params::has(std::string_view key) const { return present(lookup(impl_->node, key)); }
-bool Params::is_sequence() const { return impl_->node.IsDefined() && impl_->node.IsSequence(); }
-bool Params::is_map() const { return impl_->node.IsDefined() && impl_->node.IsMap(); }
-bool Params::is_scalar() const { return impl_->node.IsDefined() && impl_->node.IsScalar(); }
-std::string Params::scalar() const { return is_scalar() ? impl_->node.Scalar() : std::string(); }
+bool Params::has(std::string_view key) const {
+    return present(lookup(impl_->node, key));
+}
+bool Params::is_sequence() const {
+    return impl_->node.IsDefined() && impl_->node.IsSequence();
+}
+bool Params::is_map() const {
+    return impl_->node.IsDefined() && impl_->node.IsMap();
+}
+bool Params::is_scalar() const {
+    return impl_->node.IsDefined() && impl_->node.IsScalar();
+}
+std::string Params::scalar() const {
+    return is_scalar() ? impl_->node.Scalar() : std::string();
+}
 
 std::vector<std::string> Params::keys() const {
     std::vector<std::string> out;
@@ -251,7 +301,9 @@ std::vector<std::string> Params::keys() const {
     return out;
 }
 
-void Params::consume(std::string_view key) { impl_->read.insert(std::string(key)); }
+void Params::consume(std::string_view key) {
+    impl_->read.insert(std::string(key));
+}
 
 namespace {
 void record(Params::Impl& im, std::string_view key, const char* type, const std::string& def,
@@ -427,8 +479,8 @@ std::optional<T> Params::maybe(std::string_view key, Bound b, std::string_view d
 }
 
 #define GMIX_INSTANTIATE(T)                                                                        \
-    template GMIX_API T Params::get<T>(std::string_view, const T&, Bound, std::string_view);      \
-    template GMIX_API T Params::get<T>(std::string_view, Bound, std::string_view);                \
+    template GMIX_API T Params::get<T>(std::string_view, const T&, Bound, std::string_view);       \
+    template GMIX_API T Params::get<T>(std::string_view, Bound, std::string_view);                 \
     template GMIX_API std::optional<T> Params::maybe<T>(std::string_view, Bound, std::string_view);
 GMIX_INSTANTIATE(Real)
 GMIX_INSTANTIATE(std::int64_t)
@@ -553,8 +605,8 @@ void Params::finish() const {
                 for (const auto& s : known) all += (all.empty() ? "" : ", ") + s;
                 hint = "; valid keys: " + all;
             }
-            throw ConfigError(fmt::format("unknown key '{}' in {}{}", k,
-                                          where_of(im, it->first.Mark()), hint));
+            throw ConfigError(
+                fmt::format("unknown key '{}' in {}{}", k, where_of(im, it->first.Mark()), hint));
         }
     }
     for (const auto& c : im.children) Params(c).finish();
@@ -622,7 +674,9 @@ std::string Params::resolved_yaml() const {
     return std::string(e.c_str()) + "\n";
 }
 
-std::string Params::source_text() const { return impl_->doc->text; }
+std::string Params::source_text() const {
+    return impl_->doc->text;
+}
 
 void Params::set_override(const std::string& assignment) {
     const auto eq = assignment.find('=');
@@ -634,7 +688,8 @@ void Params::set_override(const std::string& assignment) {
     try {
         val = YAML::Load(value);
     } catch (const YAML::Exception& e) {
-        throw ConfigError(fmt::format("--set '{}': value is not valid YAML: {}", assignment, e.msg));
+        throw ConfigError(
+            fmt::format("--set '{}': value is not valid YAML: {}", assignment, e.msg));
     }
     std::vector<std::string> parts;
     std::stringstream ss(key);

@@ -13,7 +13,9 @@ namespace {
 struct Quiet {
     Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 };
-void quiet() { static Quiet q; }
+void quiet() {
+    static Quiet q;
+}
 
 std::string parent_of(const std::string& p) {
     const auto k = p.find_last_of('/');
@@ -48,8 +50,8 @@ ResultSink::ResultSink(const std::string& path) : impl_(std::make_unique<Impl>()
     impl_->tmp = path + ".tmp";
     impl_->file = H5Fcreate(impl_->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (impl_->file < 0)
-        throw Error(fmt::format("cannot create results file '{}' (is the folder writable?)",
-                                impl_->tmp));
+        throw Error(
+            fmt::format("cannot create results file '{}' (is the folder writable?)", impl_->tmp));
 }
 
 ResultSink::~ResultSink() {
@@ -59,7 +61,9 @@ ResultSink::~ResultSink() {
     }
 }
 
-void ResultSink::set_group(const std::string& group) { impl_->group = group; }
+void ResultSink::set_group(const std::string& group) {
+    impl_->group = group;
+}
 
 void ResultSink::write(const std::string& path, std::span<const Real> data, std::size_t cols) {
     const std::string p = impl_->full(path);
@@ -70,8 +74,8 @@ void ResultSink::write(const std::string& path, std::span<const Real> data, std:
                           H5P_DEFAULT, H5P_DEFAULT);
     if (ds < 0) {
         H5Sclose(space);
-        throw Error(fmt::format("HDF5: cannot create dataset '{}' in '{}' (duplicate name?)", p,
-                                path_));
+        throw Error(
+            fmt::format("HDF5: cannot create dataset '{}' in '{}' (duplicate name?)", p, path_));
     }
     if (!data.empty()) H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
     H5Dclose(ds);
@@ -83,8 +87,8 @@ void ResultSink::write_int(const std::string& path, std::span<const std::int64_t
     impl_->ensure_group(parent_of(p));
     hsize_t dims[1] = {data.size()};
     hid_t space = H5Screate_simple(1, dims, nullptr);
-    hid_t ds = H5Dcreate2(impl_->file, p.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT,
-                          H5P_DEFAULT, H5P_DEFAULT);
+    hid_t ds = H5Dcreate2(impl_->file, p.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT);
     if (ds < 0) {
         H5Sclose(space);
         throw Error(fmt::format("HDF5: cannot create dataset '{}' in '{}'", p, path_));
@@ -168,7 +172,8 @@ void ResultSink::commit() {
     impl_->file = -1;
     std::error_code ec;
     std::filesystem::rename(impl_->tmp, path_, ec);
-    if (ec) throw Error(fmt::format("cannot rename '{}' to '{}': {}", impl_->tmp, path_, ec.message()));
+    if (ec)
+        throw Error(fmt::format("cannot rename '{}' to '{}': {}", impl_->tmp, path_, ec.message()));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -29,17 +29,28 @@ namespace gmix {
 
 const char* phase_name(Phase p) {
     switch (p) {
-    case Phase::integrate_pre: return "integrate_pre";
-    case Phase::move_geometry: return "move_geometry";
-    case Phase::neighbor: return "neighbor";
-    case Phase::contact_kinematics: return "contact_kinematics";
-    case Phase::contact_slots: return "contact_slots";
-    case Phase::assemble: return "assemble";
-    case Phase::body_forces: return "body_forces";
-    case Phase::integrate_post: return "integrate_post";
-    case Phase::observe: return "observe";
-    case Phase::output: return "output";
-    case Phase::count: break;
+    case Phase::integrate_pre:
+        return "integrate_pre";
+    case Phase::move_geometry:
+        return "move_geometry";
+    case Phase::neighbor:
+        return "neighbor";
+    case Phase::contact_kinematics:
+        return "contact_kinematics";
+    case Phase::contact_slots:
+        return "contact_slots";
+    case Phase::assemble:
+        return "assemble";
+    case Phase::body_forces:
+        return "body_forces";
+    case Phase::integrate_post:
+        return "integrate_post";
+    case Phase::observe:
+        return "observe";
+    case Phase::output:
+        return "output";
+    case Phase::count:
+        break;
     }
     return "?";
 }
@@ -47,13 +58,15 @@ const char* phase_name(Phase p) {
 int BindContext::history_id(const std::string& name) const {
     for (std::size_t h = 0; h < history->size(); ++h)
         if ((*history)[h].name == name) return static_cast<int>(h);
-    throw Error(fmt::format("history column '{}' was not declared (declare it in declare())", name));
+    throw Error(
+        fmt::format("history column '{}' was not declared (declare it in declare())", name));
 }
 
 Schedule parse_schedule(Params& p, std::int64_t default_every) {
     Schedule s;
     const auto every = p.maybe<std::int64_t>("every", gt(0), "sample every N steps");
-    const auto interval = p.maybe<Real>("interval", gt(0), "sample every this much simulated time (s)");
+    const auto interval =
+        p.maybe<Real>("interval", gt(0), "sample every this much simulated time (s)");
     if (every && interval) p.fail("give either 'every' (steps) or 'interval' (s), not both");
     if (interval)
         s.every_time = *interval;
@@ -115,21 +128,51 @@ struct Scene::Impl {
 Scene::Scene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Scene::~Scene() = default;
 
-ParticleStore& Scene::particles() { return impl_->P; }
-const ParticleStore& Scene::particles() const { return impl_->P; }
-const std::vector<Species>& Scene::species() const { return impl_->species; }
-const std::vector<Geometry*>& Scene::geometries() const { return impl_->geoms; }
-const ContactStore& Scene::pp_contacts() const { return impl_->pp; }
-const ContactStore& Scene::pw_contacts() const { return impl_->pw; }
-Real Scene::time() const { return impl_->t; }
-Real Scene::dt() const { return impl_->dt; }
-std::int64_t Scene::step() const { return impl_->step; }
-std::int64_t Scene::total_steps() const { return impl_->total; }
-Vec3 Scene::gravity() const { return impl_->g; }
-std::int64_t Scene::rebuilds() const { return impl_->eng.rebuilds; }
-const std::string& Scene::name() const { return impl_->name; }
-std::string Scene::composition_report() const { return impl_->report; }
-std::string Scene::resolved_yaml() const { return impl_->root.resolved_yaml(); }
+ParticleStore& Scene::particles() {
+    return impl_->P;
+}
+const ParticleStore& Scene::particles() const {
+    return impl_->P;
+}
+const std::vector<Species>& Scene::species() const {
+    return impl_->species;
+}
+const std::vector<Geometry*>& Scene::geometries() const {
+    return impl_->geoms;
+}
+const ContactStore& Scene::pp_contacts() const {
+    return impl_->pp;
+}
+const ContactStore& Scene::pw_contacts() const {
+    return impl_->pw;
+}
+Real Scene::time() const {
+    return impl_->t;
+}
+Real Scene::dt() const {
+    return impl_->dt;
+}
+std::int64_t Scene::step() const {
+    return impl_->step;
+}
+std::int64_t Scene::total_steps() const {
+    return impl_->total;
+}
+Vec3 Scene::gravity() const {
+    return impl_->g;
+}
+std::int64_t Scene::rebuilds() const {
+    return impl_->eng.rebuilds;
+}
+const std::string& Scene::name() const {
+    return impl_->name;
+}
+std::string Scene::composition_report() const {
+    return impl_->report;
+}
+std::string Scene::resolved_yaml() const {
+    return impl_->root.resolved_yaml();
+}
 std::pair<std::size_t, std::size_t> Scene::active_contacts() const {
     return {impl_->eng.pp_batch.n, impl_->eng.pw_batch.n};
 }
@@ -140,7 +183,8 @@ Real Scene::contact_potential_energy() const {
     const bool rot = m.P.has_rotation();
     ContactBatch bpp = m.eng.pp_batch.view(false, m.dt, m.pp, rot);
     ContactBatch bpw = m.eng.pw_batch.view(true, m.dt, m.pw, rot);
-    for (const auto& [cm, nm] : m.models) e += cm->potential_energy(bpp) + cm->potential_energy(bpw);
+    for (const auto& [cm, nm] : m.models)
+        e += cm->potential_energy(bpp) + cm->potential_energy(bpw);
     return e;
 }
 
@@ -178,7 +222,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         try {
             reg.load(p.string());
         } catch (const PluginError& e) {
-            throw PluginError(fmt::format("{} (listed under 'plugins:' in {})", e.what(), R.file()));
+            throw PluginError(
+                fmt::format("{} (listed under 'plugins:' in {})", e.what(), R.file()));
         }
     }
     m->name = R.get<std::string>("name", fs::path(R.file()).stem().string(), any(), "run name");
@@ -187,7 +232,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     std::mt19937_64 rng(m->seed);
 
     Params T = R.child("time", "time stepping");
-    if (!R.has("time")) R.fail("missing required block 'time:' (give time.dt in s and time.end in s)");
+    if (!R.has("time"))
+        R.fail("missing required block 'time:' (give time.dt in s and time.end in s)");
     m->dt = T.get<Real>("dt", gt(0), "time step (s)");
     const auto end = T.maybe<Real>("end", gt(0), "simulated time to run (s)");
     const auto steps = T.maybe<std::int64_t>("steps", ge(0), "number of steps (instead of end)");
@@ -210,7 +256,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         sp.name = s.get<std::string>("name", any(), "species name");
         sp.density = s.get<Real>("density", gt(0), "particle density (kg/m^3)");
         for (const auto& o : m->species)
-            if (o.name == sp.name) s.fail_key("name", fmt::format("species '{}' defined twice", sp.name));
+            if (o.name == sp.name)
+                s.fail_key("name", fmt::format("species '{}' defined twice", sp.name));
         m->species.push_back(sp);
     }
     if (m->species.empty()) R.fail("missing 'species:' (a list of {name, density})");
@@ -218,7 +265,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     for (const auto& s : m->species) species_names.push_back(s.name);
 
     Params N = R.child("neighbor", "neighbour search");
-    const auto skin = N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: 0.5 x smallest radius");
+    const auto skin =
+        N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: 0.5 x smallest radius");
 
     // geometry
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
@@ -309,8 +357,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         for (std::size_t h = h0; h < req.history.size(); ++h) {
             for (std::size_t q = 0; q < h0; ++q)
                 if (req.history[q].name == req.history[h].name)
-                    throw ConfigError(fmt::format("history column '{}' declared twice",
-                                                  req.history[h].name));
+                    throw ConfigError(
+                        fmt::format("history column '{}' declared twice", req.history[h].name));
         }
     }
     // ---- resolve
@@ -390,8 +438,9 @@ void Scene::Impl::build_report() {
     r += fmt::format("  rotation: {}\n", P.has_rotation() ? "yes (omega, torque, inertia)" : "no");
     std::string hs;
     for (const auto& h : history) hs += fmt::format(" {} {}", h.name, h.width * 8);
-    r += fmt::format("  contact history (bytes/contact):{} (store total {} incl. key and indices)\n",
-                     hs.empty() ? " none" : hs, pp.bytes_per_contact());
+    r +=
+        fmt::format("  contact history (bytes/contact):{} (store total {} incl. key and indices)\n",
+                    hs.empty() ? " none" : hs, pp.bytes_per_contact());
     auto line = [&](Phase p, const std::string& what) {
         r += fmt::format("  phase {:<19} {}\n", phase_name(p), what);
     };
@@ -409,22 +458,25 @@ void Scene::Impl::build_report() {
         line(Phase::neighbor, fmt::format("kernel cell grid, skin {:.4g} m", eng.skin));
         std::string gs;
         for (std::size_t k = 0; k < geoms.size(); ++k)
-            gs += fmt::format("{}{} ({}, {} elements)", k ? ", " : "", geom_names[k], geom_models[k],
-                              geoms[k]->elements());
+            gs += fmt::format("{}{} ({}, {} elements)", k ? ", " : "", geom_names[k],
+                              geom_models[k], geoms[k]->elements());
         line(Phase::contact_kinematics,
-             fmt::format("kernel: particle-particle{}", gs.empty() ? "" : "; particle-geometry: " + gs));
+             fmt::format("kernel: particle-particle{}",
+                         gs.empty() ? "" : "; particle-geometry: " + gs));
         std::string ms;
         for (const auto& [cm, nm] : models)
             ms += fmt::format("{}{} [{}]", ms.empty() ? "" : " -> ", nm, slots_text(cm->slots()));
         line(Phase::contact_slots, ms);
         line(Phase::assemble, "kernel (fixed order)");
     }
-    line(Phase::body_forces,
-         g.squaredNorm() > 0 ? fmt::format("gravity ({}, {}, {}) m/s^2", g.x(), g.y(), g.z()) : "(none)");
+    line(Phase::body_forces, g.squaredNorm() > 0
+                                 ? fmt::format("gravity ({}, {}, {}) m/s^2", g.x(), g.y(), g.z())
+                                 : "(none)");
     line(Phase::integrate_post, integ_name);
     std::string os;
     for (const auto& o : observers)
-        os += fmt::format("{}{} ({}, every {} steps)", os.empty() ? "" : ", ", o.name, o.model, o.every);
+        os += fmt::format("{}{} ({}, every {} steps)", os.empty() ? "" : ", ", o.name, o.model,
+                          o.every);
     line(Phase::observe, os.empty() ? "(none)" : os);
     line(Phase::output, opt.out_dir.empty() ? "(none)" : "results.h5 and resolved.yaml at the end");
     for (const auto& c : owned) {
@@ -539,7 +591,8 @@ RunSummary Scene::run() {
             for (auto& tq : m.P.torque) tq.setZero();
         clock::time_point c3 = c2, c4 = c2, c5 = c2, c6 = c2;
         if (!m.models.empty()) {
-            if (m.eng.needs_rebuild(m.P, m.geoms, m.t)) m.eng.rebuild(m.P, m.geoms, m.t, m.pp, m.pw);
+            if (m.eng.needs_rebuild(m.P, m.geoms, m.t))
+                m.eng.rebuild(m.P, m.geoms, m.t, m.pp, m.pw);
             c3 = clock::now();
             m.eng.kinematics(m.P, m.geoms, m.geom_species, static_cast<int>(m.species.size()), m.pp,
                              m.pw);
@@ -577,7 +630,9 @@ RunSummary Scene::run() {
     S.t_end = m.t;
     S.wall_seconds = secs(t_start, clock::now());
     S.particle_steps_per_second =
-        S.wall_seconds > 0 ? static_cast<double>(m.P.size()) * static_cast<double>(S.steps) / S.wall_seconds : 0;
+        S.wall_seconds > 0
+            ? static_cast<double>(m.P.size()) * static_cast<double>(S.steps) / S.wall_seconds
+            : 0;
     S.rebuilds = m.eng.rebuilds - rebuild0;
     S.max_contacts = maxc;
     auto o0 = clock::now();
@@ -616,7 +671,8 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.attr("/run", "particle_steps_per_second", s.particle_steps_per_second);
     sink.attr("/run", "neighbor_rebuilds", static_cast<Real>(s.rebuilds));
     for (int p = 0; p < static_cast<int>(Phase::count); ++p)
-        sink.attr("/run/phase_seconds", phase_name(static_cast<Phase>(p)), s.phase_seconds[static_cast<std::size_t>(p)]);
+        sink.attr("/run/phase_seconds", phase_name(static_cast<Phase>(p)),
+                  s.phase_seconds[static_cast<std::size_t>(p)]);
     for (auto& o : observers) {
         sink.set_group("/observers/" + o.name);
         sink.attr("", "model", o.model);

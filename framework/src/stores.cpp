@@ -11,9 +11,12 @@ namespace gmix {
 
 std::size_t ExtraColumn::bytes_per_particle() const {
     switch (type) {
-    case ColumnType::real: return sizeof(Real);
-    case ColumnType::integer: return sizeof(std::int64_t);
-    case ColumnType::vec3: return sizeof(Vec3);
+    case ColumnType::real:
+        return sizeof(Real);
+    case ColumnType::integer:
+        return sizeof(std::int64_t);
+    case ColumnType::vec3:
+        return sizeof(Vec3);
     }
     return 0;
 }
@@ -73,8 +76,9 @@ const ExtraColumn* ParticleStore::column(const std::string& name) const {
 
 std::vector<std::pair<std::string, std::size_t>> ParticleStore::column_bytes() const {
     std::vector<std::pair<std::string, std::size_t>> out = {
-        {"id", sizeof(std::int64_t)}, {"x", sizeof(Vec3)},        {"v", sizeof(Vec3)},
-        {"f", sizeof(Vec3)},          {"radius", sizeof(Real)},   {"mass", sizeof(Real)},
+        {"id", sizeof(std::int64_t)}, {"x", sizeof(Vec3)},
+        {"v", sizeof(Vec3)},          {"f", sizeof(Vec3)},
+        {"radius", sizeof(Real)},     {"mass", sizeof(Real)},
         {"inv_mass", sizeof(Real)},   {"species", sizeof(std::int32_t)}};
     if (rotation_) {
         out.push_back({"omega", sizeof(Vec3)});

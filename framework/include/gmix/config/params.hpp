@@ -23,15 +23,29 @@ struct Bound {
     GMIX_API bool ok(Real v) const;
     GMIX_API std::string text() const; // e.g. ">= 0", "in (0, 1]"
 };
-inline Bound any() { return {}; }
-inline Bound ge(Real v) { return {Bound::Kind::ge, v, 0}; }
-inline Bound gt(Real v) { return {Bound::Kind::gt, v, 0}; }
-inline Bound le(Real v) { return {Bound::Kind::le, 0, v}; }
-inline Bound lt(Real v) { return {Bound::Kind::lt, 0, v}; }
+inline Bound any() {
+    return {};
+}
+inline Bound ge(Real v) {
+    return {Bound::Kind::ge, v, 0};
+}
+inline Bound gt(Real v) {
+    return {Bound::Kind::gt, v, 0};
+}
+inline Bound le(Real v) {
+    return {Bound::Kind::le, 0, v};
+}
+inline Bound lt(Real v) {
+    return {Bound::Kind::lt, 0, v};
+}
 /// lo <= v <= hi
-inline Bound in_range(Real lo, Real hi) { return {Bound::Kind::range, lo, hi}; }
+inline Bound in_range(Real lo, Real hi) {
+    return {Bound::Kind::range, lo, hi};
+}
 /// lo < v <= hi
-inline Bound in_range_open_lo(Real lo, Real hi) { return {Bound::Kind::range_open_lo, lo, hi}; }
+inline Bound in_range_open_lo(Real lo, Real hi) {
+    return {Bound::Kind::range_open_lo, lo, hi};
+}
 
 /// One key as recorded in describe mode (and for the generated reference docs).
 struct KeyDoc {

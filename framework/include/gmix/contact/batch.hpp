@@ -19,26 +19,26 @@ enum Slot : unsigned {
 inline constexpr int kMaxHistory = 8;
 
 struct ContactBatch {
-    std::size_t n = 0;  // number of overlapping contacts
-    bool wall = false;  // particle-geometry family: j is a geometry index
+    std::size_t n = 0; // number of overlapping contacts
+    bool wall = false; // particle-geometry family: j is a geometry index
     Real dt = 0;
     // inputs, per contact k < n
-    const Index* i = nullptr;       // particle index
-    const Index* j = nullptr;       // particle index (pp) or geometry index (pw)
-    const Index* row = nullptr;     // row in the ContactStore (history index)
-    const Index* pair = nullptr;    // species pair: species_i * n_species + species_j
-    const Vec3* normal = nullptr;   // unit normal from j to i
-    const Real* overlap = nullptr;  // delta > 0 (m)
-    const Real* rstar = nullptr;    // effective radius (m); wall: R_i
-    const Real* mstar = nullptr;    // effective mass (kg); wall: m_i
-    const Real* vn = nullptr;       // normal relative velocity (m/s), < 0 approaching
-    const Vec3* vt = nullptr;       // tangential relative velocity at the contact point (m/s)
-    const Vec3* wrel = nullptr;     // omega_i - omega_j (rad/s); null without rotation
+    const Index* i = nullptr;        // particle index
+    const Index* j = nullptr;        // particle index (pp) or geometry index (pw)
+    const Index* row = nullptr;      // row in the ContactStore (history index)
+    const Index* pair = nullptr;     // species pair: species_i * n_species + species_j
+    const Vec3* normal = nullptr;    // unit normal from j to i
+    const Real* overlap = nullptr;   // delta > 0 (m)
+    const Real* rstar = nullptr;     // effective radius (m); wall: R_i
+    const Real* mstar = nullptr;     // effective mass (kg); wall: m_i
+    const Real* vn = nullptr;        // normal relative velocity (m/s), < 0 approaching
+    const Vec3* vt = nullptr;        // tangential relative velocity at the contact point (m/s)
+    const Vec3* wrel = nullptr;      // omega_i - omega_j (rad/s); null without rotation
     Real* history[kMaxHistory] = {}; // history column base pointers (row-major, width per spec)
     // outputs (zeroed by the kernel)
-    Real* fn = nullptr;  // normal force magnitude along +normal on i (N); may be < 0 (tensile)
-    Vec3* ft = nullptr;  // tangential force on i (N); -ft on j; lever from the contact point
-    Vec3* tr = nullptr;  // extra torque on i (N m), -tr on j (rolling); null without rotation
+    Real* fn = nullptr; // normal force magnitude along +normal on i (N); may be < 0 (tensile)
+    Vec3* ft = nullptr; // tangential force on i (N); -ft on j; lever from the contact point
+    Vec3* tr = nullptr; // extra torque on i (N m), -tr on j (rolling); null without rotation
 };
 
 /// Loop a per-contact law over a batch. The law is inlined: no virtual call per contact.

@@ -12,9 +12,9 @@
 namespace gmix {
 
 struct HistorySpec {
-    std::string name;   // e.g. "tangential_spring"
-    int width = 3;      // number of Reals per contact
-    std::string owner;  // component
+    std::string name;  // e.g. "tangential_spring"
+    int width = 3;     // number of Reals per contact
+    std::string owner; // component
 };
 
 class GMIX_API ContactStore {
@@ -22,8 +22,8 @@ public:
     /// Key: particle-particle (id_i << 32 | id_j) with id_i < id_j;
     /// particle-geometry (id_i << 32 | geometry << 20 | element).
     std::vector<std::uint64_t> key;
-    std::vector<Index> i, j;     // particle indices (j = geometry index for walls)
-    std::vector<Index> element;  // wall element (walls only)
+    std::vector<Index> i, j;            // particle indices (j = geometry index for walls)
+    std::vector<Index> element;         // wall element (walls only)
     std::vector<std::uint8_t> touching; // overlapped at the last evaluation
 
     void set_specs(const std::vector<HistorySpec>& specs);

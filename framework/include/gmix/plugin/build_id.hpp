@@ -12,7 +12,10 @@
 #else
 #define GMIX_COMPILER_ID "unknown"
 #endif
+#define GMIX_EIGEN_ID_                                                                             \
+    GMIX_STR_(EIGEN_WORLD_VERSION)                                                                 \
+    "." GMIX_STR_(EIGEN_MAJOR_VERSION) "." GMIX_STR_(EIGEN_MINOR_VERSION)
+#define GMIX_KERNEL_ID_ GMIX_STR_(GMIX_VERSION_MAJOR) "." GMIX_STR_(GMIX_VERSION_MINOR)
+#define GMIX_CXX_ID_ GMIX_STR_(__cplusplus)
 #define GMIX_BUILD_ID                                                                              \
-    GMIX_COMPILER_ID " c++" GMIX_STR_(__cplusplus) " real8 eigen" GMIX_STR_(                      \
-        EIGEN_WORLD_VERSION) "." GMIX_STR_(EIGEN_MAJOR_VERSION) "." GMIX_STR_(EIGEN_MINOR_VERSION) \
-        " gmix" GMIX_STR_(GMIX_VERSION_MAJOR) "." GMIX_STR_(GMIX_VERSION_MINOR)
+    GMIX_COMPILER_ID " c++" GMIX_CXX_ID_ " real8 eigen" GMIX_EIGEN_ID_ " gmix" GMIX_KERNEL_ID_

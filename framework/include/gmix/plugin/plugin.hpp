@@ -31,7 +31,7 @@ constexpr bool check_kind() {
 }
 } // namespace gmix::detail
 
-#define GMIX_COMPONENT_(KIND, BASE, TYPE, NAME, SLOTS, SUMMARY)                                   \
+#define GMIX_COMPONENT_(KIND, BASE, TYPE, NAME, SLOTS, SUMMARY)                                    \
     gmix_component_desc {                                                                          \
         (::gmix::detail::check_kind<BASE, TYPE>(), KIND), NAME, SLOTS, SUMMARY,                    \
             &::gmix::detail::create_component<TYPE>, &::gmix::detail::destroy_component<TYPE>      \
@@ -54,10 +54,10 @@ constexpr bool check_kind() {
         GMIX_BUILD_ID,                                                                             \
         NAME,                                                                                      \
         VERSION,                                                                                   \
-        static_cast<uint32_t>(sizeof(gmix_components_) / sizeof(gmix_components_[0])),           \
+        static_cast<uint32_t>(sizeof(gmix_components_) / sizeof(gmix_components_[0])),             \
         gmix_components_};                                                                         \
     }                                                                                              \
-    extern "C" __attribute__((visibility("default"))) const gmix_plugin_desc* gmix_plugin_entry(  \
+    extern "C" __attribute__((visibility("default"))) const gmix_plugin_desc* gmix_plugin_entry(   \
         void) {                                                                                    \
         return &gmix_plugin_desc_;                                                                 \
     }

@@ -18,14 +18,14 @@ GMIX_API const char* kind_name(Kind k);
 
 /// What a component needs; resolve() merges these and allocates exactly that.
 struct GMIX_API Requirements {
-    bool rotation = false;              // omega, torque, inertia columns
-    std::vector<HistorySpec> history;   // per-contact history (both families)
+    bool rotation = false;            // omega, torque, inertia columns
+    std::vector<HistorySpec> history; // per-contact history (both families)
     struct Column {
         std::string name;
         ColumnType type;
     };
-    std::vector<Column> columns;        // extra per-particle columns
-    bool contact_energy = false;        // contact models asked for their stored energy
+    std::vector<Column> columns; // extra per-particle columns
+    bool contact_energy = false; // contact models asked for their stored energy
 
     void need_rotation() { rotation = true; }
     void add_history(const std::string& name, int width) { history.push_back({name, width, {}}); }

@@ -40,9 +40,9 @@ struct RunSummary {
 };
 
 struct BuildOptions {
-    std::string out_dir;           // where results go ("" = no output files)
-    int threads = 0;               // 0: leave OpenMP's default
-    bool check_only = false;       // gmix check: build and resolve, do not run
+    std::string out_dir;     // where results go ("" = no output files)
+    int threads = 0;         // 0: leave OpenMP's default
+    bool check_only = false; // gmix check: build and resolve, do not run
 };
 
 class GMIX_API Scene {
@@ -107,6 +107,8 @@ private:
     const Scene* s_;
 };
 
-inline SceneView Scene::view() const { return SceneView(*this); }
+inline SceneView Scene::view() const {
+    return SceneView(*this);
+}
 
 } // namespace gmix

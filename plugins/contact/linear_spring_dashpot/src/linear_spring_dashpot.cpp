@@ -14,7 +14,7 @@ using namespace gmix;
 
 struct PairParams {
     Real kn = 0, kt = 0;
-    Real beta = 0;  // ln e / sqrt(ln^2 e + pi^2)
+    Real beta = 0; // ln e / sqrt(ln^2 e + pi^2)
     Real mu = 0;
     Real e = 1;
 };
@@ -29,14 +29,16 @@ public:
         ref_radius_ = p.get<Real>("reference_radius", 0.0, ge(0),
                                   "radius of the reference pair (m); 0: median particle radius");
         e_ = p.get<Real>("restitution", 0.5, in_range_open_lo(0, 1), "coefficient of restitution");
-        mu_ = p.get<Real>("mu_s", 0.5, ge(0), "Coulomb sliding friction; 0: frictionless, no "
-                                              "tangential history and no rotation");
-        kt_ratio_ = p.get<Real>("kt_over_kn", 2.0 / 7.0, ge(0), "tangential/normal stiffness ratio");
+        mu_ = p.get<Real>("mu_s", 0.5, ge(0),
+                          "Coulomb sliding friction; 0: frictionless, no "
+                          "tangential history and no rotation");
+        kt_ratio_ =
+            p.get<Real>("kt_over_kn", 2.0 / 7.0, ge(0), "tangential/normal stiffness ratio");
         tdamp_ = p.get<bool>("tangential_damping", true, any(),
                              "tangential dashpot gamma_t = kt_over_kn * gamma_n");
-        rotation_mode_ = p.choice("history_rotation", "project_rescale",
-                                  {"project_rescale", "project"},
-                                  "tangential spring update into the current tangent plane");
+        rotation_mode_ =
+            p.choice("history_rotation", "project_rescale", {"project_rescale", "project"},
+                     "tangential spring update into the current tangent plane");
         for (Params q : p.list("pairs", "per species-pair overrides")) {
             Override o;
             o.species = q.get<std::vector<std::string>>("species", any(), "[species_a, species_b]");
@@ -74,14 +76,18 @@ public:
         Real r_ref = ref_radius_;
         if (r_ref <= 0) {
             std::vector<Real> r = P.radius;
-            std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+            std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2),
+                             r.end());
             r_ref = r.empty() ? 0 : r[r.size() / 2];
         }
         Real rho = (*ctx.species)[0].density;
-        if (!P.species.empty()) rho = (*ctx.species)[static_cast<std::size_t>(P.species[0])].density;
+        if (!P.species.empty())
+            rho = (*ctx.species)[static_cast<std::size_t>(P.species[0])].density;
         const Real m_ref = 4.0 / 3.0 * std::numbers::pi * rho * r_ref * r_ref * r_ref;
         const Real l = std::log(e_);
-        kn_value_ = kn_ ? *kn_ : 0.5 * m_ref * (std::numbers::pi * std::numbers::pi + l * l) / (*tc_ref_ * *tc_ref_);
+        kn_value_ = kn_ ? *kn_
+                        : 0.5 * m_ref * (std::numbers::pi * std::numbers::pi + l * l) /
+                              (*tc_ref_ * *tc_ref_);
         table_.assign(ns * ns, {});
         for (std::size_t a = 0; a < ns; ++a)
             for (std::size_t b = 0; b < ns; ++b) {

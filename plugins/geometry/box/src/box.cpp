@@ -29,7 +29,8 @@ public:
                     found = true;
                 }
             if (!found)
-                p.fail_key("open", fmt::format("unknown face '{}': use x-, x+, y-, y+, z- or z+", f));
+                p.fail_key("open",
+                           fmt::format("unknown face '{}': use x-, x+, y-, y+, z- or z+", f));
         }
         for (int k = 0; k < 6; ++k)
             if (closed[static_cast<std::size_t>(k)]) faces_.push_back(k);

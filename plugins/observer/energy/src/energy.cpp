@@ -36,8 +36,9 @@ public:
         col_[5].push_back(e0_ - tot);
     }
     void finish(ResultSink& out) override {
-        out.write_table("", {"t", "kinetic_translational", "kinetic_rotational", "potential",
-                             "elastic", "total", "dissipated"},
+        out.write_table("",
+                        {"t", "kinetic_translational", "kinetic_rotational", "potential", "elastic",
+                         "total", "dissipated"},
                         {t_, col_[0], col_[1], col_[2], col_[3], col_[4], col_[5]});
         out.attr("", "units", std::string("t: s, energies: J"));
     }

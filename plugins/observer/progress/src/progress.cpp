@@ -25,19 +25,23 @@ public:
         const bool end = i.step >= i.total_steps;
         if (!end && i.wall_seconds - last_ < (tty_ ? tty_interval_ : log_interval_)) return;
         last_ = i.wall_seconds;
-        const double frac = i.total_steps ? static_cast<double>(i.step) / static_cast<double>(i.total_steps) : 1.0;
+        const double frac =
+            i.total_steps ? static_cast<double>(i.step) / static_cast<double>(i.total_steps) : 1.0;
         const double rate = i.wall_seconds > 0 ? static_cast<double>(i.step) / i.wall_seconds : 0;
         const double eta = rate > 0 ? static_cast<double>(i.total_steps - i.step) / rate : 0;
         if (tty_) {
             const int w = 30;
             const int fill = static_cast<int>(frac * w);
-            fmt::print(stderr, "\r[{}{}] {:5.1f}%  t = {:.4g} / {:.4g} s  {:.0f} steps/s  ETA {:.0f} s   ",
+            fmt::print(stderr,
+                       "\r[{}{}] {:5.1f}%  t = {:.4g} / {:.4g} s  {:.0f} steps/s  ETA {:.0f} s   ",
                        std::string(static_cast<std::size_t>(fill), '#'),
                        std::string(static_cast<std::size_t>(w - fill), '.'), 100 * frac, i.t,
                        i.t_end, rate, eta);
             if (end) fmt::print(stderr, "\n");
         } else {
-            fmt::print(stderr, "progress: {:5.1f}%  step {} / {}  t = {:.4g} / {:.4g} s  {:.0f} steps/s  ETA {:.0f} s\n",
+            fmt::print(stderr,
+                       "progress: {:5.1f}%  step {} / {}  t = {:.4g} / {:.4g} s  {:.0f} steps/s  "
+                       "ETA {:.0f} s\n",
                        100 * frac, i.step, i.total_steps, i.t, i.t_end, rate, eta);
         }
         std::fflush(stderr);

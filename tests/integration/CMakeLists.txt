@@ -1,0 +1,6 @@
+gmix_test(test_cli ../main.cpp test_cli.cpp)
+add_dependencies(test_cli gmix_cli gmix_linear_spring_dashpot gmix_box gmix_plane gmix_velocity_verlet
+  gmix_energy gmix_progress gmix_wrongabi)
+set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
+add_test(NAME install_layout COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_layout.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_layout PROPERTIES TIMEOUT 900)

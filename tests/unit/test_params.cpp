@@ -1,0 +1,137 @@
+// Params: types, defaults, constraints, and error messages naming file:line:col, key path and
+// component, with "did you mean" for unknown keys.
+#include <doctest/doctest.h>
+#include <gmix/config/params.hpp>
+
+#include <string>
+
+using namespace gmix;
+
+namespace {
+std::string error_of(auto&& f) {
+    try {
+        f();
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+} // namespace
+
+TEST_CASE("typed reads with defaults and constraints") {
+    Params p =
+        Params::from_string("a: 1.5\nb: 3\nc: true\nd: hello\nv: [1, 2, 3]\nl: [1, 2]\n", "t.yaml");
+    CHECK(p.get<Real>("a", 0.0) == 1.5);
+    CHECK(p.get<std::int64_t>("b", 0) == 3);
+    CHECK(p.get<bool>("c", false) == true);
+    CHECK(p.get<std::string>("d", "") == "hello");
+    CHECK(p.get<Vec3>("v", Vec3::Zero()) == Vec3(1, 2, 3));
+    CHECK(p.get<std::vector<Real>>("l", {}).size() == 2);
+    CHECK(p.get<Real>("missing", 7.0) == 7.0);
+    CHECK_FALSE(p.maybe<Real>("nothing").has_value());
+    p.finish();
+    // the default is recorded in the resolved document
+    CHECK(p.resolved_yaml().find("missing: 7") != std::string::npos);
+}
+
+TEST_CASE("unknown key names file, line, column, path, component and the nearest key") {
+    Params root = Params::from_string("contact:\n  model: hertz\n  restituion: 0.5\n", "hsbr.yaml");
+    Params c = root.child("contact");
+    c.set_component("hertz");
+    c.consume("model");
+    c.get<Real>("restitution", 0.5);
+    const std::string e = error_of([&] { root.finish(); });
+    CHECK(e == "unknown key 'restituion' in contact (hertz) at hsbr.yaml:3:3; did you mean "
+               "'restitution'?");
+}
+
+TEST_CASE("unknown key far from every valid key lists the valid keys") {
+    Params root = Params::from_string("x: 1\nzzzzzzzz: 2\n", "f.yaml");
+    root.get<Real>("x", 0.0);
+    const std::string e = error_of([&] { root.finish(); });
+    CHECK(e.find("unknown key 'zzzzzzzz'") != std::string::npos);
+    CHECK(e.find("f.yaml:2:1") != std::string::npos);
+    CHECK(e.find("valid keys: x") != std::string::npos);
+}
+
+TEST_CASE("wrong type, constraint and units give located messages") {
+    Params root =
+        Params::from_string("time:\n  dt: abc\n  end: -1\n  r: 5 mm\n  v: [1, 2]\n", "c.yaml");
+    Params t = root.child("time");
+    CHECK(error_of([&] { t.get<Real>("dt", gt(0), "time step"); }) ==
+          "'dt' in time at c.yaml:2:7: expected a number, got 'abc'");
+    CHECK(error_of([&] { t.get<Real>("end", gt(0), "end"); }) ==
+          "'end' in time at c.yaml:3:8: must be > 0, got -1");
+    CHECK(error_of([&] {
+              t.get<Real>("r", gt(0), "radius");
+          }).find("expected a plain number in SI units, got '5 mm'") != std::string::npos);
+    CHECK(error_of([&] {
+              t.get<Vec3>("v", any(), "velocity");
+          }).find("expected a list of three numbers") != std::string::npos);
+    CHECK(error_of([&] { t.get<Real>("missing", gt(0), "time step (s)"); }) ==
+          "missing required key 'missing' (time step (s)) in time at c.yaml:2:3");
+}
+
+TEST_CASE("choices suggest the nearest valid choice") {
+    Params root = Params::from_string("mode: projct\n", "m.yaml");
+    const std::string e = error_of([&] {
+        root.choice("mode", "project_rescale", {"project_rescale", "project"});
+    });
+    CHECK(e.find("'projct' is not one of project_rescale | project; did you mean 'project'?") !=
+          std::string::npos);
+    CHECK(e.find("m.yaml:1:7") != std::string::npos);
+}
+
+TEST_CASE("malformed YAML and missing files") {
+    CHECK(error_of([] {
+              Params::from_string("a: [1, 2\nb: 3\n", "bad.yaml");
+          }).find("malformed YAML in bad.yaml:") == 0);
+    CHECK(error_of([] {
+              Params::from_file("/nonexistent/x.yaml");
+          }).find("cannot open configuration file '/nonexistent/x.yaml'") == 0);
+    CHECK(error_of([] { Params::from_string("- 1\n- 2\n", "list.yaml"); }).find("must be a map") !=
+          std::string::npos);
+}
+
+TEST_CASE("lists of maps carry their index in the path") {
+    Params root = Params::from_string(
+        "species:\n  - {name: a, density: 1}\n  - {name: b, density: -1}\n", "s.yaml");
+    auto l = root.list("species");
+    REQUIRE(l.size() == 2);
+    CHECK(l[0].get<Real>("density", gt(0), "rho") == 1);
+    CHECK(error_of([&] {
+              l[1].get<Real>("density", gt(0), "rho");
+          }).find("'density' in species[1] at s.yaml:3:24: must be > 0, got -1") == 0);
+}
+
+TEST_CASE("overrides replace values before parsing") {
+    Params root =
+        Params::from_string("time: {dt: 1e-5, end: 1}\nparticles:\n  - {count: 10}\n", "o.yaml");
+    root.set_override("time.end=0.5");
+    root.set_override("particles.0.count=20");
+    root.set_override("new.key=3");
+    CHECK(root.child("time").get<Real>("end", 0.0) == 0.5);
+    CHECK(root.list("particles")[0].get<std::int64_t>("count", 0) == 20);
+    CHECK(root.child("new").get<Real>("key", 0.0) == 3);
+    CHECK(error_of([&] { root.set_override("novalue"); }).find("expected key.path=value") !=
+          std::string::npos);
+}
+
+TEST_CASE("describe mode records keys, defaults and docs without a document") {
+    Params p = Params::describe_mode("demo");
+    p.get<Real>("mu_s", 0.5, ge(0), "friction");
+    p.get<Real>("dt", gt(0), "time step");
+    p.child("sub").get<bool>("flag", true, any(), "a flag");
+    REQUIRE(p.docs().size() == 4);
+    CHECK(p.docs()[0].path == "mu_s");
+    CHECK(p.docs()[0].def == "0.5");
+    CHECK(p.docs()[0].check == ">= 0");
+    CHECK(p.docs()[1].def == "(required)");
+    CHECK(p.docs()[3].path == "sub.flag");
+}
+
+TEST_CASE("edit distance and nearest") {
+    CHECK(edit_distance("kitten", "sitting") == 3);
+    CHECK(nearest("restituion", {"restitution", "mu_s"}) == "restitution");
+    CHECK(nearest("xyz", {"restitution", "mu_s"}).empty());
+}
