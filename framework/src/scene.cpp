@@ -64,15 +64,16 @@ int BindContext::history_id(const std::string& name) const {
 
 Schedule parse_schedule(Params& p, std::int64_t default_every) {
     Schedule s;
-    const auto every = p.maybe<std::int64_t>("every", gt(0), "sample every N steps");
-    const auto interval =
-        p.maybe<Real>("interval", gt(0), "sample every this much simulated time (s)");
-    if (every && interval) p.fail("give either 'every' (steps) or 'interval' (s), not both");
-    if (interval)
+    const bool has_every = p.has("every");
+    const auto interval = p.maybe<Real>(
+        "interval", gt(0), "sample every this much simulated time (s), instead of every");
+    if (has_every && interval) p.fail("give either 'every' (steps) or 'interval' (s), not both");
+    if (interval) {
+        p.consume("every");
         s.every_time = *interval;
-    else
-        s.every_steps = every ? *every : default_every;
-    if (p.describing()) s.every_steps = default_every;
+    } else {
+        s.every_steps = p.get<std::int64_t>("every", default_every, gt(0), "sample every N steps");
+    }
     return s;
 }
 

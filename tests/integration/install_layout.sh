@@ -25,5 +25,14 @@ set -e
 [ "$code" -eq 2 ] || { echo "FAIL: expected exit 2 without the energy plugin, got $code: $msg"; exit 1; }
 echo "$msg" | grep -q "libgmix_energy.so" || { echo "FAIL: error does not name the file: $msg"; exit 1; }
 env -u GMIX_PLUGIN_PATH "$tmp/prefix/bin/gmix" run "$tmp/b.yaml" --out "$tmp/ob" >/dev/null || { echo "FAIL: a config without energy should still run"; exit 1; }
-echo "install layout: 5 checks passed"
-echo "5 passed, 0 failed"
+# an out-of-tree plugin against the installed CMake package
+gen=(); command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
+cmake -S "$src/plugins/template-observer" -B "$tmp/tpl" "${gen[@]}" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+  -DCMAKE_CXX_FLAGS="-Wall -Wextra -Werror" >/dev/null
+cmake --build "$tmp/tpl" >/dev/null
+sed 's/observers: \[{model: energy}\]/observers: [{model: mean_height, every: 5}]/' "$tmp/a.yaml" > "$tmp/c.yaml"
+GMIX_PLUGIN_PATH="$tmp/tpl" "$tmp/prefix/bin/gmix" run "$tmp/c.yaml" --out "$tmp/oc" >/dev/null || { echo "FAIL: out-of-tree plugin run"; exit 1; }
+n=$(h5dump -d /observers/mean_height/t -H "$tmp/oc/results.h5" 2>/dev/null | grep -c "DATASPACE  SIMPLE { ( 5 )" || true)
+[ "$n" -eq 1 ] || { echo "FAIL: the out-of-tree observer wrote no 5-sample series"; h5ls -r "$tmp/oc/results.h5"; exit 1; }
+echo "install layout: 6 checks passed"
+echo "6 passed, 0 failed"
