@@ -17,7 +17,7 @@ particles:
     region: {min: [0.0, 0.03, 0.0], max: [0.06, 0.14, 0.06]}   # m
 contact:
   model: linear_spring_dashpot
-  tc_ref: 5.0e-4      # s, collision time of two median spheres
+  tc_ref: 3.0e-4      # s, collision time of two median spheres
   restitution: 0.5
   mu_s: 0.5
 geometry:

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #ifndef GMIX_GIT_COMMIT
@@ -77,6 +78,20 @@ Schedule parse_schedule(Params& p, std::int64_t default_every) {
     return s;
 }
 
+void BindContext::publish_pair_table(const std::string& name, std::vector<Real> table) const {
+    if (table.size() != n_species() * n_species())
+        throw Error(fmt::format("pair table '{}' has {} entries, expected {}", name, table.size(),
+                                n_species() * n_species()));
+    (*pair_tables)[name] = std::move(table);
+}
+
+const std::vector<Real>& BindContext::pair_table(const std::string& name) const {
+    auto it = pair_tables->find(name);
+    if (it == pair_tables->end())
+        throw Error(fmt::format("pair table '{}' was not published (bind order?)", name));
+    return it->second;
+}
+
 int BindContext::species_id(const std::string& name) const {
     for (std::size_t s = 0; s < species->size(); ++s)
         if ((*species)[s].name == name) return static_cast<int>(s);
@@ -114,12 +129,30 @@ struct Scene::Impl {
     bool forces_valid = false;
     std::string dt_check = "error";
     Real min_steps = 10;
+    Real rayleigh_fraction = 0; // > 0: dt from the Rayleigh time
+    std::optional<Real> t_end_request;
+    std::optional<std::int64_t> steps_request;
+    Real v_check = 1.0, v_ref = 1.0;
+    std::string dt_report;
+    std::map<std::string, std::vector<Real>> pair_tables;
+    // run-time checks
+    std::int64_t check_every = 100;
+    Real warn_overlap = 0.1, abort_overlap = 0.5, max_speed_factor = 20;
+    Real max_overlap_seen = 0;
+    std::int64_t overlap_warnings = 0;
+    void run_checks();
+    void dump_state(const std::string& why) const;
     std::string report;
     std::vector<std::string> warnings;
     RunSummary summary;
     std::uint64_t seed = 0;
 
     void compute_forces(bool allow_rebuild);
+    Real fastest_wall() const {
+        Real v = 0;
+        for (const Geometry* g : geoms) v = std::max(v, g->max_surface_speed());
+        return v;
+    }
     void body_forces();
     void check_finite() const;
     void build_report();
@@ -235,18 +268,37 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     Params T = R.child("time", "time stepping");
     if (!R.has("time"))
         R.fail("missing required block 'time:' (give time.dt in s and time.end in s)");
-    m->dt = T.get<Real>("dt", gt(0), "time step (s)");
-    const auto end = T.maybe<Real>("end", gt(0), "simulated time to run (s)");
-    const auto steps = T.maybe<std::int64_t>("steps", ge(0), "number of steps (instead of end)");
-    if (end && steps) T.fail("give either time.end or time.steps, not both");
-    if (!end && !steps) T.fail("missing time.end (s) or time.steps");
-    m->total = steps ? *steps : static_cast<std::int64_t>(std::llround(*end / m->dt));
-    if (end && m->total < 1) T.fail_key("end", "shorter than one time step");
-    m->t_end = static_cast<Real>(m->total) * m->dt;
+    if (T.has("dt") && T.child("dt").is_map()) {
+        Params D = T.child("dt", "time step: a value (s) or {rayleigh_fraction: f}");
+        m->rayleigh_fraction =
+            D.get<Real>("rayleigh_fraction", 0.2, in_range_open_lo(0, 1),
+                        "dt as a fraction of the Rayleigh time of the smallest particle");
+    } else {
+        m->dt = T.get<Real>("dt", gt(0), "time step (s), or {rayleigh_fraction: f}");
+    }
+    m->t_end_request = T.maybe<Real>("end", gt(0), "simulated time to run (s)");
+    m->steps_request = T.maybe<std::int64_t>("steps", ge(0), "number of steps (instead of end)");
+    if (m->t_end_request && m->steps_request)
+        T.fail("give either time.end or time.steps, not both");
+    if (!m->t_end_request && !m->steps_request) T.fail("missing time.end (s) or time.steps");
     m->dt_check = T.choice("dt_check", "error", {"error", "warn"},
                            "too few steps per collision: stop (error) or only warn");
     m->min_steps = T.get<Real>("min_steps_per_collision", 10.0, gt(0),
                                "fewest time steps that must resolve the shortest collision");
+    m->v_check = T.get<Real>("v_check", 1.0, gt(0),
+                             "reference impact speed for the collision check (m/s); the fastest "
+                             "wall speed is used when larger");
+    {
+        Params K = R.child("checks", "run-time tripwires");
+        m->check_every = K.get<std::int64_t>("every", 100, gt(0), "check the state every N steps");
+        m->warn_overlap =
+            K.get<Real>("warn_overlap", 0.1, gt(0), "warn when overlap / R* exceeds this");
+        m->abort_overlap =
+            K.get<Real>("abort_overlap", 0.5, gt(0), "stop when overlap / R* exceeds this");
+        m->max_speed_factor = K.get<Real>("max_speed_factor", 20.0, gt(1),
+                                          "stop when a particle is faster than this multiple of "
+                                          "max(v_check, fastest wall speed)");
+    }
 
     m->g = R.get<Vec3>("gravity", Vec3(0, -9.81, 0), any(), "gravitational acceleration (m/s^2)");
 
@@ -379,17 +431,97 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     m->eng.skin = skin ? *skin : 0.5 * rmin;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 
-    // ---- bind
+    // ---- every needed pair table has a provider
+    for (const auto& need : req.needs)
+        if (std::find(req.provides.begin(), req.provides.end(), need) == req.provides.end())
+            throw ConfigError(fmt::format(
+                "{}: a composed contact model needs the per-pair table '{}' that no composed "
+                "model provides; compose a normal model that provides it (e.g. hertz)",
+                R.file(), need));
+
+    // ---- bind: contact models first, in slot order (providers before users of pair tables)
     BindContext ctx;
     ctx.particles = &m->P;
     ctx.species = &m->species;
     ctx.geometries = &m->geoms;
     ctx.history = &m->history;
-    ctx.dt = m->dt;
-    ctx.t_end = m->t_end;
     ctx.gravity = m->g;
     ctx.out_dir = opt.out_dir;
-    for (auto& c : m->owned) c->bind(ctx);
+    ctx.pair_tables = &m->pair_tables;
+    for (auto& [cm, nm] : m->models) cm->bind(ctx);
+
+    // ---- time step: explicit, or a fraction of the Rayleigh time; then the resolution check
+    m->v_ref = std::max(m->v_check, m->fastest_wall());
+    TimeScales ts;
+    std::string details;
+    for (const auto& [cm, nm] : m->models) {
+        const TimeScales t = cm->time_scales(m->v_ref);
+        ts.rayleigh = std::min(ts.rayleigh, t.rayleigh);
+        if (t.collision < ts.collision) {
+            ts.collision = t.collision;
+            ts.overlap_ratio = t.overlap_ratio;
+        }
+        if (!t.detail.empty()) details += "  " + t.detail + "\n";
+    }
+    if (m->rayleigh_fraction > 0) {
+        if (!std::isfinite(ts.rayleigh))
+            T.fail("time.dt: {rayleigh_fraction} needs a contact model with a Rayleigh time (e.g. "
+                   "hertz); give time.dt in s instead");
+        m->dt = m->rayleigh_fraction * ts.rayleigh;
+    }
+    m->total = m->steps_request
+                   ? *m->steps_request
+                   : static_cast<std::int64_t>(std::llround(*m->t_end_request / m->dt));
+    if (m->t_end_request && m->total < 1) T.fail_key("end", "shorter than one time step");
+    m->t_end = static_cast<Real>(m->total) * m->dt;
+    {
+        std::string r = "  time step: dt = " + fmt::format("{:.4g} s", m->dt);
+        if (m->rayleigh_fraction > 0)
+            r += fmt::format(" = {} x Rayleigh time {:.4g} s", m->rayleigh_fraction, ts.rayleigh);
+        else if (std::isfinite(ts.rayleigh))
+            r +=
+                fmt::format(" ({:.3g} x Rayleigh time {:.4g} s)", m->dt / ts.rayleigh, ts.rayleigh);
+        r += fmt::format(", {} steps, t_end = {:.6g} s\n", m->total, m->t_end);
+        if (std::isfinite(ts.collision))
+            r +=
+                fmt::format("  collision check at v_ref = {:.3g} m/s (v_check {:.3g}, fastest wall "
+                            "{:.3g}): shortest collision {:.4g} s = {:.1f} steps (min {}), peak "
+                            "overlap {:.3g} R*\n",
+                            m->v_ref, m->v_check, m->fastest_wall(), ts.collision,
+                            ts.collision / m->dt, m->min_steps, ts.overlap_ratio);
+        const Real step_disp = m->v_ref * m->dt;
+        if (!m->models.empty())
+            r += fmt::format("  skin check: skin {:.4g} m, v_ref dt = {:.4g} m per step: a rebuild "
+                             "at most every {:.0f} steps at v_ref (max displacement skin/2)\n",
+                             m->eng.skin, step_disp, std::floor(0.5 * m->eng.skin / step_disp));
+        m->dt_report = r + details;
+    }
+    if (std::isfinite(ts.collision)) {
+        const Real spc = ts.collision / m->dt;
+        if (spc < m->min_steps) {
+            const std::string msg = fmt::format(
+                "time.dt = {:.4g} s resolves the shortest collision (t_c = {:.4g} s at {:.3g} m/s) "
+                "with only {:.2f} steps (need >= {}): use time.dt <= {:.4g} s, soften the "
+                "contact, or set time.dt_check: warn",
+                m->dt, ts.collision, m->v_ref, spc, m->min_steps, ts.collision / m->min_steps);
+            if (m->dt_check == "error") throw ConfigError(fmt::format("{}: {}", R.file(), msg));
+            m->warnings.push_back(msg);
+        }
+    }
+    if (ts.overlap_ratio > m->warn_overlap)
+        m->warnings.push_back(
+            fmt::format("the peak overlap of the reference collision at {:.3g} m/s "
+                        "is {:.3g} R* (> {}): stiffer contacts or lower speeds "
+                        "keep overlaps small",
+                        m->v_ref, ts.overlap_ratio, m->warn_overlap));
+
+    ctx.dt = m->dt;
+    ctx.t_end = m->t_end;
+    for (auto& c : m->owned) {
+        bool is_model = false;
+        for (auto& [cm, nm] : m->models) is_model |= (static_cast<Component*>(cm) == c.get());
+        if (!is_model) c->bind(ctx);
+    }
     for (std::size_t o = 0; o < m->observers.size(); ++o) {
         ObserverEntry& e = m->observers[o];
         e.sched = e.obs->schedule();
@@ -400,23 +532,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         else
             e.every = 1;
     }
-
-    // ---- time-step check against the contact models' collision times
-    Real tc = kInf;
-    for (const auto& [cm, nm] : m->models) tc = std::min(tc, cm->collision_time());
-    if (std::isfinite(tc)) {
-        const Real spc = tc / m->dt;
-        if (spc < m->min_steps) {
-            const std::string msg = fmt::format(
-                "time.dt = {:.4g} s resolves the shortest collision (t_c = {:.4g} s) with only "
-                "{:.2f} steps (need >= {}): use time.dt <= {:.4g} s, soften the contact, or set "
-                "time.dt_check: warn",
-                m->dt, tc, spc, m->min_steps, tc / m->min_steps);
-            if (m->dt_check == "error") throw ConfigError(fmt::format("{}: {}", R.file(), msg));
-            m->warnings.push_back(msg);
-        }
-    }
     m->build_report();
+    for (const auto& w : m->warnings) std::fprintf(stderr, "gmix: warning: %s\n", w.c_str());
     return std::unique_ptr<Scene>(new Scene(std::move(m)));
 }
 
@@ -442,6 +559,10 @@ void Scene::Impl::build_report() {
     r +=
         fmt::format("  contact history (bytes/contact):{} (store total {} incl. key and indices)\n",
                     hs.empty() ? " none" : hs, pp.bytes_per_contact());
+    r += dt_report;
+    r += fmt::format("  checks every {} steps: warn above {} R* overlap, stop above {} R*, stop "
+                     "above {:.3g} m/s\n",
+                     check_every, warn_overlap, abort_overlap, max_speed_factor * v_ref);
     auto line = [&](Phase p, const std::string& what) {
         r += fmt::format("  phase {:<19} {}\n", phase_name(p), what);
     };
@@ -511,13 +632,104 @@ void Scene::Impl::compute_forces(bool allow_rebuild) {
 }
 
 void Scene::Impl::check_finite() const {
+    const bool rot = P.has_rotation();
     for (std::size_t a = 0; a < P.size(); ++a) {
-        if (!P.x[a].allFinite() || !P.v[a].allFinite())
+        const char* what = !P.x[a].allFinite()                ? "position"
+                           : !P.v[a].allFinite()              ? "velocity"
+                           : !P.f[a].allFinite()              ? "force"
+                           : (rot && !P.omega[a].allFinite()) ? "angular velocity"
+                                                              : nullptr;
+        if (what) {
+            dump_state("non-finite state");
             throw RuntimeError(fmt::format(
                 "particle id {} has a non-finite {} at step {} (t = {:.6g} s): the simulation "
                 "became unstable; reduce time.dt (now {:.4g} s) or check the contact stiffness",
-                P.id[a], P.x[a].allFinite() ? "velocity" : "position", step, t, dt));
+                P.id[a], what, step, t, dt));
+        }
     }
+}
+
+void Scene::Impl::run_checks() {
+    check_finite();
+    const Real vmax = max_speed_factor * v_ref;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        const Real sp = P.v[a].norm();
+        if (sp > vmax) {
+            dump_state("speed tripwire");
+            throw RuntimeError(fmt::format(
+                "particle id {} moves at {:.4g} m/s at step {} (t = {:.6g} s), more than "
+                "checks.max_speed_factor = {} x {:.3g} m/s: the run is unstable (reduce time.dt, "
+                "now {:.4g} s) or the limit is too low",
+                P.id[a], sp, step, t, max_speed_factor, v_ref, dt));
+        }
+    }
+    auto scan = [&](const BatchData& B, bool wall) {
+        for (std::size_t k = 0; k < B.n; ++k) {
+            const Real r = B.overlap[k] / B.rstar[k];
+            if (r <= warn_overlap) {
+                max_overlap_seen = std::max(max_overlap_seen, r);
+                continue;
+            }
+            max_overlap_seen = std::max(max_overlap_seen, r);
+            const std::size_t a = static_cast<std::size_t>(B.i[k]);
+            const std::string other =
+                wall ? fmt::format("geometry '{}' element {}",
+                                   geom_names[static_cast<std::size_t>(B.j[k])],
+                                   geoms[static_cast<std::size_t>(B.j[k])]->element_name(
+                                       pw.element[static_cast<std::size_t>(B.row[k])]))
+                     : fmt::format("particle id {}", P.id[static_cast<std::size_t>(B.j[k])]);
+            if (r > abort_overlap) {
+                dump_state("overlap tripwire");
+                throw RuntimeError(fmt::format(
+                    "overlap {:.3g} R* between particle id {} and {} at step {} (t = {:.6g} s) "
+                    "exceeds checks.abort_overlap = {} (speed {:.3g} m/s): a pinched particle or "
+                    "too soft/too fast a contact",
+                    r, P.id[a], other, step, t, abort_overlap, P.v[a].norm()));
+            }
+            if (overlap_warnings++ < 5)
+                std::fprintf(stderr,
+                             "gmix: warning: overlap %.3g R* between particle id %lld and %s at "
+                             "step %lld (speed %.3g m/s) exceeds checks.warn_overlap = %g\n",
+                             r, static_cast<long long>(P.id[a]), other.c_str(),
+                             static_cast<long long>(step), P.v[a].norm(), warn_overlap);
+        }
+    };
+    scan(eng.pp_batch, false);
+    scan(eng.pw_batch, true);
+}
+
+void Scene::Impl::dump_state(const std::string& why) const {
+    if (opt.out_dir.empty()) return;
+    try {
+        fs::create_directories(opt.out_dir);
+        ResultSink sink((fs::path(opt.out_dir) / "abort_state.h5").string());
+        sink.attr("/", "reason", why);
+        sink.attr("/", "step", static_cast<Real>(step));
+        sink.attr("/", "t", t);
+        std::vector<Real> xs;
+        for (const auto& x : P.x) xs.insert(xs.end(), {x.x(), x.y(), x.z()});
+        sink.write("/particles/position", xs, 3);
+        xs.clear();
+        for (const auto& v : P.v) xs.insert(xs.end(), {v.x(), v.y(), v.z()});
+        sink.write("/particles/velocity", xs, 3);
+        sink.write("/particles/radius", P.radius);
+        sink.write_int("/particles/id", P.id);
+        sink.commit();
+        std::fprintf(stderr, "gmix: state at the stop written to %s/abort_state.h5\n",
+                     opt.out_dir.c_str());
+    } catch (const std::exception&) {
+        // the dump is a courtesy; the original error is what matters
+    }
+}
+
+Real Scene::max_overlap_ratio() const {
+    return impl_->max_overlap_seen;
+}
+
+void Scene::compute_forces() {
+    impl_->compute_forces(true);
+    impl_->body_forces();
+    impl_->forces_valid = true;
 }
 
 void Scene::advance(std::int64_t n) {
@@ -536,8 +748,9 @@ void Scene::advance(std::int64_t n) {
         m.compute_forces(true);
         m.body_forces();
         m.integ->post(m.P, m.dt);
+        if (m.step % m.check_every == 0) m.run_checks();
     }
-    m.check_finite();
+    m.run_checks();
 }
 
 RunSummary Scene::run() {
@@ -616,7 +829,7 @@ RunSummary Scene::run() {
         const bool last = (s + 1 == m.total);
         sample_due(false, last);
         auto c9 = clock::now();
-        if ((m.step & 127) == 0 || last) m.check_finite();
+        if (m.step % m.check_every == 0 || last) m.run_checks();
         ph[0] += secs(c0, c1);
         ph[1] += secs(c1, c2);
         ph[2] += secs(c2, c3);

@@ -141,7 +141,7 @@ TEST_CASE("bad input: one line, file, key and fix, exit code 2") {
                  "'density' in species[0] (species) at " + (kTmp / "bad.yaml").string() +
                      ":3:28: must be > 0, got -2500");
     expect_error(with(kGood, "dt: 1.0e-5, ", ""),
-                 "missing required key 'dt' (time step (s)) in time at");
+                 "missing required key 'dt' (time step (s), or {rayleigh_fraction: f}) in time at");
     expect_error(with(kGood, "dt: 1.0e-5", "dt: 0"),
                  "'dt' in time at " + (kTmp / "bad.yaml").string() + ":1:12: must be > 0, got 0");
     expect_error(with(kGood, "dt: 1.0e-5", "dt: 1 ms"),
@@ -183,7 +183,7 @@ TEST_CASE("an unstable run stops with exit code 3 and leaves an existing results
         sh(run_gmix("run " + f + " --out " + out + " --set time.dt=1.0e-3 --set time.steps=2000"));
     INFO(r.out);
     CHECK(r.code == 3);
-    CHECK(r.out.find("has a non-finite") != std::string::npos);
+    CHECK(r.out.find("unstable") != std::string::npos);
     std::ifstream in(out + "/results.h5");
     std::string s;
     std::getline(in, s);

@@ -5,6 +5,7 @@
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,10 +27,15 @@ struct GMIX_API Requirements {
     };
     std::vector<Column> columns; // extra per-particle columns
     bool contact_energy = false; // contact models asked for their stored energy
+    /// Per species-pair tables a contact model publishes at bind (e.g. "Gstar") and the ones it
+    /// reads from another composed model. resolve() checks every need has a provider.
+    std::vector<std::string> provides, needs;
 
     void need_rotation() { rotation = true; }
     void add_history(const std::string& name, int width) { history.push_back({name, width, {}}); }
     void add_column(const std::string& name, ColumnType t) { columns.push_back({name, t}); }
+    void provide_pair_table(const std::string& name) { provides.push_back(name); }
+    void need_pair_table(const std::string& name) { needs.push_back(name); }
 };
 
 struct Species {
@@ -49,11 +55,24 @@ struct GMIX_API BindContext {
     Real t_end = 0;
     Vec3 gravity{0, 0, 0};
     std::string out_dir;
+    /// Named per species-pair tables (n_species^2 entries, index species_i * n + species_j),
+    /// published by one contact model and read by others; contact models bind in slot order.
+    std::map<std::string, std::vector<Real>>* pair_tables = nullptr;
+    void publish_pair_table(const std::string& name, std::vector<Real> table) const;
+    const std::vector<Real>& pair_table(const std::string& name) const;
     /// Index of a declared history column (throws if it was not declared).
     int history_id(const std::string& name) const;
     /// Species index by name, or -1.
     int species_id(const std::string& name) const;
     std::size_t n_species() const { return species->size(); }
+};
+
+/// What a contact model reports to the time-step advisor.
+struct TimeScales {
+    Real rayleigh = kInf;   // Rayleigh time of the smallest particle (s); inf: not defined
+    Real collision = kInf;  // shortest collision duration at the reference speed (s)
+    Real overlap_ratio = 0; // peak overlap / R* of that collision at the reference speed
+    std::string detail;     // one line for the start-up report
 };
 
 class GMIX_API Component {
@@ -73,8 +92,11 @@ public:
     virtual void compute(ContactBatch&) = 0;
     /// Elastic energy stored in the batch's contacts (J). Only called when an observer asks.
     virtual Real potential_energy(const ContactBatch&) const { return 0; }
-    /// Shortest collision time this model expects for the bound particles (s), for the dt check.
-    virtual Real collision_time() const { return kInf; }
+    /// Time scales of the bound particles for the time-step advisor (after bind).
+    virtual TimeScales time_scales(Real v_ref) const {
+        (void)v_ref;
+        return {};
+    }
 };
 
 /// Spheres queried against one geometry: entry k is particle x[k], radius[k], element[k].

@@ -55,6 +55,11 @@ public:
     RunSummary run();
     /// Advance n steps without observers or output (tests).
     void advance(std::int64_t n);
+    /// Evaluate contact and body forces at the current state (rebuilding neighbours if needed),
+    /// without integrating: for tests and reference fixtures.
+    void compute_forces();
+    /// Largest overlap / R* seen so far by the run-time checks.
+    Real max_overlap_ratio() const;
 
     SceneView view() const;
     /// The composition report (text, also stored in results.h5).

@@ -115,9 +115,18 @@ public:
         Real mmin = kInf;
         for (Real m : P.mass) mmin = std::min(mmin, m);
         tc_min_ = std::isfinite(mmin) ? std::numbers::pi * std::sqrt(0.5 * mmin / kn_value_) : kInf;
+        m_light_ = 0.5 * mmin;
+        r_min_ = kInf;
+        for (Real r : P.radius) r_min_ = std::min(r_min_, r);
     }
 
-    Real collision_time() const override { return tc_min_; }
+    TimeScales time_scales(Real v_ref) const override {
+        TimeScales t;
+        t.collision = tc_min_; // independent of the impact speed
+        // peak overlap of the lightest pair at v_ref: v sqrt(m*/kn), relative to R* = r_min / 2
+        t.overlap_ratio = v_ref * std::sqrt(m_light_ / kn_value_) / (0.5 * r_min_);
+        return t;
+    }
 
     std::string report() const override {
         return fmt::format("  linear_spring_dashpot: kn = {:.6g} N/m, kt = {:.6g} N/m, e = {}, "
@@ -201,7 +210,7 @@ private:
     std::string rotation_mode_;
     std::vector<Override> overrides_;
     std::vector<PairParams> table_;
-    Real kn_value_ = 0, tc_min_ = kInf;
+    Real kn_value_ = 0, tc_min_ = kInf, m_light_ = 0, r_min_ = 1;
     int hist_ = -1;
     int ns_ = 0;
 };
