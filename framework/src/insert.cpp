@@ -81,6 +81,7 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
         std::vector<Real> radii;
         std::string placement;
         Vec3 lo, hi, vel;
+        std::vector<Vec3> positions, velocities;
         std::int64_t attempts;
         Real spacing;
     };
@@ -88,7 +89,7 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
     Real rmax_all = 0;
     for (auto& p : groups) {
         p.set_component("particles");
-        Group g{p, 0, 0, {}, {}, {}, {}, {}, 0, 0};
+        Group g{p, 0, 0, {}, {}, {}, {}, {}, {}, {}, 0, 0};
         const std::string sp = p.get<std::string>("species", any(), "species name (from species:)");
         g.species = -1;
         std::vector<std::string> names;
@@ -105,7 +106,22 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                                    n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n),
                                    all.empty() ? "(none: add a species: list)" : all));
         }
-        g.count = p.get<std::int64_t>("count", gt(0), "number of particles");
+        g.placement = p.choice("placement", "random", {"random", "lattice", "explicit"},
+                               "random non-overlapping fill, a simple cubic lattice, or explicit "
+                               "positions");
+        if (g.placement == "explicit") {
+            g.positions = p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
+            g.velocities = p.get<std::vector<Vec3>>("velocities", {}, any(),
+                                                    "velocities (m/s), one per particle (default 0)");
+            if (!p.describing() && g.positions.empty()) p.fail_key("positions", "needs at least one position");
+            if (!g.velocities.empty() && g.velocities.size() != g.positions.size())
+                p.fail_key("velocities", fmt::format("has {} entries for {} positions",
+                                                     g.velocities.size(), g.positions.size()));
+            g.count = static_cast<std::int64_t>(g.positions.size());
+            p.consume("count");
+        } else {
+            g.count = p.get<std::int64_t>("count", gt(0), "number of particles");
+        }
         // radius: a number (fixed) or {uniform: [r_min, r_max]}
         Params rp = p.child("radius", "m: a number, or {uniform: [r_min, r_max]}");
         if (!p.has("radius"))
@@ -121,13 +137,13 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             std::uniform_real_distribution<Real> dist(u[0], u[1]);
             for (std::int64_t k = 0; k < g.count; ++k) g.radii.push_back(dist(rng));
         }
-        g.placement = p.choice("placement", "random", {"random", "lattice"},
-                               "random non-overlapping fill, or a simple cubic lattice");
-        Params reg = p.child("region", "box to fill");
-        g.lo = reg.get<Vec3>("min", any(), "lower corner (m)");
-        g.hi = reg.get<Vec3>("max", any(), "upper corner (m)");
-        if (!((g.hi - g.lo).array() > 0).all())
-            reg.fail("region.max must exceed region.min in x, y and z");
+        if (g.placement != "explicit") {
+            Params reg = p.child("region", "box to fill (random, lattice)");
+            g.lo = reg.get<Vec3>("min", any(), "lower corner (m)");
+            g.hi = reg.get<Vec3>("max", any(), "upper corner (m)");
+            if (!((g.hi - g.lo).array() > 0).all())
+                reg.fail("region.max must exceed region.min in x, y and z");
+        }
         g.vel = p.get<Vec3>("velocity", Vec3::Zero(), any(), "initial velocity (m/s)");
         g.attempts = p.get<std::int64_t>("max_attempts", 2000, gt(0),
                                          "random placement: tries per particle before giving up");
@@ -145,9 +161,12 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
     for (auto& g : gs) {
         const Real rho = species[static_cast<std::size_t>(g.species)].density;
         std::vector<Real> radii = g.radii;
-        std::sort(radii.begin(), radii.end(), std::greater<>());
+        if (g.placement != "explicit") std::sort(radii.begin(), radii.end(), std::greater<>());
         std::vector<Vec3> pos;
-        if (g.placement == "lattice") {
+        if (g.placement == "explicit") {
+            // given as is: overlapping states are the user's choice (e.g. test fixtures)
+            pos = g.positions;
+        } else if (g.placement == "lattice") {
             const Real a = g.spacing > 0 ? g.spacing : 2.02 * radii.front();
             const Real r0 = radii.front();
             std::array<std::int64_t, 3> nd{};
@@ -208,7 +227,7 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             const std::size_t q = base + k;
             P.id[q] = static_cast<std::int64_t>(q);
             P.x[q] = pos[k];
-            P.v[q] = g.vel;
+            P.v[q] = g.velocities.empty() ? g.vel : g.velocities[k];
             P.radius[q] = radii[k];
             P.mass[q] = 4.0 / 3.0 * std::numbers::pi * rho * std::pow(radii[k], 3);
             P.inv_mass[q] = 1.0 / P.mass[q];

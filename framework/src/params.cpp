@@ -175,6 +175,13 @@ struct Traits<std::vector<Real>> {
     }
 };
 template <>
+struct Traits<std::vector<Vec3>> {
+    static constexpr const char* name = "list<vec3>";
+    static std::string text(const std::vector<Vec3>& v) {
+        return v.empty() ? "[]" : fmt::format("[{} entries]", v.size());
+    }
+};
+template <>
 struct Traits<std::vector<std::string>> {
     static constexpr const char* name = "list<string>";
     static std::string text(const std::vector<std::string>& v) {
@@ -209,6 +216,11 @@ YAML::Node to_node(const std::vector<Real>& v) {
     YAML::Node n(YAML::NodeType::Sequence);
     for (Real x : v) n.push_back(x);
     n.SetStyle(YAML::EmitterStyle::Flow);
+    return n;
+}
+YAML::Node to_node(const std::vector<Vec3>& v) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    for (const auto& x : v) n.push_back(to_node(x));
     return n;
 }
 YAML::Node to_node(const std::vector<std::string>& v) {
@@ -399,6 +411,14 @@ std::vector<Real> convert<std::vector<Real>>(const Params& p, const YAML::Node& 
     return r;
 }
 template <>
+std::vector<Vec3> convert<std::vector<Vec3>>(const Params& p, const YAML::Node& v,
+                                             std::string_view key) {
+    if (!v.IsSequence()) p.fail_key(key, "expected a list of [x, y, z] triples");
+    std::vector<Vec3> r;
+    for (std::size_t k = 0; k < v.size(); ++k) r.push_back(convert<Vec3>(p, v[k], key));
+    return r;
+}
+template <>
 std::vector<std::string> convert<std::vector<std::string>>(const Params& p, const YAML::Node& v,
                                                            std::string_view key) {
     if (v.IsScalar()) return {v.Scalar()};
@@ -421,6 +441,11 @@ void check_bound(const Params& p, std::string_view key, const T& v, const Bound&
         for (int k = 0; k < 3; ++k)
             if (!b.ok(v[k]))
                 p.fail_key(key, fmt::format("every component must be {}, got {}", b.text(), v[k]));
+    } else if constexpr (std::is_same_v<T, std::vector<Vec3>>) {
+        for (const auto& x : v)
+            for (int k = 0; k < 3; ++k)
+                if (!b.ok(x[k]))
+                    p.fail_key(key, fmt::format("every component must be {}, got {}", b.text(), x[k]));
     } else if constexpr (std::is_same_v<T, std::vector<Real>>) {
         for (Real x : v)
             if (!b.ok(x))
@@ -490,6 +515,7 @@ GMIX_INSTANTIATE(std::string)
 GMIX_INSTANTIATE(Vec3)
 GMIX_INSTANTIATE(std::vector<Real>)
 GMIX_INSTANTIATE(std::vector<std::string>)
+GMIX_INSTANTIATE(std::vector<Vec3>)
 #undef GMIX_INSTANTIATE
 
 std::string Params::choice(std::string_view key, std::string_view def,

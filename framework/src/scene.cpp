@@ -128,7 +128,7 @@ struct Scene::Impl {
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
     std::string dt_check = "error";
-    Real min_steps = 10;
+    Real min_steps = 8, warn_steps = 10;
     Real rayleigh_fraction = 0; // > 0: dt from the Rayleigh time
     std::optional<Real> t_end_request;
     std::optional<std::int64_t> steps_request;
@@ -268,8 +268,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     Params T = R.child("time", "time stepping");
     if (!R.has("time"))
         R.fail("missing required block 'time:' (give time.dt in s and time.end in s)");
-    if (T.has("dt") && T.child("dt").is_map()) {
-        Params D = T.child("dt", "time step: a value (s) or {rayleigh_fraction: f}");
+    Params D = T.child("dt", "time step: a value (s) or {rayleigh_fraction: f}");
+    if (D.is_map()) {
         m->rayleigh_fraction =
             D.get<Real>("rayleigh_fraction", 0.2, in_range_open_lo(0, 1),
                         "dt as a fraction of the Rayleigh time of the smallest particle");
@@ -283,8 +283,10 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     if (!m->t_end_request && !m->steps_request) T.fail("missing time.end (s) or time.steps");
     m->dt_check = T.choice("dt_check", "error", {"error", "warn"},
                            "too few steps per collision: stop (error) or only warn");
-    m->min_steps = T.get<Real>("min_steps_per_collision", 10.0, gt(0),
+    m->min_steps = T.get<Real>("min_steps_per_collision", 8.0, gt(0),
                                "fewest time steps that must resolve the shortest collision");
+    m->warn_steps = T.get<Real>("warn_steps_per_collision", 10.0, gt(0),
+                                "warn when the shortest collision has fewer time steps");
     m->v_check = T.get<Real>("v_check", 1.0, gt(0),
                              "reference impact speed for the collision check (m/s); the fastest "
                              "wall speed is used when larger");
@@ -444,6 +446,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     ctx.particles = &m->P;
     ctx.species = &m->species;
     ctx.geometries = &m->geoms;
+    ctx.geometry_species = &m->geom_species;
     ctx.history = &m->history;
     ctx.gravity = m->g;
     ctx.out_dir = opt.out_dir;
@@ -506,6 +509,12 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                 m->dt, ts.collision, m->v_ref, spc, m->min_steps, ts.collision / m->min_steps);
             if (m->dt_check == "error") throw ConfigError(fmt::format("{}: {}", R.file(), msg));
             m->warnings.push_back(msg);
+        } else if (spc < m->warn_steps) {
+            m->warnings.push_back(fmt::format(
+                "the shortest collision (t_c = {:.4g} s at {:.3g} m/s) is resolved with {:.2f} "
+                "steps (< time.warn_steps_per_collision = {}): restitution and overlaps are a few "
+                "per cent off",
+                ts.collision, m->v_ref, spc, m->warn_steps));
         }
     }
     if (ts.overlap_ratio > m->warn_overlap)

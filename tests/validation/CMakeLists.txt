@@ -1,3 +1,6 @@
 gmix_test(test_linear ../main.cpp test_linear.cpp)
 add_dependencies(test_linear gmix_linear_spring_dashpot gmix_box gmix_plane gmix_velocity_verlet gmix_energy)
 set_tests_properties(test_linear PROPERTIES TIMEOUT 900)
+gmix_test(test_hertz ../main.cpp test_hertz.cpp)
+add_dependencies(test_hertz gmix_hertz gmix_mindlin gmix_rolling gmix_plane gmix_velocity_verlet)
+set_tests_properties(test_hertz PROPERTIES TIMEOUT 900)

@@ -50,6 +50,7 @@ struct GMIX_API BindContext {
     ParticleStore* particles = nullptr;
     const std::vector<Species>* species = nullptr;
     const std::vector<Geometry*>* geometries = nullptr;
+    const std::vector<int>* geometry_species = nullptr; // species index of each geometry
     const std::vector<HistorySpec>* history = nullptr;
     Real dt = 0;
     Real t_end = 0;

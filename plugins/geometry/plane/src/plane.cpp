@@ -1,4 +1,5 @@
-// plane: an infinite static wall; particles live on the side the normal points to.
+// plane: an infinite wall, static or moving with a prescribed constant velocity; particles
+// live on the side the normal points to.
 #include <gmix/plugin/plugin.hpp>
 
 namespace {
@@ -12,7 +13,12 @@ public:
                              "normal towards the particles (any length, normalised)");
         if (!p.describing() && n.norm() == 0) p.fail_key("normal", "must not be the zero vector");
         normal_ = p.describing() ? n : Vec3(n.normalized());
+        velocity_ = p.get<Vec3>("velocity", Vec3::Zero(), any(),
+                                "prescribed velocity of the plane (m/s): the normal part moves "
+                                "it, the in-plane part is a surface (belt) velocity");
     }
+    void advance(Real t, Real dt) override { t_ = t + dt; }
+    Real max_surface_speed() const override { return velocity_.norm(); }
     Aabb bounds(Real) const override {
         Aabb b;
         b.lo = Vec3::Constant(-kInf);
@@ -21,17 +27,19 @@ public:
     }
     int elements() const override { return 1; }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
+        const Vec3 p = point_ + velocity_ * t_; // position from time, never accumulated
         for (std::size_t k = 0; k < s.n; ++k) {
-            h.distance[k] = (s.x[k] - point_).dot(normal_);
+            h.distance[k] = (s.x[k] - p).dot(normal_);
             h.normal[k] = normal_;
-            h.velocity[k].setZero();
+            h.velocity[k] = velocity_;
         }
     }
 
 private:
-    Vec3 point_, normal_;
+    Vec3 point_, normal_, velocity_;
+    Real t_ = 0;
 };
 } // namespace
 
 GMIX_PLUGIN("plane", "0.1.0",
-            GMIX_GEOMETRY(Plane, "plane", "infinite static plane wall (half-space)"))
+            GMIX_GEOMETRY(Plane, "plane", "infinite plane wall (half-space), static or moving at constant velocity"))

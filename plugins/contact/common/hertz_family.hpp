@@ -1,0 +1,383 @@
+#pragma once
+// The Hertz-Mindlin-rolling family (shared/spec/physics.md sections 2-5): configuration parsing
+// and per-contact laws, shared by the slot plugins hertz, mindlin, rolling and the fused
+// hertz_mindlin_rolling. Header-only, compiled into each plugin (not part of the kernel).
+#include <gmix/plugin/plugin.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gmix::hm {
+
+inline constexpr Real kDampPrefactor = 1.8257418583505538; // 2 sqrt(5/6)
+
+// ---------------------------------------------------------------------------- configuration
+
+struct PairOverride {
+    std::vector<std::string> species;
+    std::vector<std::pair<std::string, Real>> values; // key -> value given for this pair
+    std::string where;
+};
+
+struct PairKey {
+    const char* key;
+    const char* doc;
+    Bound bound;
+};
+
+/// The 'pairs:' list: [{species: [a, b], <key>: value, ...}] for the given keys.
+inline std::vector<PairOverride> parse_pairs(Params& p, const std::vector<PairKey>& keys) {
+    std::vector<PairOverride> out;
+    for (Params q : p.list("pairs", "per species-pair overrides")) {
+        PairOverride o;
+        o.species = q.get<std::vector<std::string>>("species", any(), "[species_a, species_b]");
+        if (!q.describing() && o.species.size() != 2)
+            q.fail_key("species", "expected two species names [a, b]");
+        for (const auto& k : keys)
+            if (auto v = q.maybe<Real>(k.key, k.bound, k.doc)) o.values.push_back({k.key, *v});
+        o.where = q.where();
+        out.push_back(o);
+    }
+    return out;
+}
+
+/// A symmetric table over species pairs: the default, then the overrides of key.
+inline std::vector<Real> pair_table(const BindContext& ctx, Real def,
+                                    const std::vector<PairOverride>& ov, const std::string& key) {
+    const std::size_t ns = ctx.n_species();
+    std::vector<Real> t(ns * ns, def);
+    for (const auto& o : ov) {
+        const int a = ctx.species_id(o.species[0]), b = ctx.species_id(o.species[1]);
+        if (a < 0 || b < 0)
+            throw ConfigError(fmt::format("unknown species in pairs: [{}, {}] in {}", o.species[0],
+                                          o.species[1], o.where));
+        for (const auto& [k, v] : o.values)
+            if (k == key) {
+                t[static_cast<std::size_t>(a) * ns + static_cast<std::size_t>(b)] = v;
+                t[static_cast<std::size_t>(b) * ns + static_cast<std::size_t>(a)] = v;
+            }
+    }
+    return t;
+}
+
+inline const PairKey kRestitutionKey{"restitution", "restitution of this pair", in_range_open_lo(0, 1)};
+inline const PairKey kMuKey{"mu_s", "sliding friction of this pair", ge(0)};
+inline const PairKey kMuRKey{"mu_r", "rolling friction of this pair", ge(0)};
+
+struct Material {
+    Real E = 1.325e9, G = 4e8, nu = 0.25;
+};
+
+struct HertzConfig {
+    Material base;
+    std::string mode;
+    Real kappa = 1e-3;
+    Real e = 0.5;
+    bool clamp = false;
+    struct Mat {
+        std::string species;
+        Material m;
+        std::string where;
+    };
+    std::vector<Mat> materials;
+    std::vector<PairOverride> pairs;
+};
+
+inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
+    HertzConfig c;
+    c.base.E = p.get<Real>("E", 1.325e9, gt(0), "Young's modulus before scaling (Pa)");
+    c.base.G = p.get<Real>("G", 4e8, gt(0), "shear modulus before scaling (Pa)");
+    c.base.nu = p.get<Real>("nu", 0.25, Bound{Bound::Kind::range, -0.999, 0.4999},
+                            "Poisson ratio (used by material_with_nu, material_E_nu, Rayleigh)");
+    c.mode = p.choice("moduli_mode", "material_with_nu",
+                      {"material_with_nu", "material_E_nu", "effective_given", "implied_nu",
+                       "peer_demo_compat"},
+                      "how E, G, nu become E*, G* (physics.md section 2)");
+    c.kappa = p.get<Real>("stiffness_scale", 1e-3, gt(0),
+                          "factor on E and G (stiffness reduction); density is not scaled");
+    c.e = p.get<Real>("restitution", 0.5, in_range_open_lo(0, 1), "coefficient of restitution");
+    c.clamp = p.get<bool>("clamp_tensile_normal", false, any(),
+                          "clamp F_n >= 0 (raises the effective restitution)");
+    for (Params q : p.list("materials", "per-species moduli overriding E, G, nu")) {
+        HertzConfig::Mat m;
+        m.species = q.get<std::string>("species", any(), "species name");
+        m.m.E = q.get<Real>("E", c.base.E, gt(0), "Young's modulus (Pa)");
+        m.m.G = q.get<Real>("G", c.base.G, gt(0), "shear modulus (Pa)");
+        m.m.nu = q.get<Real>("nu", c.base.nu, Bound{Bound::Kind::range, -0.999, 0.4999}, "Poisson ratio");
+        m.where = q.where();
+        c.materials.push_back(m);
+    }
+    if (with_pairs) c.pairs = parse_pairs(p, {kRestitutionKey});
+    return c;
+}
+
+/// Effective moduli of a pair of materials (already scaled by kappa), and the Rayleigh inputs.
+struct Effective {
+    Real Estar, Gstar;
+};
+
+inline Effective effective(const std::string& mode, Material a, Material b, Real kappa) {
+    auto single = [&](Material m) -> Effective {
+        // effective moduli of a pair of identical materials
+        if (mode == "material_with_nu") return {m.E / (2 * (1 - m.nu * m.nu)), m.G / (2 * (2 - m.nu))};
+        if (mode == "material_E_nu") {
+            const Real g = m.E / (2 * (1 + m.nu));
+            return {m.E / (2 * (1 - m.nu * m.nu)), g / (2 * (2 - m.nu))};
+        }
+        if (mode == "effective_given") return {m.E, m.G};
+        const Real nu = m.E / (2 * m.G) - 1; // implied_nu, peer_demo_compat
+        if (mode == "implied_nu") return {m.E / (2 * (1 - nu * nu)), m.G / (2 * (2 - nu))};
+        const Real es = m.E / (2 * nu); // peer_demo_compat (non-standard; see physics.md)
+        return {es, es * (1 + nu) / 2};
+    };
+    Effective r;
+    if (mode == "material_with_nu" || mode == "material_E_nu" || mode == "implied_nu") {
+        // general two-material forms: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j, 1/G* = (2-nu_i)/G_i + ...
+        auto nu_of = [&](Material m) { return mode == "implied_nu" ? m.E / (2 * m.G) - 1 : m.nu; };
+        auto g_of = [&](Material m) { return mode == "material_E_nu" ? m.E / (2 * (1 + m.nu)) : m.G; };
+        const Real na = nu_of(a), nb = nu_of(b);
+        r.Estar = 1.0 / ((1 - na * na) / a.E + (1 - nb * nb) / b.E);
+        r.Gstar = 1.0 / ((2 - na) / g_of(a) + (2 - nb) / g_of(b));
+    } else {
+        const Effective ea = single(a), eb = single(b); // harmonic mean of the pair values
+        r.Estar = 2.0 / (1.0 / ea.Estar + 1.0 / eb.Estar);
+        r.Gstar = 2.0 / (1.0 / ea.Gstar + 1.0 / eb.Gstar);
+    }
+    r.Estar *= kappa;
+    r.Gstar *= kappa;
+    return r;
+}
+
+/// Per-species material after the overrides.
+inline std::vector<Material> species_materials(const HertzConfig& c, const BindContext& ctx) {
+    std::vector<Material> m(ctx.n_species(), c.base);
+    for (const auto& o : c.materials) {
+        const int s = ctx.species_id(o.species);
+        if (s < 0)
+            throw ConfigError(fmt::format("unknown species '{}' in materials in {}", o.species, o.where));
+        m[static_cast<std::size_t>(s)] = o.m;
+    }
+    return m;
+}
+
+/// Poisson ratio and shear modulus the Rayleigh formula uses for a material in this mode.
+inline std::pair<Real, Real> rayleigh_nu_g(const std::string& mode, const Material& m) {
+    if (mode == "implied_nu" || mode == "peer_demo_compat") return {m.E / (2 * m.G) - 1, m.G};
+    if (mode == "material_E_nu") return {m.nu, m.E / (2 * (1 + m.nu))};
+    return {m.nu, m.G};
+}
+
+inline Real beta_of(Real e) { return restitution_beta(e); }
+
+struct MindlinConfig {
+    Real mu = 0.8, ct = 1.0;
+    bool damping = true;
+    bool total_test = true;
+    bool rescale = true;
+    std::vector<PairOverride> pairs;
+};
+
+inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
+    MindlinConfig c;
+    c.mu = p.get<Real>("mu_s", 0.8, ge(0), "Coulomb sliding friction coefficient");
+    c.ct = p.get<Real>("tangential_stiffness_factor", 1.0, gt(0),
+                       "c_t on the spring 8 G* sqrt(R* delta) (MercuryDPM Mindlin: 2/3)");
+    c.damping = p.get<bool>("tangential_damping", true, any(), "tangential dashpot");
+    c.total_test = p.choice("coulomb_test", "total", {"total", "spring"},
+                            "Coulomb test on the total trial force, or on the spring only") == "total";
+    c.rescale = p.choice("history_rotation", "project_rescale", {"project_rescale", "project"},
+                         "spring update into the current tangent plane") == "project_rescale";
+    if (with_pairs) c.pairs = parse_pairs(p, {kMuKey});
+    return c;
+}
+
+struct RollingConfig {
+    Real mu_r = 0.4, fr = 1.0;
+    bool two_rstar = false;
+    std::vector<PairOverride> pairs;
+};
+
+inline RollingConfig parse_rolling(Params& p, bool with_pairs = true) {
+    RollingConfig c;
+    c.mu_r = p.get<Real>("mu_r", 0.4, ge(0), "rolling friction coefficient");
+    c.fr = p.get<Real>("rolling_damping_factor", 1.0, ge(0), "f_r on the rolling dashpot (0: off)");
+    c.two_rstar = p.choice("rolling_lever", "Rstar", {"Rstar", "2Rstar"},
+                           "rolling lever: R* (MercuryDPM since 2021) or 2 R*") == "2Rstar";
+    if (with_pairs) c.pairs = parse_pairs(p, {kMuRKey});
+    return c;
+}
+
+// ---------------------------------------------------------------------------- per-contact laws
+
+/// Normal force (section 3). Returns F_n; sets s = sqrt(R* delta) for the other slots.
+inline Real hertz_normal(Real Estar, Real beta, bool clamp, Real delta, Real rstar, Real mstar,
+                         Real vn, Real& s) {
+    s = std::sqrt(rstar * delta);
+    const Real sn = 2 * Estar * s;
+    const Real gn = -kDampPrefactor * beta * std::sqrt(sn * mstar);
+    Real fn = (4.0 / 3.0) * Estar * s * delta - gn * vn; // 4/3 E* sqrt(R*) delta^1.5
+    if (clamp && fn < 0) fn = 0;
+    return fn;
+}
+
+inline Real hertz_energy(Real Estar, Real delta, Real rstar) {
+    return (8.0 / 15.0) * Estar * std::sqrt(rstar) * std::pow(delta, 2.5);
+}
+
+/// Section 4.1: rotate a history vector into the plane normal to n.
+inline void rotate_into_plane(Vec3& xi, const Vec3& n, bool rescale) {
+    const Real len = xi.norm();
+    xi -= xi.dot(n) * n;
+    if (rescale) {
+        const Real nl = xi.norm();
+        if (nl > 1e-12 && len > 0) xi *= len / nl;
+    }
+}
+
+/// Tangential force (section 4) on i; updates the spring xi.
+inline Vec3 mindlin_force(const MindlinConfig& c, Real mu, Real Gstar, Real beta, Vec3& xi,
+                          const Vec3& n, const Vec3& vt, Real s, Real mstar, Real fn, Real dt) {
+    const Real st = 8 * Gstar * s;
+    rotate_into_plane(xi, n, c.rescale);
+    xi += vt * dt;
+    const Real cap = mu * std::fabs(fn);
+    if (st <= 0 || fn == 0) {
+        xi.setZero();
+        return Vec3::Zero();
+    }
+    const Real gt = c.damping ? -kDampPrefactor * beta * std::sqrt(st * mstar) : 0.0;
+    const Real k = c.ct * st;
+    if (c.total_test) {
+        Vec3 f = -k * xi - gt * vt;
+        const Real fl = f.norm();
+        if (fl > cap) {
+            f *= cap / fl;
+            xi = -(f + gt * vt) / k;
+        }
+        return f;
+    }
+    // spring test (LIGGGHTS / MercuryDPM Mindlin): compare the spring force only
+    const Real fs = k * xi.norm();
+    if (fs > cap) {
+        xi *= cap / fs;
+        return -k * xi; // dashpot dropped while sliding
+    }
+    Vec3 f = -k * xi - gt * vt;
+    const Real fl = f.norm();
+    if (fl > cap) f *= cap / fl; // clip the sticking total, spring untouched
+    return f;
+}
+
+/// Rolling resistance (section 5): the torque on i (-torque on j); updates xi_r.
+inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real beta, Vec3& xr,
+                           const Vec3& n, const Vec3& wrel, Real rstar, Real s, Real mstar, Real fn,
+                           Real dt) {
+    const Real lever = c.two_rstar ? 2 * rstar : rstar;
+    const Real kr = 8 * Gstar * s;
+    const Vec3 vr = -lever * n.cross(wrel);
+    rotate_into_plane(xr, n, true);
+    xr += vr * dt;
+    if (kr <= 0 || fn == 0) {
+        xr.setZero();
+        return Vec3::Zero();
+    }
+    const Real gr = c.fr * (-kDampPrefactor * beta) * std::sqrt(kr * mstar);
+    Vec3 f = -kr * xr - gr * vr;
+    const Real cap = mu_r * std::fabs(fn);
+    const Real fl = f.norm();
+    if (fl > cap) {
+        f *= cap / fl;
+        xr = -(f + gr * vr) / kr;
+    }
+    return lever * n.cross(f);
+}
+
+// ---------------------------------------------------------------------------- bound data
+
+/// Hertz pair tables and time scales, computed at bind.
+struct HertzBound {
+    std::vector<Real> Estar, Gstar, beta, e;
+    std::vector<Material> mats;
+    TimeScales scales(const ParticleStore& P, const std::vector<Species>& sp, const std::string& mode,
+                      const std::vector<int>& wall_species, Real v) const {
+        TimeScales t;
+        const std::size_t ns = sp.size();
+        // Rayleigh time of the smallest particle of each species
+        for (std::size_t s = 0; s < ns; ++s) {
+            Real rmin = kInf;
+            for (std::size_t a = 0; a < P.size(); ++a)
+                if (static_cast<std::size_t>(P.species[a]) == s) rmin = std::min(rmin, P.radius[a]);
+            if (!std::isfinite(rmin)) continue;
+            const auto [nu, g] = rayleigh_nu_g(mode, mats[s]);
+            const Real gr = g * kappa;
+            const Real tr = std::numbers::pi * rmin * std::sqrt(sp[s].density / gr) / (0.1631 * nu + 0.8766);
+            t.rayleigh = std::min(t.rayleigh, tr);
+        }
+        // Hertz collision of the lightest pp pair and of the lightest particle on each wall species
+        std::size_t amin = 0;
+        for (std::size_t a = 1; a < P.size(); ++a)
+            if (P.mass[a] < P.mass[amin]) amin = a;
+        if (P.size() == 0) return t;
+        auto hertz = [&](Real ms, Real rs, Real es, const char* what) {
+            const Real th = 2.868 * std::pow(ms * ms / (rs * es * es * v), 0.2);
+            const Real dm = std::pow(15 * ms * v * v / (16 * es * std::sqrt(rs)), 0.4);
+            if (th < t.collision) {
+                t.collision = th;
+                t.overlap_ratio = dm / rs;
+                t.detail = fmt::format("hertz: Rayleigh time {:.4g} s; shortest collision ({}) "
+                                       "t_H = {:.4g} s, peak overlap {:.3g} R* at {:.3g} m/s",
+                                       t.rayleigh, what, th, dm / rs, v);
+            }
+        };
+        const std::size_t si = static_cast<std::size_t>(P.species[amin]);
+        hertz(0.5 * P.mass[amin], 0.5 * P.radius[amin], Estar[si * ns + si], "two smallest particles");
+        for (int ws : wall_species)
+            hertz(P.mass[amin], P.radius[amin], Estar[si * ns + static_cast<std::size_t>(ws)],
+                  "smallest particle on a wall");
+        return t;
+    }
+    Real kappa = 1e-3;
+};
+
+inline HertzBound bind_hertz(const HertzConfig& c, const BindContext& ctx) {
+    HertzBound h;
+    h.kappa = c.kappa;
+    h.mats = species_materials(c, ctx);
+    const std::size_t ns = ctx.n_species();
+    h.e = pair_table(ctx, c.e, c.pairs, "restitution");
+    h.Estar.resize(ns * ns);
+    h.Gstar.resize(ns * ns);
+    h.beta.resize(ns * ns);
+    for (std::size_t a = 0; a < ns; ++a)
+        for (std::size_t b = 0; b < ns; ++b) {
+            const Effective ef = effective(c.mode, h.mats[a], h.mats[b], c.kappa);
+            h.Estar[a * ns + b] = ef.Estar;
+            h.Gstar[a * ns + b] = ef.Gstar;
+            h.beta[a * ns + b] = beta_of(h.e[a * ns + b]);
+        }
+    return h;
+}
+
+inline std::string hertz_report(const HertzConfig& c, const HertzBound& h) {
+    const Material& m = h.mats.front();
+    const auto [nu, g] = rayleigh_nu_g(c.mode, m);
+    std::string r = fmt::format("  hertz: moduli_mode {}, stiffness_scale {}, E* = {:.6g} Pa, G* = "
+                                "{:.6g} Pa, k_t/k_n = 4G*/E* = {:.4g}, nu = {:.4g}, e = {}{}",
+                                c.mode, c.kappa, h.Estar.front(), h.Gstar.front(),
+                                4 * h.Gstar.front() / h.Estar.front(), nu, c.e,
+                                c.clamp ? ", tensile clamp on" : "");
+    if (c.mode == "peer_demo_compat")
+        r += "\n  hertz: WARNING moduli_mode peer_demo_compat uses non-standard formulas (E* = E/(2 "
+             "nu), G* = E*(1+nu)/2 with nu = E/(2G)-1); it reproduces a MercuryDPM demo, it is "
+             "not a physical choice";
+    (void)g;
+    return r;
+}
+
+} // namespace gmix::hm

@@ -1,0 +1,56 @@
+// hertz: Hertz normal force with restitution damping (physics.md sections 2-3). Fills the normal
+// and damping slots; publishes the per-pair tables Gstar and restitution_beta for mindlin and
+// rolling. Composed alone it is a frictionless model: no history, no angular columns.
+#include "hertz_family.hpp"
+
+namespace {
+using namespace gmix;
+
+class Hertz final : public ContactModel {
+public:
+    explicit Hertz(Params& p) : cfg_(hm::parse_hertz(p)) {}
+    unsigned slots() const override { return slot_normal | slot_damping; }
+    void declare(Requirements& r) const override {
+        r.provide_pair_table("Gstar");
+        r.provide_pair_table("restitution_beta");
+    }
+    void bind(const BindContext& ctx) override {
+        b_ = hm::bind_hertz(cfg_, ctx);
+        ctx.publish_pair_table("Gstar", b_.Gstar);
+        ctx.publish_pair_table("restitution_beta", b_.beta);
+        P_ = ctx.particles;
+        species_ = ctx.species;
+        walls_ = *ctx.geometry_species;
+    }
+    TimeScales time_scales(Real v) const override {
+        return b_.scales(*P_, *species_, cfg_.mode, walls_, v);
+    }
+    std::string report() const override { return hm::hertz_report(cfg_, b_); }
+    void compute(ContactBatch& b) override {
+        const bool clamp = cfg_.clamp;
+        for_each_contact(b, [&](std::size_t k) {
+            const std::size_t q = static_cast<std::size_t>(b.pair[k]);
+            Real s;
+            b.fn[k] += hm::hertz_normal(b_.Estar[q], b_.beta[q], clamp, b.overlap[k], b.rstar[k],
+                                        b.mstar[k], b.vn[k], s);
+        });
+    }
+    Real potential_energy(const ContactBatch& b) const override {
+        Real e = 0;
+        for (std::size_t k = 0; k < b.n; ++k)
+            e += hm::hertz_energy(b_.Estar[static_cast<std::size_t>(b.pair[k])], b.overlap[k], b.rstar[k]);
+        return e;
+    }
+
+private:
+    hm::HertzConfig cfg_;
+    hm::HertzBound b_;
+    const ParticleStore* P_ = nullptr;
+    const std::vector<Species>* species_ = nullptr;
+    std::vector<int> walls_;
+};
+} // namespace
+
+GMIX_PLUGIN("hertz", "0.1.0",
+            GMIX_CONTACT(Hertz, "hertz", gmix::slot_normal | gmix::slot_damping,
+                         "Hertz normal force with restitution-based damping (frictionless alone)"))
