@@ -1,4 +1,4 @@
-add_executable(gmix_cli main.cpp)
+add_executable(gmix_cli main.cpp ../bench/accuracy.cpp)
 set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
 target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt)
 if(OpenMP_CXX_FOUND)

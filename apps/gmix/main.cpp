@@ -1,4 +1,6 @@
 // gmix: the command-line program. Plugins are loaded at run time; gmix links none of them.
+#include "../bench/bench.hpp"
+
 #include <gmix/core/version.hpp>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/scene.hpp>
@@ -32,6 +34,8 @@ commands:
   plugins             list every loaded component: kind, name, version, file, summary
   describe NAME [--markdown]
                       the YAML keys of component NAME: type, default, constraint, meaning
+  bench accuracy [--out DIR] [--quick]
+                      time step and stiffness sweep of Hertz impacts: errors and cost
   version             print the version and build id
 
 Plugins are searched in GMIX_PLUGIN_PATH and in lib/gmix/plugins next to the gmix library.
@@ -199,6 +203,12 @@ int main(int argc, char** argv) {
                           !std::strcmp(argv[1], "help"))) {
             std::fputs(kUsage, stdout);
             return 0;
+        }
+        if (argc >= 2 && !std::strcmp(argv[1], "bench")) {
+            std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
+            const std::string what = argc >= 3 ? argv[2] : "";
+            if (what == "accuracy") return bench::accuracy(rest);
+            throw ConfigError(fmt::format("unknown benchmark '{}'; available: accuracy", what));
         }
         const Cli cli = parse(argc, argv);
         if (cli.command == "run") return cmd_run(cli, false);

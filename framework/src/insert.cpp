@@ -110,10 +110,12 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                                "random non-overlapping fill, a simple cubic lattice, or explicit "
                                "positions");
         if (g.placement == "explicit") {
-            g.positions = p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
-            g.velocities = p.get<std::vector<Vec3>>("velocities", {}, any(),
-                                                    "velocities (m/s), one per particle (default 0)");
-            if (!p.describing() && g.positions.empty()) p.fail_key("positions", "needs at least one position");
+            g.positions =
+                p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
+            g.velocities = p.get<std::vector<Vec3>>(
+                "velocities", {}, any(), "velocities (m/s), one per particle (default 0)");
+            if (!p.describing() && g.positions.empty())
+                p.fail_key("positions", "needs at least one position");
             if (!g.velocities.empty() && g.velocities.size() != g.positions.size())
                 p.fail_key("velocities", fmt::format("has {} entries for {} positions",
                                                      g.velocities.size(), g.positions.size()));

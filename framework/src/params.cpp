@@ -445,7 +445,8 @@ void check_bound(const Params& p, std::string_view key, const T& v, const Bound&
         for (const auto& x : v)
             for (int k = 0; k < 3; ++k)
                 if (!b.ok(x[k]))
-                    p.fail_key(key, fmt::format("every component must be {}, got {}", b.text(), x[k]));
+                    p.fail_key(key,
+                               fmt::format("every component must be {}, got {}", b.text(), x[k]));
     } else if constexpr (std::is_same_v<T, std::vector<Real>>) {
         for (Real x : v)
             if (!b.ok(x))

@@ -7,3 +7,6 @@ set_tests_properties(install_layout PROPERTIES TIMEOUT 900)
 # docs/reference.md is generated from the parse code: it must be current
 add_test(NAME reference_docs_current COMMAND bash -c
   "${PROJECT_SOURCE_DIR}/scripts/gen-reference ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/reference.md >/dev/null && diff -u ${PROJECT_SOURCE_DIR}/docs/reference.md ${PROJECT_BINARY_DIR}/reference.md && echo '1 passed, 0 failed'")
+# benchmarks are never timed tests: CI only checks that the accuracy sweep and its plot run
+add_test(NAME bench_accuracy_smoke COMMAND bash -c
+  "$<TARGET_FILE:gmix_cli> bench accuracy --quick --out ${PROJECT_BINARY_DIR}/bench_smoke && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/bench/plot_accuracy.py ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.csv ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.png && test -s ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.png && echo '1 passed, 0 failed'")

@@ -66,7 +66,8 @@ inline std::vector<Real> pair_table(const BindContext& ctx, Real def,
     return t;
 }
 
-inline const PairKey kRestitutionKey{"restitution", "restitution of this pair", in_range_open_lo(0, 1)};
+inline const PairKey kRestitutionKey{"restitution", "restitution of this pair",
+                                     in_range_open_lo(0, 1)};
 inline const PairKey kMuKey{"mu_s", "sliding friction of this pair", ge(0)};
 inline const PairKey kMuRKey{"mu_r", "rolling friction of this pair", ge(0)};
 
@@ -95,10 +96,10 @@ inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
     c.base.G = p.get<Real>("G", 4e8, gt(0), "shear modulus before scaling (Pa)");
     c.base.nu = p.get<Real>("nu", 0.25, Bound{Bound::Kind::range, -0.999, 0.4999},
                             "Poisson ratio (used by material_with_nu, material_E_nu, Rayleigh)");
-    c.mode = p.choice("moduli_mode", "material_with_nu",
-                      {"material_with_nu", "material_E_nu", "effective_given", "implied_nu",
-                       "peer_demo_compat"},
-                      "how E, G, nu become E*, G* (physics.md section 2)");
+    c.mode = p.choice(
+        "moduli_mode", "material_with_nu",
+        {"material_with_nu", "material_E_nu", "effective_given", "implied_nu", "peer_demo_compat"},
+        "how E, G, nu become E*, G* (physics.md section 2)");
     c.kappa = p.get<Real>("stiffness_scale", 1e-3, gt(0),
                           "factor on E and G (stiffness reduction); density is not scaled");
     c.e = p.get<Real>("restitution", 0.5, in_range_open_lo(0, 1), "coefficient of restitution");
@@ -109,7 +110,8 @@ inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
         m.species = q.get<std::string>("species", any(), "species name");
         m.m.E = q.get<Real>("E", c.base.E, gt(0), "Young's modulus (Pa)");
         m.m.G = q.get<Real>("G", c.base.G, gt(0), "shear modulus (Pa)");
-        m.m.nu = q.get<Real>("nu", c.base.nu, Bound{Bound::Kind::range, -0.999, 0.4999}, "Poisson ratio");
+        m.m.nu = q.get<Real>("nu", c.base.nu, Bound{Bound::Kind::range, -0.999, 0.4999},
+                             "Poisson ratio");
         m.where = q.where();
         c.materials.push_back(m);
     }
@@ -125,7 +127,8 @@ struct Effective {
 inline Effective effective(const std::string& mode, Material a, Material b, Real kappa) {
     auto single = [&](Material m) -> Effective {
         // effective moduli of a pair of identical materials
-        if (mode == "material_with_nu") return {m.E / (2 * (1 - m.nu * m.nu)), m.G / (2 * (2 - m.nu))};
+        if (mode == "material_with_nu")
+            return {m.E / (2 * (1 - m.nu * m.nu)), m.G / (2 * (2 - m.nu))};
         if (mode == "material_E_nu") {
             const Real g = m.E / (2 * (1 + m.nu));
             return {m.E / (2 * (1 - m.nu * m.nu)), g / (2 * (2 - m.nu))};
@@ -138,9 +141,12 @@ inline Effective effective(const std::string& mode, Material a, Material b, Real
     };
     Effective r;
     if (mode == "material_with_nu" || mode == "material_E_nu" || mode == "implied_nu") {
-        // general two-material forms: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j, 1/G* = (2-nu_i)/G_i + ...
+        // general two-material forms: 1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j, 1/G* = (2-nu_i)/G_i +
+        // ...
         auto nu_of = [&](Material m) { return mode == "implied_nu" ? m.E / (2 * m.G) - 1 : m.nu; };
-        auto g_of = [&](Material m) { return mode == "material_E_nu" ? m.E / (2 * (1 + m.nu)) : m.G; };
+        auto g_of = [&](Material m) {
+            return mode == "material_E_nu" ? m.E / (2 * (1 + m.nu)) : m.G;
+        };
         const Real na = nu_of(a), nb = nu_of(b);
         r.Estar = 1.0 / ((1 - na * na) / a.E + (1 - nb * nb) / b.E);
         r.Gstar = 1.0 / ((2 - na) / g_of(a) + (2 - nb) / g_of(b));
@@ -160,7 +166,8 @@ inline std::vector<Material> species_materials(const HertzConfig& c, const BindC
     for (const auto& o : c.materials) {
         const int s = ctx.species_id(o.species);
         if (s < 0)
-            throw ConfigError(fmt::format("unknown species '{}' in materials in {}", o.species, o.where));
+            throw ConfigError(
+                fmt::format("unknown species '{}' in materials in {}", o.species, o.where));
         m[static_cast<std::size_t>(s)] = o.m;
     }
     return m;
@@ -173,7 +180,9 @@ inline std::pair<Real, Real> rayleigh_nu_g(const std::string& mode, const Materi
     return {m.nu, m.G};
 }
 
-inline Real beta_of(Real e) { return restitution_beta(e); }
+inline Real beta_of(Real e) {
+    return restitution_beta(e);
+}
 
 struct MindlinConfig {
     Real mu = 0.8, ct = 1.0;
@@ -189,8 +198,9 @@ inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
     c.ct = p.get<Real>("tangential_stiffness_factor", 1.0, gt(0),
                        "c_t on the spring 8 G* sqrt(R* delta) (MercuryDPM Mindlin: 2/3)");
     c.damping = p.get<bool>("tangential_damping", true, any(), "tangential dashpot");
-    c.total_test = p.choice("coulomb_test", "total", {"total", "spring"},
-                            "Coulomb test on the total trial force, or on the spring only") == "total";
+    c.total_test =
+        p.choice("coulomb_test", "total", {"total", "spring"},
+                 "Coulomb test on the total trial force, or on the spring only") == "total";
     c.rescale = p.choice("history_rotation", "project_rescale", {"project_rescale", "project"},
                          "spring update into the current tangent plane") == "project_rescale";
     if (with_pairs) c.pairs = parse_pairs(p, {kMuKey});
@@ -304,8 +314,8 @@ inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real b
 struct HertzBound {
     std::vector<Real> Estar, Gstar, beta, e;
     std::vector<Material> mats;
-    TimeScales scales(const ParticleStore& P, const std::vector<Species>& sp, const std::string& mode,
-                      const std::vector<int>& wall_species, Real v) const {
+    TimeScales scales(const ParticleStore& P, const std::vector<Species>& sp,
+                      const std::string& mode, const std::vector<int>& wall_species, Real v) const {
         TimeScales t;
         const std::size_t ns = sp.size();
         // Rayleigh time of the smallest particle of each species
@@ -316,7 +326,8 @@ struct HertzBound {
             if (!std::isfinite(rmin)) continue;
             const auto [nu, g] = rayleigh_nu_g(mode, mats[s]);
             const Real gr = g * kappa;
-            const Real tr = std::numbers::pi * rmin * std::sqrt(sp[s].density / gr) / (0.1631 * nu + 0.8766);
+            const Real tr =
+                std::numbers::pi * rmin * std::sqrt(sp[s].density / gr) / (0.1631 * nu + 0.8766);
             t.rayleigh = std::min(t.rayleigh, tr);
         }
         // Hertz collision of the lightest pp pair and of the lightest particle on each wall species
@@ -336,7 +347,8 @@ struct HertzBound {
             }
         };
         const std::size_t si = static_cast<std::size_t>(P.species[amin]);
-        hertz(0.5 * P.mass[amin], 0.5 * P.radius[amin], Estar[si * ns + si], "two smallest particles");
+        hertz(0.5 * P.mass[amin], 0.5 * P.radius[amin], Estar[si * ns + si],
+              "two smallest particles");
         for (int ws : wall_species)
             hertz(P.mass[amin], P.radius[amin], Estar[si * ns + static_cast<std::size_t>(ws)],
                   "smallest particle on a wall");
@@ -373,9 +385,10 @@ inline std::string hertz_report(const HertzConfig& c, const HertzBound& h) {
                                 4 * h.Gstar.front() / h.Estar.front(), nu, c.e,
                                 c.clamp ? ", tensile clamp on" : "");
     if (c.mode == "peer_demo_compat")
-        r += "\n  hertz: WARNING moduli_mode peer_demo_compat uses non-standard formulas (E* = E/(2 "
-             "nu), G* = E*(1+nu)/2 with nu = E/(2G)-1); it reproduces a MercuryDPM demo, it is "
-             "not a physical choice";
+        r +=
+            "\n  hertz: WARNING moduli_mode peer_demo_compat uses non-standard formulas (E* = E/(2 "
+            "nu), G* = E*(1+nu)/2 with nu = E/(2G)-1); it reproduces a MercuryDPM demo, it is "
+            "not a physical choice";
     (void)g;
     return r;
 }

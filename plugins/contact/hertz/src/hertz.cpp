@@ -38,7 +38,8 @@ public:
     Real potential_energy(const ContactBatch& b) const override {
         Real e = 0;
         for (std::size_t k = 0; k < b.n; ++k)
-            e += hm::hertz_energy(b_.Estar[static_cast<std::size_t>(b.pair[k])], b.overlap[k], b.rstar[k]);
+            e += hm::hertz_energy(b_.Estar[static_cast<std::size_t>(b.pair[k])], b.overlap[k],
+                                  b.rstar[k]);
         return e;
     }
 

@@ -36,8 +36,10 @@ public:
         return b_.scales(*P_, *species_, h_.mode, walls_, v);
     }
     std::string report() const override {
-        return hm::hertz_report(h_, b_) + fmt::format("\n  mindlin (fused): mu_s = {}, c_t = {}; rolling (fused): mu_r = {}, lever {}",
-                                                      t_.mu, t_.ct, r_.mu_r, r_.two_rstar ? "2 R*" : "R*");
+        return hm::hertz_report(h_, b_) +
+               fmt::format(
+                   "\n  mindlin (fused): mu_s = {}, c_t = {}; rolling (fused): mu_r = {}, lever {}",
+                   t_.mu, t_.ct, r_.mu_r, r_.two_rstar ? "2 R*" : "R*");
     }
     void compute(ContactBatch& b) override {
         Vec3* xi = reinterpret_cast<Vec3*>(b.history[ht_]);
@@ -46,13 +48,14 @@ public:
         for_each_contact(b, [&](std::size_t k) {
             const std::size_t q = static_cast<std::size_t>(b.pair[k]);
             Real s;
-            const Real fn = hm::hertz_normal(b_.Estar[q], b_.beta[q], clamp, b.overlap[k], b.rstar[k],
-                                             b.mstar[k], b.vn[k], s);
+            const Real fn = hm::hertz_normal(b_.Estar[q], b_.beta[q], clamp, b.overlap[k],
+                                             b.rstar[k], b.mstar[k], b.vn[k], s);
             b.fn[k] += fn;
-            b.ft[k] += hm::mindlin_force(t_, mu_[q], b_.Gstar[q], b_.beta[q], xi[b.row[k]], b.normal[k],
-                                         b.vt[k], s, b.mstar[k], b.fn[k], b.dt);
-            b.tr[k] += hm::rolling_torque(r_, mu_r_[q], b_.Gstar[q], b_.beta[q], xr[b.row[k]], b.normal[k],
-                                          b.wrel[k], b.rstar[k], s, b.mstar[k], b.fn[k], b.dt);
+            b.ft[k] += hm::mindlin_force(t_, mu_[q], b_.Gstar[q], b_.beta[q], xi[b.row[k]],
+                                         b.normal[k], b.vt[k], s, b.mstar[k], b.fn[k], b.dt);
+            b.tr[k] +=
+                hm::rolling_torque(r_, mu_r_[q], b_.Gstar[q], b_.beta[q], xr[b.row[k]], b.normal[k],
+                                   b.wrel[k], b.rstar[k], s, b.mstar[k], b.fn[k], b.dt);
         });
     }
     Real potential_energy(const ContactBatch& b) const override {
@@ -63,7 +66,8 @@ public:
             const std::size_t q = static_cast<std::size_t>(b.pair[k]);
             const Real st = 8 * b_.Gstar[q] * std::sqrt(b.rstar[k] * b.overlap[k]);
             e += hm::hertz_energy(b_.Estar[q], b.overlap[k], b.rstar[k]) +
-                 0.5 * t_.ct * st * xi[b.row[k]].squaredNorm() + 0.5 * st * xr[b.row[k]].squaredNorm();
+                 0.5 * t_.ct * st * xi[b.row[k]].squaredNorm() +
+                 0.5 * st * xr[b.row[k]].squaredNorm();
         }
         return e;
     }

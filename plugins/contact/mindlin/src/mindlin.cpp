@@ -23,8 +23,9 @@ public:
         hist_ = ctx.history_id("mindlin_spring");
     }
     std::string report() const override {
-        return fmt::format("  mindlin: mu_s = {}, c_t = {}, damping {}, coulomb_test {}, {}", cfg_.mu,
-                           cfg_.ct, cfg_.damping ? "on" : "off", cfg_.total_test ? "total" : "spring",
+        return fmt::format("  mindlin: mu_s = {}, c_t = {}, damping {}, coulomb_test {}, {}",
+                           cfg_.mu, cfg_.ct, cfg_.damping ? "on" : "off",
+                           cfg_.total_test ? "total" : "spring",
                            cfg_.rescale ? "project_rescale" : "project");
     }
     void compute(ContactBatch& b) override {
@@ -32,8 +33,8 @@ public:
         for_each_contact(b, [&](std::size_t k) {
             const std::size_t q = static_cast<std::size_t>(b.pair[k]);
             const Real s = std::sqrt(b.rstar[k] * b.overlap[k]);
-            b.ft[k] += hm::mindlin_force(cfg_, mu_[q], gstar_[q], beta_[q], xi[b.row[k]], b.normal[k],
-                                         b.vt[k], s, b.mstar[k], b.fn[k], b.dt);
+            b.ft[k] += hm::mindlin_force(cfg_, mu_[q], gstar_[q], beta_[q], xi[b.row[k]],
+                                         b.normal[k], b.vt[k], s, b.mstar[k], b.fn[k], b.dt);
         });
     }
     Real potential_energy(const ContactBatch& b) const override {

@@ -30,8 +30,9 @@ public:
         for_each_contact(b, [&](std::size_t k) {
             const std::size_t q = static_cast<std::size_t>(b.pair[k]);
             const Real s = std::sqrt(b.rstar[k] * b.overlap[k]);
-            b.tr[k] += hm::rolling_torque(cfg_, mu_r_[q], gstar_[q], beta_[q], xr[b.row[k]], b.normal[k],
-                                          b.wrel[k], b.rstar[k], s, b.mstar[k], b.fn[k], b.dt);
+            b.tr[k] +=
+                hm::rolling_torque(cfg_, mu_r_[q], gstar_[q], beta_[q], xr[b.row[k]], b.normal[k],
+                                   b.wrel[k], b.rstar[k], s, b.mstar[k], b.fn[k], b.dt);
         });
     }
     Real potential_energy(const ContactBatch& b) const override {
@@ -39,7 +40,8 @@ public:
         Real e = 0;
         for (std::size_t k = 0; k < b.n; ++k) {
             const std::size_t q = static_cast<std::size_t>(b.pair[k]);
-            e += 0.5 * 8 * gstar_[q] * std::sqrt(b.rstar[k] * b.overlap[k]) * xr[b.row[k]].squaredNorm();
+            e += 0.5 * 8 * gstar_[q] * std::sqrt(b.rstar[k] * b.overlap[k]) *
+                 xr[b.row[k]].squaredNorm();
         }
         return e;
     }

@@ -41,5 +41,7 @@ private:
 };
 } // namespace
 
-GMIX_PLUGIN("plane", "0.1.0",
-            GMIX_GEOMETRY(Plane, "plane", "infinite plane wall (half-space), static or moving at constant velocity"))
+GMIX_PLUGIN(
+    "plane", "0.1.0",
+    GMIX_GEOMETRY(Plane, "plane",
+                  "infinite plane wall (half-space), static or moving at constant velocity"))

@@ -1,0 +1,9 @@
+#pragma once
+// gmix bench: benchmark scenes run from the command line, printing one table.
+#include <string>
+#include <vector>
+
+namespace gmix::bench {
+/// gmix bench accuracy [--out DIR] [--quick]: what time step and stiffness cost and buy.
+int accuracy(const std::vector<std::string>& args);
+} // namespace gmix::bench
