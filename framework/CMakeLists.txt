@@ -32,3 +32,12 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
   COMPATIBILITY ExactVersion)
 install(FILES ${PROJECT_BINARY_DIR}/gmixConfig.cmake ${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
   cmake/GmixPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gmix)
+
+# gmix::fit: the analysis fits (Ceres), used by observer plugins, not by the kernel.
+find_package(Ceres REQUIRED)
+add_library(gmixfit SHARED src/fit/fit.cpp)
+add_library(gmix::fit ALIAS gmixfit)
+target_link_libraries(gmixfit PUBLIC gmix PRIVATE Ceres::ceres)
+set_target_properties(gmixfit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME fit)
+install(TARGETS gmixfit EXPORT gmixTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -20,3 +20,5 @@ add_subdirectory(plugin-abi)
 add_subdirectory(integration)
 add_subdirectory(validation)
 add_subdirectory(contact-models)
+# plugin tests live next to their plugins
+add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/lacey/test ${PROJECT_BINARY_DIR}/plugin-tests/lacey)

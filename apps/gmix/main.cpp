@@ -182,7 +182,8 @@ int cmd_run(const Cli& cli, bool check_only) {
     fmt::print("  ns per particle-step {:.1f}\n",
                s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0);
     fmt::print("  neighbour rebuilds   {}\n", s.rebuilds);
-    fmt::print("  max overlap seen     {:.3g} R* (at the run-time checks)\n", scene->max_overlap_ratio());
+    fmt::print("  max overlap seen     {:.3g} R* (at the run-time checks)\n",
+               scene->max_overlap_ratio());
     fmt::print("  contacts at end      {} particle-particle, {} particle-wall (max {})\n", npp, npw,
                s.max_contacts);
     std::string ph;

@@ -81,6 +81,7 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
         std::vector<Real> radii;
         std::string placement;
         Vec3 lo, hi, vel;
+        Real spread = 0;
         std::vector<Vec3> positions, velocities;
         std::int64_t attempts;
         Real spacing;
@@ -89,7 +90,8 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
     Real rmax_all = 0;
     for (auto& p : groups) {
         p.set_component("particles");
-        Group g{p, 0, 0, {}, {}, {}, {}, {}, {}, {}, 0, 0};
+        Group g{};
+        g.p = p;
         const std::string sp = p.get<std::string>("species", any(), "species name (from species:)");
         g.species = -1;
         std::vector<std::string> names;
@@ -147,6 +149,8 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                 reg.fail("region.max must exceed region.min in x, y and z");
         }
         g.vel = p.get<Vec3>("velocity", Vec3::Zero(), any(), "initial velocity (m/s)");
+        g.spread = p.get<Real>("velocity_spread", 0.0, ge(0),
+                               "adds a uniform random velocity in [-a, a] to each component (m/s)");
         g.attempts = p.get<std::int64_t>("max_attempts", 2000, gt(0),
                                          "random placement: tries per particle before giving up");
         g.spacing =
@@ -230,6 +234,10 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             P.id[q] = static_cast<std::int64_t>(q);
             P.x[q] = pos[k];
             P.v[q] = g.velocities.empty() ? g.vel : g.velocities[k];
+            if (g.spread > 0) {
+                std::uniform_real_distribution<Real> us(-g.spread, g.spread);
+                P.v[q] += Vec3(us(rng), us(rng), us(rng));
+            }
             P.radius[q] = radii[k];
             P.mass[q] = 4.0 / 3.0 * std::numbers::pi * rho * std::pow(radii[k], 3);
             P.inv_mass[q] = 1.0 / P.mass[q];

@@ -10,3 +10,6 @@ add_test(NAME reference_docs_current COMMAND bash -c
 # benchmarks are never timed tests: CI only checks that the accuracy sweep and its plot run
 add_test(NAME bench_accuracy_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> bench accuracy --quick --out ${PROJECT_BINARY_DIR}/bench_smoke && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/bench/plot_accuracy.py ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.csv ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.png && test -s ${PROJECT_BINARY_DIR}/bench_smoke/accuracy.png && echo '1 passed, 0 failed'")
+# the M(t) plot script runs on a tiny results file
+add_test(NAME plot_lacey_smoke COMMAND bash -c
+  "$<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/mixing_box.yaml --out ${PROJECT_BINARY_DIR}/plot_smoke --set particles.0.count=40 --set particles.1.count=40 --set time.end=0.05 >/dev/null 2>&1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_lacey.py ${PROJECT_BINARY_DIR}/plot_smoke/results.h5 ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && test -s ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && echo '1 passed, 0 failed'")

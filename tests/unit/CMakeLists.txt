@@ -1,3 +1,5 @@
 gmix_test(test_params ../main.cpp test_params.cpp)
 gmix_test(test_neighbor ../main.cpp test_neighbor.cpp)
 gmix_test(test_stores ../main.cpp test_stores.cpp)
+gmix_test(test_fit ../main.cpp test_fit.cpp)
+target_link_libraries(test_fit PRIVATE gmix::fit)

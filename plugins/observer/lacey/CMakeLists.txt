@@ -1,0 +1,1 @@
+gmix_add_plugin(lacey SOURCES src/lacey.cpp LIBS gmix::fit)

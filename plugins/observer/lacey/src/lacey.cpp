@@ -1,0 +1,217 @@
+// lacey: the Lacey mixing index M(t') with equal-mass bins, axial or cross-sectional
+// (shared/spec/analysis.md section 1), and in finish() the Ceres fit of
+// M = 1 - exp(-(t' - t0)/tm) with one-sigma errors (section 2).
+#include "lacey_index.hpp"
+
+#include <gmix/fit/fit.hpp>
+#include <gmix/io/result_sink.hpp>
+#include <gmix/plugin/plugin.hpp>
+#include <gmix/scene/scene.hpp>
+
+#include <fmt/format.h>
+
+namespace {
+using namespace gmix;
+
+int axis_of(const std::string& a) {
+    return a == "x" ? 0 : a == "y" ? 1 : 2;
+}
+
+class Lacey final : public Observer {
+public:
+    explicit Lacey(Params& p) : sched_(parse_schedule(p, 1000)) {
+        mode_ =
+            p.choice("mode", "axial", {"axial", "cross_section"},
+                     "axial: bins along the axis; cross_section: cells in the plane normal to it");
+        axis_ = axis_of(p.choice("axis", "z", {"x", "y", "z"}, "the vessel axis"));
+        bins_ = p.get<int>("bins", 10, gt(1),
+                           "axial: S bins; cross_section: bins per direction (S = bins^2)");
+        source_ = p.choice("label_source", "species", {"species", "column"},
+                           "which particles are 'red': a species, or a non-zero integer column");
+        red_species_ = p.get<std::string>("red_species", "", any(),
+                                          "label_source species: the red species name");
+        column_ = p.get<std::string>("label_column", "", any(),
+                                     "label_source column: the per-particle integer column");
+        den_ = p.choice("denominator", "S-1", {"S-1", "S"},
+                        "sigma^2 denominator (S-1: the paper)") == "S"
+                   ? lacey::Denominator::s
+                   : lacey::Denominator::s_minus_1;
+        frozen_ =
+            p.choice("bin_mode", "dynamic", {"dynamic", "frozen"},
+                     "equal-mass bins recomputed at every sample, or edges frozen at the first") ==
+            "frozen";
+        t_label_ = p.get<Real>("t_label", 0.0, ge(0),
+                               "labelling time t_L (s): samples from t_L on, time t' = t - t_L");
+        do_fit_ = p.get<bool>("fit", true, any(), "fit the mixing time in finish()");
+        fopt_.threshold =
+            p.get<Real>("fit_threshold", 0.99, in_range_open_lo(0, 1), "threshold for t99");
+        fopt_.fit_end_factor = p.get<Real>("fit_end_factor", 0.0, ge(0),
+                                           "> 0: fit only t' <= factor x t'(M >= threshold)");
+        if (auto lo = p.maybe<Real>("fit_start_m", any(), "fit from the first t' with M >= this"))
+            fopt_.fit_start_m = *lo;
+        if (p.describing()) return;
+        if (source_ == "species" && red_species_.empty())
+            p.fail_key("red_species", "label_source species needs red_species: <species name>");
+        if (source_ == "column" && column_.empty())
+            p.fail_key("label_column", "label_source column needs label_column: <column name>");
+        where_ = p.where();
+    }
+    Schedule schedule() const override { return sched_; }
+    void bind(const BindContext& ctx) override {
+        if (source_ == "species") {
+            red_id_ = ctx.species_id(red_species_);
+            if (red_id_ < 0)
+                throw ConfigError(
+                    fmt::format("lacey: unknown red_species '{}' in {}", red_species_, where_));
+        } else if (!ctx.particles->column(column_)) {
+            throw ConfigError(fmt::format(
+                "lacey: no per-particle column '{}' (declared by a labelling component) "
+                "for {}",
+                column_, where_));
+        }
+    }
+    void sample(const SceneView& s, const StepInfo& info) override {
+        if (info.t + 1e-12 < t_label_) return;
+        const ParticleStore& P = s.particles();
+        const std::size_t n = P.size();
+        mass_.assign(P.mass.begin(), P.mass.end());
+        red_.resize(n);
+        if (source_ == "species")
+            for (std::size_t i = 0; i < n; ++i) red_[i] = P.species[i] == red_id_;
+        else {
+            const ExtraColumn* c = P.column(column_);
+            for (std::size_t i = 0; i < n; ++i) red_[i] = c->integer[i] != 0;
+        }
+        lacey::Result r;
+        if (mode_ == "axial") {
+            a_.resize(n);
+            for (std::size_t i = 0; i < n; ++i) a_[i] = P.x[i][axis_];
+            if (frozen_)
+                r = frozen_axial();
+            else
+                r = lacey::axial(a_, mass_, red_, bins_, den_);
+        } else {
+            const int u = axis_ == 0 ? 1 : 0, v = axis_ == 2 ? 1 : 2;
+            a_.resize(n);
+            b_.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                a_[i] = P.x[i][u];
+                b_[i] = P.x[i][v];
+            }
+            if (frozen_)
+                r = frozen_cross();
+            else
+                r = lacey::cross_section(a_, b_, mass_, red_, bins_, bins_, den_);
+        }
+        t_.push_back(info.t - t_label_);
+        m_.push_back(r.M);
+        s2_.push_back(r.sigma2);
+        nm_.push_back(r.n_mean);
+        se_.push_back(r.s_eff);
+        f_.push_back(r.f);
+    }
+    void finish(ResultSink& out) override {
+        out.write_table("", {"t", "M", "sigma2", "n_mean", "S_eff", "f"},
+                        {t_, m_, s2_, nm_, se_, f_});
+        out.attr("", "mode", mode_);
+        out.attr("", "axis", std::string(1, "xyz"[axis_]));
+        out.attr("", "bins", static_cast<Real>(mode_ == "axial" ? bins_ : bins_ * bins_));
+        out.attr("", "denominator", std::string(den_ == lacey::Denominator::s ? "S" : "S-1"));
+        out.attr("", "bin_mode", std::string(frozen_ ? "frozen" : "dynamic"));
+        out.attr("", "weighting",
+                 std::string("mass: equal-mass bins, mass fractions; sigma0^2 = f(1-f), "
+                             "sigma_r^2 = f(1-f)/n_mean, f from the same particles"));
+        out.attr("", "labels",
+                 source_ == "species" ? "species " + red_species_ : "column " + column_);
+        out.attr("", "t_label", t_label_);
+        out.attr("", "units",
+                 std::string("t: s since t_label; M, sigma2, f: -; n_mean: particles per bin"));
+        if (!do_fit_) return;
+        const fit::MixingFit f = fit::fit_mixing(t_, m_, fopt_);
+        out.attr("fit", "model", std::string("M = 1 - exp(-(t - t0) / tm)"));
+        out.attr("fit", "status", std::string(fit::status_name(f.status)));
+        out.attr("fit", "message", f.message);
+        for (auto [k, v] : {std::pair<const char*, Real>{"tm", f.tm},
+                            {"sigma_tm", f.sigma_tm},
+                            {"t0", f.t0},
+                            {"sigma_t0", f.sigma_t0},
+                            {"rho", f.rho},
+                            {"s2", f.s2},
+                            {"R2", f.r2},
+                            {"t99_fit", f.t99},
+                            {"n_points", static_cast<Real>(f.n)},
+                            {"dropped", static_cast<Real>(f.dropped)},
+                            {"t_start", f.t_start},
+                            {"t_end", f.t_end},
+                            {"threshold", fopt_.threshold}})
+            out.attr("fit", k, v);
+        out.attr("fit", "t_threshold", fit::first_crossing(t_, m_, fopt_.threshold));
+    }
+
+private:
+    lacey::Result frozen_axial() {
+        if (edges_.empty()) {
+            std::vector<int> bin(a_.size());
+            std::vector<std::size_t> idx(a_.size());
+            std::iota(idx.begin(), idx.end(), 0);
+            lacey::equal_mass_bins(a_, mass_, idx, bins_, bin);
+            edges_.assign(static_cast<std::size_t>(bins_), -kInf);
+            for (std::size_t i = 0; i < a_.size(); ++i)
+                edges_[static_cast<std::size_t>(bin[i])] =
+                    std::max(edges_[static_cast<std::size_t>(bin[i])], a_[i]);
+            for (std::size_t b = 1; b < edges_.size(); ++b)
+                edges_[b] = std::max(edges_[b], edges_[b - 1]);
+            edges_.back() = kInf;
+        }
+        std::vector<int> bin(a_.size());
+        for (std::size_t i = 0; i < a_.size(); ++i) bin[i] = lacey::bin_by_edges(a_[i], edges_);
+        return lacey::index(bin, mass_, red_, bins_, den_);
+    }
+    lacey::Result frozen_cross() {
+        const std::size_t S = static_cast<std::size_t>(bins_);
+        if (edges_.empty()) {
+            std::vector<int> cells;
+            lacey::cross_section(a_, b_, mass_, red_, bins_, bins_, den_, &cells);
+            edges_.assign(S, -kInf);
+            cell_edges_.assign(S, std::vector<Real>(S, -kInf));
+            for (std::size_t i = 0; i < a_.size(); ++i) {
+                const std::size_t s = static_cast<std::size_t>(cells[i]) / S,
+                                  c = static_cast<std::size_t>(cells[i]) % S;
+                edges_[s] = std::max(edges_[s], a_[i]);
+                cell_edges_[s][c] = std::max(cell_edges_[s][c], b_[i]);
+            }
+            for (std::size_t s = 0; s < S; ++s) {
+                if (s > 0) edges_[s] = std::max(edges_[s], edges_[s - 1]);
+                for (std::size_t c = 1; c < S; ++c)
+                    cell_edges_[s][c] = std::max(cell_edges_[s][c], cell_edges_[s][c - 1]);
+                cell_edges_[s].back() = kInf;
+            }
+            edges_.back() = kInf;
+        }
+        std::vector<int> bin(a_.size());
+        for (std::size_t i = 0; i < a_.size(); ++i) {
+            const int s = lacey::bin_by_edges(a_[i], edges_);
+            bin[i] =
+                s * bins_ + lacey::bin_by_edges(b_[i], cell_edges_[static_cast<std::size_t>(s)]);
+        }
+        return lacey::index(bin, mass_, red_, bins_ * bins_, den_);
+    }
+
+    Schedule sched_;
+    std::string mode_, source_, red_species_, column_, where_;
+    int axis_ = 2, bins_ = 10, red_id_ = -1;
+    lacey::Denominator den_ = lacey::Denominator::s_minus_1;
+    bool frozen_ = false, do_fit_ = true;
+    Real t_label_ = 0;
+    fit::MixingFitOptions fopt_;
+    std::vector<Real> a_, b_, mass_, edges_;
+    std::vector<std::vector<Real>> cell_edges_;
+    std::vector<int> red_;
+    std::vector<Real> t_, m_, s2_, nm_, se_, f_;
+};
+} // namespace
+
+GMIX_PLUGIN("lacey", "0.1.0",
+            GMIX_OBSERVER(Lacey, "lacey",
+                          "Lacey mixing index (axial or cross-section, equal-mass bins) and the "
+                          "mixing-time fit with one-sigma errors"))

@@ -1,0 +1,185 @@
+// The Lacey index with known answers (shared/spec/analysis.md section 1, tests a-e), and the
+// observer in situ with its fit.
+#include <doctest/doctest.h>
+#include <gmix/io/result_sink.hpp>
+#include <gmix/testing/harness.hpp>
+
+#include "lacey_index.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+using namespace gmix;
+using namespace gmix::lacey;
+
+TEST_CASE("(a) perfectly segregated labels give M_seg = -n/((S-1)(n-1)); the S variant gives 0") {
+    const std::size_t N = 10000;
+    std::vector<Real> z(N), m(N, 1.0);
+    std::vector<int> red(N);
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<Real> u(0, 1);
+    for (auto& x : z) x = u(rng);
+    std::vector<Real> sorted = z;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < N; ++i) red[i] = z[i] < sorted[N / 2];
+    const Result r = axial(z, m, red, 10, Denominator::s_minus_1);
+    const Real n = 1000.0;
+    CHECK(r.M == doctest::Approx(-n / (9 * (n - 1))).epsilon(1e-12));
+    CHECK(axial(z, m, red, 10, Denominator::s).M == doctest::Approx(0.0).epsilon(1e-12).scale(1));
+    CHECK(std::fabs(axial(z, m, red, 10, Denominator::s).M) < 1e-12);
+}
+
+TEST_CASE("(b) random labels: E[M] = 1 with S-1, 1 + 1/(S(n-1)) with S, axial S = 10 and "
+          "cross-section S = 100") {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<Real> u(0, 1);
+    std::bernoulli_distribution coin(0.5);
+    const std::size_t N = 4000;
+    std::vector<Real> x(N), y(N), z(N), m(N, 1.0);
+    for (std::size_t i = 0; i < N; ++i) {
+        x[i] = u(rng);
+        y[i] = u(rng);
+        z[i] = u(rng);
+    }
+    for (int mode = 0; mode < 2; ++mode) {
+        const int S = mode == 0 ? 10 : 100;
+        const Real n = static_cast<Real>(N) / S;
+        std::vector<Real> a1, a2;
+        for (int d = 0; d < 400; ++d) {
+            std::vector<int> red(N);
+            for (auto& r : red) r = coin(rng);
+            if (mode == 0) {
+                a1.push_back(axial(z, m, red, S, Denominator::s_minus_1).M);
+                a2.push_back(axial(z, m, red, S, Denominator::s).M);
+            } else {
+                a1.push_back(cross_section(x, y, m, red, 10, 10, Denominator::s_minus_1).M);
+                a2.push_back(cross_section(x, y, m, red, 10, 10, Denominator::s).M);
+            }
+        }
+        auto mean_sd = [](const std::vector<Real>& v) {
+            Real mu = 0, s = 0;
+            for (Real a : v) mu += a;
+            mu /= static_cast<Real>(v.size());
+            for (Real a : v) s += (a - mu) * (a - mu);
+            return std::pair<Real, Real>{mu, std::sqrt(s / static_cast<Real>(v.size() - 1))};
+        };
+        const auto [m1, s1] = mean_sd(a1);
+        const auto [m2, s2] = mean_sd(a2);
+        INFO("S = " << S << ": mean M (S-1) " << m1 << " +- " << s1 / 20 << ", (S) " << m2);
+        CHECK(std::fabs(m1 - 1.0) < 3 * s1 / 20);
+        CHECK(std::fabs(m2 - (1.0 + 1.0 / (S * (n - 1)))) < 3 * s2 / 20);
+    }
+}
+
+TEST_CASE("(c) a hand-computed 3-bin case") {
+    // 9 equal particles, bins {1,2,3} {4,5,6} {7,8,9}, red {1,2,4}: f_b = 2/3, 1/3, 0, f = 1/3,
+    // sigma^2 = 1/9, sigma0^2 = 2/9, n = 3, sigma_r^2 = 2/27  ->  M = (1/9 - 2/9)/(2/27 - 2/9) =
+    // 3/4
+    std::vector<Real> z{5, 1, 9, 2, 7, 4, 3, 8, 6}, m(9, 2.0);
+    std::vector<int> red(9, 0);
+    for (std::size_t i = 0; i < 9; ++i) red[i] = (z[i] == 1 || z[i] == 2 || z[i] == 4);
+    const Result r = axial(z, m, red, 3, Denominator::s_minus_1);
+    CHECK(r.M == doctest::Approx(0.75).epsilon(1e-12));
+    CHECK(r.sigma2 == doctest::Approx(1.0 / 9).epsilon(1e-12));
+    CHECK(r.f == doctest::Approx(1.0 / 3).epsilon(1e-12));
+    CHECK(r.n_mean == 3);
+    CHECK(r.s_eff == 3);
+}
+
+TEST_CASE("(d) equal-mass bins hold equal mass within one particle mass, polydisperse") {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<Real> u(0, 1), ur(0.5e-3, 2.5e-3);
+    const std::size_t N = 5000;
+    std::vector<Real> x(N), y(N), m(N);
+    Real mmax = 0, mt = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+        x[i] = u(rng);
+        y[i] = u(rng);
+        const Real r = ur(rng);
+        m[i] = r * r * r;
+        mmax = std::max(mmax, m[i]);
+        mt += m[i];
+    }
+    std::vector<int> bin(N);
+    std::vector<std::size_t> idx(N);
+    std::iota(idx.begin(), idx.end(), 0);
+    equal_mass_bins(x, m, idx, 10, bin);
+    std::vector<Real> mb(10, 0);
+    for (std::size_t i = 0; i < N; ++i) mb[static_cast<std::size_t>(bin[i])] += m[i];
+    for (Real b : mb) CHECK(std::fabs(b - mt / 10) <= mmax);
+    std::vector<int> cells;
+    std::vector<int> red(N, 0);
+    cross_section(x, y, m, red, 10, 10, Denominator::s_minus_1, &cells);
+    std::vector<Real> mc(100, 0);
+    for (std::size_t i = 0; i < N; ++i) mc[static_cast<std::size_t>(cells[i])] += m[i];
+    for (Real c : mc) CHECK(std::fabs(c - mt / 100) <= 2 * mmax);
+}
+
+TEST_CASE("(e) permuting the particles leaves M unchanged; empty bins are dropped") {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<Real> u(0, 1);
+    const std::size_t N = 2000;
+    std::vector<Real> z(N), m(N);
+    std::vector<int> red(N);
+    for (std::size_t i = 0; i < N; ++i) {
+        z[i] = u(rng);
+        m[i] = 0.5 + u(rng);
+        red[i] = z[i] + 0.3 * u(rng) < 0.6;
+    }
+    const Real M0 = axial(z, m, red, 10, Denominator::s_minus_1).M;
+    std::vector<std::size_t> perm(N);
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    std::vector<Real> z2(N), m2(N);
+    std::vector<int> r2(N);
+    for (std::size_t i = 0; i < N; ++i) {
+        z2[i] = z[perm[i]];
+        m2[i] = m[perm[i]];
+        r2[i] = red[perm[i]];
+    }
+    CHECK(axial(z2, m2, r2, 10, Denominator::s_minus_1).M == doctest::Approx(M0).epsilon(1e-12));
+    // fewer particles than bins: S_eff < S; one particle: NaN
+    const Result few = axial({0.1, 0.2, 0.3}, {1, 1, 1}, {1, 0, 0}, 10, Denominator::s_minus_1);
+    CHECK(few.s_eff == 3);
+    CHECK(std::isnan(axial({0.1}, {1}, {1}, 10, Denominator::s_minus_1).M));
+}
+
+TEST_CASE("in situ: both modes and the fit on a mixing granular gas, stored in results.h5") {
+    const std::string out = (std::filesystem::temp_directory_path() / "gmix_lacey_test").string();
+    std::filesystem::remove_all(out);
+    testing::Harness h(R"(
+time: {dt: 1.0e-5, end: 0.4}
+gravity: [0, 0, 0]
+species: [{name: red, density: 2500}, {name: blue, density: 2500}]
+particles:
+  - {species: red, count: 250, radius: 0.8e-3, velocity_spread: 1.0, region: {min: [0, 0, 0], max: [0.01, 0.02, 0.02]}}
+  - {species: blue, count: 250, radius: 0.8e-3, velocity_spread: 1.0, region: {min: [0.01, 0, 0], max: [0.02, 0.02, 0.02]}}
+contact: {model: linear_spring_dashpot, kn: 2000, restitution: 1.0, mu_s: 0}
+geometry: [{model: box, min: [0, 0, 0], max: [0.02, 0.02, 0.02]}]
+observers:
+  - {model: lacey, name: ax, mode: axial, axis: x, red_species: red, interval: 0.005}
+  - {model: lacey, name: xs, mode: cross_section, axis: z, bins: 4, red_species: red, interval: 0.005, bin_mode: frozen}
+)",
+                       {}, {}, true, out);
+    h.scene->run();
+    const std::string f = out + "/results.h5";
+    const auto M = read_dataset(f, "/observers/ax/M");
+    REQUIRE(M.size() == 81);
+    CHECK(M.front() < -0.05); // segregated start (about -1/9 - ...)
+    CHECK(M.back() > 0.8);    // mixed at the end
+    CHECK(read_attr_string(f, "/observers/ax/fit", "status") == "converged");
+    const Real tm = read_attr_real(f, "/observers/ax/fit", "tm");
+    const Real stm = read_attr_real(f, "/observers/ax/fit", "sigma_tm");
+    CHECK(tm > 0.01);
+    CHECK(tm < 0.3);
+    CHECK(stm > 0);
+    CHECK(stm < 0.2 * tm);
+    CHECK(read_attr_string(f, "/observers/ax", "denominator") == "S-1");
+    CHECK(read_attr_real(f, "/observers/xs", "bins") == 16);
+    CHECK(read_attr_string(f, "/observers/xs", "bin_mode") == "frozen");
+    const auto Mx = read_dataset(f, "/observers/xs/M");
+    CHECK(Mx.size() == 81);
+    CHECK(Mx.back() > Mx.front());
+    std::filesystem::remove_all(out);
+}
