@@ -72,22 +72,21 @@ bool hits_geometry(const std::vector<Geometry*>& geoms, const Vec3& x, Real r) {
 
 } // namespace
 
-void place_particles(std::vector<Params>& groups, const std::vector<Species>& species,
-                     const std::vector<Geometry*>& geoms, ParticleStore& P, std::mt19937_64& rng) {
-    struct Group {
-        Params p;
-        int species;
-        std::int64_t count;
-        std::vector<Real> radii;
-        std::string placement;
-        Vec3 lo, hi, vel;
-        Real spread = 0;
-        std::vector<Vec3> positions, velocities;
-        std::int64_t attempts;
-        Real spacing;
-    };
-    std::vector<Group> gs;
-    Real rmax_all = 0;
+Real cylinder_fill_level(Real f, Real R) {
+    f = std::clamp<Real>(f, 0, 1);
+    Real lo = 0, hi = 2 * std::numbers::pi;
+    for (int k = 0; k < 100; ++k) {
+        const Real mid = 0.5 * (lo + hi);
+        if ((mid - std::sin(mid)) / (2 * std::numbers::pi) < f)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return -R * std::cos(0.25 * (lo + hi));
+}
+
+void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& species,
+                     std::mt19937_64& rng) {
     for (auto& p : groups) {
         p.set_component("particles");
         Group g{};
@@ -108,9 +107,13 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                                    n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n),
                                    all.empty() ? "(none: add a species: list)" : all));
         }
+        const Real rho = species[static_cast<std::size_t>(g.species)].density;
         g.placement = p.choice("placement", "random", {"random", "lattice", "explicit"},
                                "random non-overlapping fill, a simple cubic lattice, or explicit "
                                "positions");
+        // how many: count, mass or solid_volume (explicit: the positions)
+        std::optional<std::int64_t> count;
+        std::optional<Real> volume;
         if (g.placement == "explicit") {
             g.positions =
                 p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
@@ -121,30 +124,95 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             if (!g.velocities.empty() && g.velocities.size() != g.positions.size())
                 p.fail_key("velocities", fmt::format("has {} entries for {} positions",
                                                      g.velocities.size(), g.positions.size()));
-            g.count = static_cast<std::int64_t>(g.positions.size());
+            count = static_cast<std::int64_t>(g.positions.size());
             p.consume("count");
         } else {
-            g.count = p.get<std::int64_t>("count", gt(0), "number of particles");
+            count = p.maybe<std::int64_t>("count", gt(0), "number of particles");
+            const auto mass =
+                p.maybe<Real>("mass", gt(0), "total particle mass (kg), instead of count");
+            const auto sv =
+                p.maybe<Real>("solid_volume", gt(0), "total solid volume (m^3), instead of count");
+            if ((count.has_value() + mass.has_value() + sv.has_value()) != 1)
+                p.fail("give exactly one of count, mass (kg) or solid_volume (m^3)");
+            if (mass) volume = *mass / rho;
+            if (sv) volume = *sv;
         }
-        // radius: a number (fixed) or {uniform: [r_min, r_max]}
-        Params rp = p.child("radius", "m: a number, or {uniform: [r_min, r_max]}");
+        // radius: a number, {uniform: [r_min, r_max]}, {psd: {...}} or {classes: {...}}
         if (!p.has("radius"))
-            p.fail("missing required key 'radius' (m: a number or {uniform: [min, max]})");
+            p.fail("missing required key 'radius' (m: a number, {uniform: [min, max]}, {psd: ...} "
+                   "or {classes: ...})");
+        Params rp = p.child(
+            "radius", "m: a number, {uniform: [r_min, r_max]}, {psd: {...}}, {classes: {...}}");
+        auto fixed_count = [&]() -> std::size_t {
+            if (!count)
+                p.fail("mass or solid_volume needs a size distribution; with a fixed radius give "
+                       "count");
+            return static_cast<std::size_t>(*count);
+        };
         if (rp.is_scalar()) {
             const Real r = p.get<Real>("radius", gt(0), "radius (m)");
-            g.radii.assign(static_cast<std::size_t>(g.count), r);
-        } else {
+            std::size_t n = 0;
+            if (count)
+                n = static_cast<std::size_t>(*count);
+            else
+                n = static_cast<std::size_t>(std::max<Real>(
+                    1, std::llround(*volume / (4.0 / 3.0 * std::numbers::pi * r * r * r))));
+            g.radii.assign(n, r);
+            g.r_min_bound = r;
+        } else if (rp.has("uniform")) {
             const std::vector<Real> u = rp.get<std::vector<Real>>(
                 "uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
             if (u.size() != 2 || u[0] > u[1])
                 rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
             std::uniform_real_distribution<Real> dist(u[0], u[1]);
-            for (std::int64_t k = 0; k < g.count; ++k) g.radii.push_back(dist(rng));
+            const std::size_t n = fixed_count();
+            for (std::size_t k = 0; k < n; ++k) g.radii.push_back(dist(rng));
+            g.r_min_bound = u[0];
+        } else if (rp.has("psd") || rp.has("classes")) {
+            if (rp.has("psd")) {
+                Params q = rp.child("psd", "cumulative volume table");
+                const auto d = q.get<std::vector<Real>>("d", gt(0), "diameters (m), ascending");
+                const auto q3 =
+                    q.get<std::vector<Real>>("Q3", in_range(0, 1), "cumulative volume fractions");
+                const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+                const std::string lt = q.choice("lower_tail", "linear", {"linear", "clip"},
+                                                "below d_1: linear to 2 d_1 - d_2, or none");
+                const std::string ut =
+                    q.choice("upper_tail", "point_mass", {"point_mass", "linear"},
+                             "above d_n: a point mass at d_n, or linear to 2 d_n - d_(n-1)");
+                const std::string cv = q.choice("conversion", "exact", {"exact", "mercury_approx"},
+                                                "volume -> number conversion");
+                try {
+                    g.psd = Psd::from_table(d, q3, s, lt, ut, cv);
+                } catch (const ConfigError& e) {
+                    q.fail(e.what());
+                }
+            } else {
+                Params q = rp.child("classes", "discrete diameters");
+                const auto d = q.get<std::vector<Real>>("diameter", gt(0), "class diameters (m)");
+                const auto v = q.get<std::vector<Real>>("volume_fraction", ge(0),
+                                                        "volume fraction of each class");
+                const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+                try {
+                    g.psd = Psd::from_classes(d, v, s);
+                } catch (const ConfigError& e) {
+                    q.fail(e.what());
+                }
+            }
+            std::vector<Real> dia = count ? g.psd->sample(static_cast<std::size_t>(*count), rng)
+                                          : g.psd->sample_volume(*volume, rng);
+            for (Real x : dia) g.radii.push_back(0.5 * x);
+            g.r_min_bound = 0.5 * g.psd->d_min();
+        } else {
+            rp.fail("radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
+                    "{classes: {diameter, volume_fraction}}");
         }
         if (g.placement != "explicit") {
             Params reg = p.child("region", "box to fill (random, lattice)");
             g.lo = reg.get<Vec3>("min", any(), "lower corner (m)");
             g.hi = reg.get<Vec3>("max", any(), "upper corner (m)");
+            g.cyl_radius = reg.get<Real>("cylinder_radius", 0.0, ge(0),
+                                         "> 0: also inside this cylinder about the z axis (m)");
             if (!((g.hi - g.lo).array() > 0).all())
                 reg.fail("region.max must exceed region.min in x, y and z");
         }
@@ -155,23 +223,80 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
                                          "random placement: tries per particle before giving up");
         g.spacing =
             p.get<Real>("spacing", 0.0, ge(0), "lattice spacing (m); 0: 2.02 x the largest radius");
-        for (Real r : g.radii) rmax_all = std::max(rmax_all, r);
-        gs.push_back(std::move(g));
+        if (p.has("insert")) {
+            Params q = p.child("insert", "insert during the run, in batches");
+            g.dynamic = true;
+            if (g.placement != "random") q.fail("insert: needs placement: random");
+            g.start = q.get<Real>("start", 0.0, ge(0), "time of the first batch (s)");
+            g.interval = q.get<Real>("interval", 0.01, gt(0), "time between batches (s)");
+            g.duration =
+                q.get<Real>("duration", 0.0, ge(0),
+                            "spread the list over this time (s); 0: as many as fit per batch");
+            g.per_event = static_cast<std::size_t>(q.get<std::int64_t>(
+                "per_batch", 0, ge(0), "particles per batch; 0: from duration"));
+            g.wall_margin =
+                q.get<Real>("wall_margin", 0.0, ge(0), "extra clearance from every wall (m)");
+            g.fill_floor =
+                q.get<bool>("fill_floor", false, any(),
+                            "raise the region floor with the flat fill level of a horizontal "
+                            "cylinder (hsbr.md section 7)");
+            g.fill_phi = q.get<Real>("fill_solid_fraction", 0.55, in_range_open_lo(0, 1),
+                                     "solid fraction of the settled bulk for the fill level");
+            g.fill_radius =
+                q.get<Real>("fill_radius", 0.0, ge(0), "cylinder radius for the fill level (m)");
+            g.fill_length =
+                q.get<Real>("fill_length", 0.0, ge(0), "cylinder length for the fill level (m)");
+            if (g.fill_floor && (g.fill_radius <= 0 || g.fill_length <= 0))
+                q.fail("fill_floor needs fill_radius and fill_length (m)");
+            g.attempts = p.get<std::int64_t>("max_attempts", 2000, gt(0), "");
+            if (g.per_event == 0) {
+                const Real events =
+                    g.duration > 0 ? std::max<Real>(1, std::floor(g.duration / g.interval)) : 1;
+                g.per_event =
+                    static_cast<std::size_t>(std::ceil(static_cast<Real>(g.radii.size()) / events));
+            }
+            g.next_time = g.start;
+        } else if (g.placement != "explicit") {
+            std::sort(g.radii.begin(), g.radii.end(), std::greater<>()); // largest first fills best
+        }
+        groups_.push_back(std::move(g));
     }
-    for (const auto& s : P.radius) rmax_all = std::max(rmax_all, s);
-    if (gs.empty()) return;
+}
 
-    PlacedGrid grid(2 * rmax_all);
+namespace {
+struct Sampler {
+    const Inserter::Group& g;
+    std::mt19937_64& rng;
+    Real floor_y;
+    bool draw(Real r, Vec3& c) {
+        const Real ylo = std::max(g.lo[1], floor_y);
+        if (g.hi[0] - g.lo[0] <= 2 * r || g.hi[1] - ylo <= 2 * r || g.hi[2] - g.lo[2] <= 2 * r)
+            return false;
+        std::uniform_real_distribution<Real> ux(g.lo[0] + r, g.hi[0] - r), uy(ylo + r, g.hi[1] - r),
+            uz(g.lo[2] + r, g.hi[2] - r);
+        c = Vec3(ux(rng), uy(rng), uz(rng));
+        if (g.cyl_radius > 0 && std::hypot(c.x(), c.y()) > g.cyl_radius - r) return false;
+        return true;
+    }
+};
+} // namespace
+
+void Inserter::place_initial(const std::vector<Geometry*>& geoms, ParticleStore& P,
+                             const std::vector<Species>& species, std::mt19937_64& rng) {
+    Real rmax_all = 0;
+    for (const auto& g : groups_)
+        for (Real r : g.radii) rmax_all = std::max(rmax_all, r);
+    for (const auto& s : P.radius) rmax_all = std::max(rmax_all, s);
+    PlacedGrid grid(2 * std::max<Real>(rmax_all, 1e-12));
     for (std::size_t k = 0; k < P.size(); ++k) grid.add(P.x[k], P.radius[k], k);
 
-    for (auto& g : gs) {
+    for (auto& g : groups_) {
+        if (g.dynamic) continue;
         const Real rho = species[static_cast<std::size_t>(g.species)].density;
-        std::vector<Real> radii = g.radii;
-        if (g.placement != "explicit") std::sort(radii.begin(), radii.end(), std::greater<>());
+        std::vector<Real>& radii = g.radii;
         std::vector<Vec3> pos;
         if (g.placement == "explicit") {
-            // given as is: overlapping states are the user's choice (e.g. test fixtures)
-            pos = g.positions;
+            pos = g.positions; // given as is: overlapping states are the user's choice
         } else if (g.placement == "lattice") {
             const Real a = g.spacing > 0 ? g.spacing : 2.02 * radii.front();
             const Real r0 = radii.front();
@@ -182,49 +307,45 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             if (g.hi[0] - g.lo[0] < 2 * r0 || g.hi[1] - g.lo[1] < 2 * r0 ||
                 g.hi[2] - g.lo[2] < 2 * r0)
                 nd = {0, 0, 0};
-            // fill bottom-up along y, then x, then z
-            for (std::int64_t y = 0; y < nd[1] && static_cast<std::int64_t>(pos.size()) < g.count;
-                 ++y)
-                for (std::int64_t z = 0;
-                     z < nd[2] && static_cast<std::int64_t>(pos.size()) < g.count; ++z)
-                    for (std::int64_t x = 0;
-                         x < nd[0] && static_cast<std::int64_t>(pos.size()) < g.count; ++x) {
+            const std::size_t want = radii.size();
+            for (std::int64_t y = 0; y < nd[1] && pos.size() < want; ++y)
+                for (std::int64_t z = 0; z < nd[2] && pos.size() < want; ++z)
+                    for (std::int64_t x = 0; x < nd[0] && pos.size() < want; ++x) {
                         const Vec3 c = g.lo + Vec3(r0 + a * static_cast<Real>(x),
                                                    r0 + a * static_cast<Real>(y),
                                                    r0 + a * static_cast<Real>(z));
                         const Real r = radii[pos.size()];
+                        if (g.cyl_radius > 0 && std::hypot(c.x(), c.y()) > g.cyl_radius - r)
+                            continue;
                         if (grid.overlaps(c, r, rmax_all) || hits_geometry(geoms, c, r)) continue;
                         grid.add(c, r, P.size() + pos.size());
                         pos.push_back(c);
                     }
-            if (static_cast<std::int64_t>(pos.size()) < g.count)
+            if (pos.size() < want)
                 g.p.fail(
                     fmt::format("cannot place {} particles on a lattice of spacing {} m in the "
                                 "region: only {} fit ({} x {} x {} sites, less those blocked "
                                 "by walls or particles); enlarge the region or lower count",
-                                g.count, a, pos.size(), nd[0], nd[1], nd[2]));
+                                want, a, pos.size(), nd[0], nd[1], nd[2]));
         } else {
+            Sampler smp{g, rng, -kInf};
             for (std::size_t k = 0; k < radii.size(); ++k) {
                 const Real r = radii[k];
-                std::uniform_real_distribution<Real> ux(g.lo[0] + r, g.hi[0] - r);
-                std::uniform_real_distribution<Real> uy(g.lo[1] + r, g.hi[1] - r);
-                std::uniform_real_distribution<Real> uz(g.lo[2] + r, g.hi[2] - r);
                 bool ok = false;
-                if ((g.hi - g.lo).minCoeff() > 2 * r) {
-                    for (std::int64_t t = 0; t < g.attempts && !ok; ++t) {
-                        const Vec3 c(ux(rng), uy(rng), uz(rng));
-                        if (grid.overlaps(c, r, rmax_all) || hits_geometry(geoms, c, r)) continue;
-                        grid.add(c, r, P.size() + pos.size());
-                        pos.push_back(c);
-                        ok = true;
-                    }
+                for (std::int64_t t = 0; t < g.attempts && !ok; ++t) {
+                    Vec3 c;
+                    if (!smp.draw(r, c)) continue;
+                    if (grid.overlaps(c, r, rmax_all) || hits_geometry(geoms, c, r)) continue;
+                    grid.add(c, r, P.size() + pos.size());
+                    pos.push_back(c);
+                    ok = true;
                 }
                 if (!ok)
                     g.p.fail(fmt::format("cannot place {} non-overlapping particles in the region: "
                                          "only {} fit after {} random tries for the next one; "
                                          "enlarge the region, lower count, or use placement: "
                                          "lattice",
-                                         g.count, pos.size(), g.attempts));
+                                         radii.size(), pos.size(), g.attempts));
             }
         }
         const std::size_t base = P.size();
@@ -243,7 +364,130 @@ void place_particles(std::vector<Params>& groups, const std::vector<Species>& sp
             P.inv_mass[q] = 1.0 / P.mass[q];
             P.species[q] = g.species;
         }
+        g.next = pos.size();
     }
+}
+
+bool Inserter::pending() const {
+    for (const auto& g : groups_)
+        if (g.dynamic && g.next < g.radii.size()) return true;
+    return false;
+}
+
+bool Inserter::due(Real t) const {
+    for (const auto& g : groups_)
+        if (g.dynamic && g.next < g.radii.size() && t + 1e-12 >= g.next_time) return true;
+    return false;
+}
+
+std::size_t Inserter::insert_due(Real t, const std::vector<Geometry*>& geoms, ParticleStore& P,
+                                 const std::vector<Species>& species, std::mt19937_64& rng,
+                                 const Vec3& gv) {
+    std::size_t added = 0;
+    for (auto& g : groups_) {
+        if (!g.dynamic || g.next >= g.radii.size() || t + 1e-12 < g.next_time) continue;
+        g.next_time += g.interval;
+        ++g.events;
+        Real rmax = 0;
+        for (Real r : P.radius) rmax = std::max(rmax, r);
+        for (Real r : g.radii) rmax = std::max(rmax, r);
+        PlacedGrid grid(2 * rmax);
+        for (std::size_t k = 0; k < P.size(); ++k) grid.add(P.x[k], P.radius[k], k);
+        Real floor_y = -kInf;
+        if (g.fill_floor) {
+            const Real f = g.inserted_solid / g.fill_phi /
+                           (std::numbers::pi * g.fill_radius * g.fill_radius * g.fill_length);
+            floor_y = cylinder_fill_level(f, g.fill_radius) + 2 * rmax;
+        }
+        Sampler smp{g, rng, floor_y};
+        const std::size_t want = std::min(g.per_event, g.radii.size() - g.next);
+        std::size_t fails = 0;
+        const Real rho = species[static_cast<std::size_t>(g.species)].density;
+        for (std::size_t k = 0; k < want && fails < 20; ++k) {
+            const Real r = g.radii[g.next];
+            bool ok = false;
+            Vec3 c;
+            for (std::int64_t a = 0; a < g.attempts && !ok; ++a) {
+                if (!smp.draw(r, c)) continue;
+                if (grid.overlaps(c, r, rmax) || hits_geometry(geoms, c, r + g.wall_margin))
+                    continue;
+                ok = true;
+            }
+            if (!ok) {
+                ++fails;
+                continue;
+            }
+            grid.add(c, r, P.size());
+            const std::size_t q = P.size();
+            P.resize(q + 1);
+            P.id[q] = static_cast<std::int64_t>(q);
+            P.x[q] = c;
+            P.v[q] = g.vel;
+            P.radius[q] = r;
+            P.mass[q] = 4.0 / 3.0 * std::numbers::pi * rho * r * r * r;
+            P.inv_mass[q] = 1.0 / P.mass[q];
+            P.species[q] = g.species;
+            P.f[q] = P.mass[q] * gv;
+            if (P.has_rotation()) {
+                P.inertia[q] = 0.4 * P.mass[q] * r * r;
+                P.inv_inertia[q] = 1.0 / P.inertia[q];
+            }
+            g.inserted_solid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+            ++g.next;
+            ++added;
+            g.last_time = t;
+        }
+    }
+    return added;
+}
+
+std::vector<Real> Inserter::planned_radius() const {
+    std::vector<Real> r;
+    for (const auto& g : groups_) r.insert(r.end(), g.radii.begin(), g.radii.end());
+    return r;
+}
+std::vector<int> Inserter::planned_species() const {
+    std::vector<int> s;
+    for (const auto& g : groups_) s.insert(s.end(), g.radii.size(), g.species);
+    return s;
+}
+std::vector<Real> Inserter::species_r_min(std::size_t n) const {
+    std::vector<Real> m(n, kInf);
+    for (const auto& g : groups_) {
+        Real lo = g.r_min_bound;
+        for (Real r : g.radii) lo = std::min(lo, r);
+        m[static_cast<std::size_t>(g.species)] =
+            std::min(m[static_cast<std::size_t>(g.species)], lo);
+    }
+    return m;
+}
+
+std::string Inserter::report(const std::vector<Species>& species) const {
+    std::string r;
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+        const auto& g = groups_[k];
+        Real vs = 0, rmin = kInf, rmax = 0;
+        for (Real x : g.radii) {
+            vs += 4.0 / 3.0 * std::numbers::pi * x * x * x;
+            rmin = std::min(rmin, x);
+            rmax = std::max(rmax, x);
+        }
+        const Real rho = species[static_cast<std::size_t>(g.species)].density;
+        r += fmt::format(
+            "  particles[{}]: {} {} particles, solid volume {:.5g} m^3, mass {:.5g} kg, radius "
+            "{:.4g}-{:.4g} m{}{}\n",
+            k, g.radii.size(), species[static_cast<std::size_t>(g.species)].name, vs, vs * rho,
+            rmin, rmax,
+            g.psd ? fmt::format(
+                        " (PSD bounds d = {:.4g}-{:.4g} m, number-mean d {:.4g} m, d_v50 {:.4g} m)",
+                        g.psd->d_min(), g.psd->d_max(), g.psd->mean_diameter(),
+                        g.psd->volume_quantile(0.5))
+                  : "",
+            g.dynamic ? fmt::format(", inserted from t = {} s every {} s, {} per batch", g.start,
+                                    g.interval, g.per_event)
+                      : "");
+    }
+    return r;
 }
 
 } // namespace gmix

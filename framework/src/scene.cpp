@@ -146,6 +146,12 @@ struct Scene::Impl {
     std::vector<std::string> warnings;
     RunSummary summary;
     std::uint64_t seed = 0;
+    std::mt19937_64 rng;
+    Inserter ins;
+    std::vector<Real> planned_r, species_rmin;
+    std::vector<int> planned_s;
+    std::size_t inserted_total = 0;
+    void maybe_insert();
 
     void compute_forces(bool allow_rebuild);
     Real fastest_wall() const {
@@ -263,7 +269,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     m->name = R.get<std::string>("name", fs::path(R.file()).stem().string(), any(), "run name");
     m->seed = static_cast<std::uint64_t>(
         R.get<std::int64_t>("seed", 1, ge(0), "random seed (placement and any sampling)"));
-    std::mt19937_64 rng(m->seed);
+    m->rng.seed(m->seed);
 
     Params T = R.child("time", "time stepping");
     if (!R.has("time"))
@@ -395,9 +401,10 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
 
     // particles
     {
-        std::vector<Params> groups = R.list("particles", "particle groups to place");
+        std::vector<Params> groups = R.list("particles", "particle groups to place or insert");
         if (groups.empty()) R.fail("missing 'particles:' (a list of particle groups)");
-        place_particles(groups, m->species, m->geoms, m->P, rng);
+        m->ins.parse(groups, m->species, m->rng);
+        m->ins.place_initial(m->geoms, m->P, m->species, m->rng);
     }
     R.get<std::string>("description", "", any(), "free text");
     R.finish();
@@ -429,7 +436,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         }
     }
     Real rmin = kInf;
-    for (Real r : m->P.radius) rmin = std::min(rmin, r);
+    for (Real r : m->ins.planned_radius()) rmin = std::min(rmin, r);
     m->eng.skin = skin ? *skin : 0.5 * rmin;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 
@@ -451,6 +458,12 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     ctx.gravity = m->g;
     ctx.out_dir = opt.out_dir;
     ctx.pair_tables = &m->pair_tables;
+    m->planned_r = m->ins.planned_radius();
+    m->planned_s = m->ins.planned_species();
+    m->species_rmin = m->ins.species_r_min(m->species.size());
+    ctx.planned_radius = &m->planned_r;
+    ctx.planned_species = &m->planned_s;
+    ctx.species_r_min = &m->species_rmin;
     for (auto& [cm, nm] : m->models) cm->bind(ctx);
 
     // ---- time step: explicit, or a fraction of the Rayleigh time; then the resolution check
@@ -551,7 +564,8 @@ void Scene::Impl::build_report() {
     r += fmt::format("composition report for '{}'\n", name);
     std::vector<std::size_t> per(species.size(), 0);
     for (auto s : P.species) ++per[static_cast<std::size_t>(s)];
-    r += fmt::format("  particles: {}", P.size());
+    r += ins.report(species);
+    r += fmt::format("  particles now: {}", P.size());
     for (std::size_t s = 0; s < species.size(); ++s)
         r += fmt::format("{}{} {}", s ? ", " : " (", species[s].name, per[s]);
     r += ")\n";
@@ -615,6 +629,11 @@ void Scene::Impl::build_report() {
         if (!s.empty()) r += s + (s.back() == '\n' ? "" : "\n");
     }
     report = r;
+}
+
+void Scene::Impl::maybe_insert() {
+    if (!ins.due(t)) return;
+    inserted_total += ins.insert_due(t, geoms, P, species, rng, g);
 }
 
 void Scene::Impl::body_forces() {
@@ -749,6 +768,7 @@ void Scene::advance(std::int64_t n) {
         m.forces_valid = true;
     }
     for (std::int64_t k = 0; k < n; ++k) {
+        m.maybe_insert();
         m.integ->pre(m.P, m.dt);
         const Real t0 = m.t;
         for (Geometry* g : m.geoms) g->advance(t0, m.dt);
@@ -801,6 +821,7 @@ RunSummary Scene::run() {
     const std::int64_t rebuild0 = m.eng.rebuilds;
     std::size_t maxc = 0;
     for (std::int64_t s = 0; s < m.total; ++s) {
+        m.maybe_insert();
         auto c0 = clock::now();
         m.integ->pre(m.P, m.dt);
         auto c1 = clock::now();

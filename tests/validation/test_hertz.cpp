@@ -464,7 +464,10 @@ contact: [{model: hertz}]
         for (std::size_t b = a + 1; b < P.size(); ++b)
             worst = std::min(worst, (P.x[a] - P.x[b]).norm() - P.radius[a] - P.radius[b]);
     CHECK(worst >= 0);
-    const Real tr = kPi * rmin * std::sqrt(669 / (1e-3 * 4e8)) / (0.1631 * 0.25 + 0.8766);
+    // the step comes from the lower bound of the distribution (deterministic), not the smallest
+    // sample
+    CHECK(rmin > 0.449e-3);
+    const Real tr = kPi * 0.449e-3 * std::sqrt(669 / (1e-3 * 4e8)) / (0.1631 * 0.25 + 0.8766);
     CHECK(h.scene->dt() == doctest::Approx(0.2 * tr).epsilon(1e-12));
     // physics.md section 9: R_min = 0.449 mm gives a Rayleigh step of 6.29e-5 s
     CHECK(kPi * 0.449e-3 * std::sqrt(669 / (1e-3 * 4e8)) / (0.1631 * 0.25 + 0.8766) ==

@@ -314,43 +314,43 @@ inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real b
 struct HertzBound {
     std::vector<Real> Estar, Gstar, beta, e;
     std::vector<Material> mats;
-    TimeScales scales(const ParticleStore& P, const std::vector<Species>& sp,
+    /// Rayleigh time of the smallest particle each species can have, and the Hertz collision of
+    /// the lightest possible pair (and lightest particle on each wall) at speed v.
+    TimeScales scales(const std::vector<Real>& r_min, const std::vector<Species>& sp,
                       const std::string& mode, const std::vector<int>& wall_species, Real v) const {
         TimeScales t;
         const std::size_t ns = sp.size();
-        // Rayleigh time of the smallest particle of each species
+        std::size_t lightest = ns;
+        Real mmin = kInf;
         for (std::size_t s = 0; s < ns; ++s) {
-            Real rmin = kInf;
-            for (std::size_t a = 0; a < P.size(); ++a)
-                if (static_cast<std::size_t>(P.species[a]) == s) rmin = std::min(rmin, P.radius[a]);
-            if (!std::isfinite(rmin)) continue;
+            if (!std::isfinite(r_min[s])) continue;
             const auto [nu, g] = rayleigh_nu_g(mode, mats[s]);
-            const Real gr = g * kappa;
-            const Real tr =
-                std::numbers::pi * rmin * std::sqrt(sp[s].density / gr) / (0.1631 * nu + 0.8766);
+            const Real tr = std::numbers::pi * r_min[s] * std::sqrt(sp[s].density / (g * kappa)) /
+                            (0.1631 * nu + 0.8766);
             t.rayleigh = std::min(t.rayleigh, tr);
+            const Real m = 4.0 / 3.0 * std::numbers::pi * sp[s].density * std::pow(r_min[s], 3);
+            if (m < mmin) {
+                mmin = m;
+                lightest = s;
+            }
         }
-        // Hertz collision of the lightest pp pair and of the lightest particle on each wall species
-        std::size_t amin = 0;
-        for (std::size_t a = 1; a < P.size(); ++a)
-            if (P.mass[a] < P.mass[amin]) amin = a;
-        if (P.size() == 0) return t;
+        if (lightest == ns) return t;
+        const Real R = r_min[lightest];
         auto hertz = [&](Real ms, Real rs, Real es, const char* what) {
             const Real th = 2.868 * std::pow(ms * ms / (rs * es * es * v), 0.2);
             const Real dm = std::pow(15 * ms * v * v / (16 * es * std::sqrt(rs)), 0.4);
             if (th < t.collision) {
                 t.collision = th;
                 t.overlap_ratio = dm / rs;
-                t.detail = fmt::format("hertz: Rayleigh time {:.4g} s; shortest collision ({}) "
-                                       "t_H = {:.4g} s, peak overlap {:.3g} R* at {:.3g} m/s",
-                                       t.rayleigh, what, th, dm / rs, v);
+                t.detail = fmt::format(
+                    "hertz: Rayleigh time {:.4g} s (R_min = {:.4g} m); shortest collision ({}) "
+                    "t_H = {:.4g} s, peak overlap {:.3g} R* at {:.3g} m/s",
+                    t.rayleigh, R, what, th, dm / rs, v);
             }
         };
-        const std::size_t si = static_cast<std::size_t>(P.species[amin]);
-        hertz(0.5 * P.mass[amin], 0.5 * P.radius[amin], Estar[si * ns + si],
-              "two smallest particles");
+        hertz(0.5 * mmin, 0.5 * R, Estar[lightest * ns + lightest], "two smallest particles");
         for (int ws : wall_species)
-            hertz(P.mass[amin], P.radius[amin], Estar[si * ns + static_cast<std::size_t>(ws)],
+            hertz(mmin, R, Estar[lightest * ns + static_cast<std::size_t>(ws)],
                   "smallest particle on a wall");
         return t;
     }

@@ -59,6 +59,11 @@ struct GMIX_API BindContext {
     /// Named per species-pair tables (n_species^2 entries, index species_i * n + species_j),
     /// published by one contact model and read by others; contact models bind in slot order.
     std::map<std::string, std::vector<Real>>* pair_tables = nullptr;
+    /// Every particle that will exist in the run (placed now or inserted later): radius and
+    /// species; and the smallest radius each species can have (e.g. the PSD lower bound).
+    const std::vector<Real>* planned_radius = nullptr;
+    const std::vector<int>* planned_species = nullptr;
+    const std::vector<Real>* species_r_min = nullptr;
     void publish_pair_table(const std::string& name, std::vector<Real> table) const;
     const std::vector<Real>& pair_table(const std::string& name) const;
     /// Index of a declared history column (throws if it was not declared).

@@ -18,12 +18,12 @@ public:
         b_ = hm::bind_hertz(cfg_, ctx);
         ctx.publish_pair_table("Gstar", b_.Gstar);
         ctx.publish_pair_table("restitution_beta", b_.beta);
-        P_ = ctx.particles;
+        rmin_ = *ctx.species_r_min;
         species_ = ctx.species;
         walls_ = *ctx.geometry_species;
     }
     TimeScales time_scales(Real v) const override {
-        return b_.scales(*P_, *species_, cfg_.mode, walls_, v);
+        return b_.scales(rmin_, *species_, cfg_.mode, walls_, v);
     }
     std::string report() const override { return hm::hertz_report(cfg_, b_); }
     void compute(ContactBatch& b) override {
@@ -46,7 +46,7 @@ public:
 private:
     hm::HertzConfig cfg_;
     hm::HertzBound b_;
-    const ParticleStore* P_ = nullptr;
+    std::vector<Real> rmin_;
     const std::vector<Species>* species_ = nullptr;
     std::vector<int> walls_;
 };

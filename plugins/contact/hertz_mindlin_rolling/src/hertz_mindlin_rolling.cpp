@@ -28,12 +28,12 @@ public:
         mu_r_ = hm::pair_table(ctx, r_.mu_r, pairs_, "mu_r");
         ht_ = ctx.history_id("mindlin_spring");
         hr_ = ctx.history_id("rolling_spring");
-        P_ = ctx.particles;
+        rmin_ = *ctx.species_r_min;
         species_ = ctx.species;
         walls_ = *ctx.geometry_species;
     }
     TimeScales time_scales(Real v) const override {
-        return b_.scales(*P_, *species_, h_.mode, walls_, v);
+        return b_.scales(rmin_, *species_, h_.mode, walls_, v);
     }
     std::string report() const override {
         return hm::hertz_report(h_, b_) +
@@ -80,7 +80,7 @@ private:
     hm::HertzBound b_;
     std::vector<Real> mu_, mu_r_;
     int ht_ = -1, hr_ = -1;
-    const ParticleStore* P_ = nullptr;
+    std::vector<Real> rmin_;
     const std::vector<Species>* species_ = nullptr;
     std::vector<int> walls_;
 };

@@ -69,20 +69,19 @@ public:
     }
 
     void bind(const BindContext& ctx) override {
-        const ParticleStore& P = *ctx.particles;
         const std::size_t ns = ctx.n_species();
         ns_ = static_cast<int>(ns);
         // reference pair and stiffness
         Real r_ref = ref_radius_;
         if (r_ref <= 0) {
-            std::vector<Real> r = P.radius;
+            std::vector<Real> r = *ctx.planned_radius;
             std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2),
                              r.end());
             r_ref = r.empty() ? 0 : r[r.size() / 2];
         }
         Real rho = (*ctx.species)[0].density;
-        if (!P.species.empty())
-            rho = (*ctx.species)[static_cast<std::size_t>(P.species[0])].density;
+        if (!ctx.planned_species->empty())
+            rho = (*ctx.species)[static_cast<std::size_t>(ctx.planned_species->front())].density;
         const Real m_ref = 4.0 / 3.0 * std::numbers::pi * rho * r_ref * r_ref * r_ref;
         const Real l = std::log(e_);
         kn_value_ = kn_ ? *kn_
@@ -111,13 +110,16 @@ public:
                 table_[a * ns + b] = q;
             }
         hist_ = tangential_ ? ctx.history_id("lsd_tangential_spring") : -1;
-        // shortest collision time: lightest pair (two smallest particles), undamped
+        // shortest collision time: lightest possible pair (two smallest particles), undamped
         Real mmin = kInf;
-        for (Real m : P.mass) mmin = std::min(mmin, m);
+        for (std::size_t s = 0; s < ns; ++s)
+            if (std::isfinite((*ctx.species_r_min)[s]))
+                mmin = std::min(mmin, 4.0 / 3.0 * std::numbers::pi * (*ctx.species)[s].density *
+                                          std::pow((*ctx.species_r_min)[s], 3));
         tc_min_ = std::isfinite(mmin) ? std::numbers::pi * std::sqrt(0.5 * mmin / kn_value_) : kInf;
         m_light_ = 0.5 * mmin;
         r_min_ = kInf;
-        for (Real r : P.radius) r_min_ = std::min(r_min_, r);
+        for (Real r : *ctx.species_r_min) r_min_ = std::min(r_min_, r);
     }
 
     TimeScales time_scales(Real v_ref) const override {
