@@ -52,16 +52,21 @@ ContactBatch BatchData::view(bool wall, Real dt, ContactStore& store, bool rotat
     return b;
 }
 
-bool ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geometry*>& G,
-                                  Real t) const {
-    if (x_build_.size() != P.size()) return true;
+int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geometry*>& G,
+                                 Real t) const {
+    // 2: particle pairs (and walls); 1: wall candidates only (a moving geometry, or particles
+    // that moved since the last wall build); 0: nothing
+    if (x_build_.size() != P.size() || x_walls_.size() != P.size()) return 2;
     const Real lim2 = 0.25 * skin * skin;
     const std::size_t n = P.size();
-    for (std::size_t a = 0; a < n; ++a)
-        if ((P.x[a] - x_build_[a]).squaredNorm() > lim2) return true;
+    bool walls = false;
+    for (std::size_t a = 0; a < n; ++a) {
+        if ((P.x[a] - x_build_[a]).squaredNorm() > lim2) return 2;
+        walls = walls || (P.x[a] - x_walls_[a]).squaredNorm() > lim2;
+    }
     for (const Geometry* g : G)
-        if (g->max_surface_speed() * (t - t_build_) > 0.5 * skin) return true;
-    return false;
+        if (g->max_surface_speed() * (t - t_walls_) > 0.5 * skin) walls = true;
+    return walls ? 1 : 0;
 }
 
 void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
@@ -156,6 +161,16 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
     }
     pp.replace(key_, ki_, kj_, ke_);
 
+    pp_batch.reserve(pp.size(), P.has_rotation());
+    rebuild_walls(P, G, t, pw);
+}
+
+void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
+                                  ContactStore& pw) {
+    ++wall_rebuilds;
+    const std::size_t n = P.size();
+    x_walls_ = P.x;
+    t_walls_ = t;
     // ---- particle-geometry: every element of every geometry against every particle
     key_.clear();
     ki_.clear();
@@ -200,7 +215,6 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
         }
         pw.replace(k2, i2, j2, e2);
     }
-    pp_batch.reserve(pp.size(), P.has_rotation());
     pw_batch.reserve(pw.size(), P.has_rotation());
 }
 

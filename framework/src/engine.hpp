@@ -25,9 +25,13 @@ public:
 
     /// True when some particle moved more than skin/2 since the last build, or a moving
     /// geometry's surface may have moved more than skin/2.
-    bool needs_rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t) const;
+    /// 2: rebuild everything; 1: only the particle-geometry candidates; 0: nothing.
+    int needs_rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t) const;
     void rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t, ContactStore& pp,
                  ContactStore& pw);
+    void rebuild_walls(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
+                       ContactStore& pw);
+    std::int64_t wall_rebuilds = 0;
 
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
@@ -37,10 +41,11 @@ public:
     void assemble(ParticleStore& P, const std::vector<Geometry*>& G);
 
     BatchData pp_batch, pw_batch;
+    const std::vector<WallLoads>& loads() const { return loads_; }
 
 private:
-    std::vector<Vec3> x_build_;
-    Real t_build_ = 0;
+    std::vector<Vec3> x_build_, x_walls_;
+    Real t_build_ = 0, t_walls_ = 0;
     // scratch (kept to avoid per-step allocation)
     std::vector<std::int64_t> cell_of_;
     std::vector<Index> cell_start_, cell_items_;

@@ -246,6 +246,9 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                 q.get<Real>("fill_radius", 0.0, ge(0), "cylinder radius for the fill level (m)");
             g.fill_length =
                 q.get<Real>("fill_length", 0.0, ge(0), "cylinder length for the fill level (m)");
+            g.max_drop = q.get<Real>(
+                "max_drop_height", 0.0, ge(0),
+                "> 0: insert at most this high above the floor (m), limiting impact speeds");
             if (g.fill_floor && (g.fill_radius <= 0 || g.fill_length <= 0))
                 q.fail("fill_floor needs fill_radius and fill_length (m)");
             g.attempts = p.get<std::int64_t>("max_attempts", 2000, gt(0), "");
@@ -270,9 +273,10 @@ struct Sampler {
     Real floor_y;
     bool draw(Real r, Vec3& c) {
         const Real ylo = std::max(g.lo[1], floor_y);
-        if (g.hi[0] - g.lo[0] <= 2 * r || g.hi[1] - ylo <= 2 * r || g.hi[2] - g.lo[2] <= 2 * r)
+        const Real yhi = g.max_drop > 0 ? std::min(g.hi[1], ylo + g.max_drop) : g.hi[1];
+        if (g.hi[0] - g.lo[0] <= 2 * r || yhi - ylo <= 2 * r || g.hi[2] - g.lo[2] <= 2 * r)
             return false;
-        std::uniform_real_distribution<Real> ux(g.lo[0] + r, g.hi[0] - r), uy(ylo + r, g.hi[1] - r),
+        std::uniform_real_distribution<Real> ux(g.lo[0] + r, g.hi[0] - r), uy(ylo + r, yhi - r),
             uz(g.lo[2] + r, g.hi[2] - r);
         c = Vec3(ux(rng), uy(rng), uz(rng));
         if (g.cyl_radius > 0 && std::hypot(c.x(), c.y()) > g.cyl_radius - r) return false;

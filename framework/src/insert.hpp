@@ -31,7 +31,7 @@ public:
         Real start = 0, interval = 0.01, duration = 0, wall_margin = 0;
         std::size_t per_event = 0;
         bool fill_floor = false;
-        Real fill_phi = 0.55, fill_radius = 0, fill_length = 0;
+        Real fill_phi = 0.55, fill_radius = 0, fill_length = 0, max_drop = 0;
         std::size_t next = 0;
         Real next_time = 0, inserted_solid = 0, last_time = -1;
         std::size_t events = 0;

@@ -207,6 +207,13 @@ std::int64_t Scene::rebuilds() const {
 const std::string& Scene::name() const {
     return impl_->name;
 }
+const std::vector<std::string>& Scene::geometry_names() const {
+    return impl_->geom_names;
+}
+WallLoads Scene::geometry_loads(std::size_t g) const {
+    const auto& L = impl_->eng.loads();
+    return g < L.size() ? L[g] : WallLoads{};
+}
 std::string Scene::composition_report() const {
     return impl_->report;
 }
@@ -327,7 +334,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
 
     Params N = R.child("neighbor", "neighbour search");
     const auto skin =
-        N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: 0.5 x smallest radius");
+        N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: half the mean radius");
 
     // geometry
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
@@ -435,9 +442,11 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
             m->P.inv_inertia[k] = 1.0 / m->P.inertia[k];
         }
     }
-    Real rmin = kInf;
-    for (Real r : m->ins.planned_radius()) rmin = std::min(rmin, r);
-    m->eng.skin = skin ? *skin : 0.5 * rmin;
+    Real rsum = 0;
+    const auto planned = m->ins.planned_radius();
+    for (Real r : planned) rsum += r;
+    const Real rmean = planned.empty() ? 1e-3 : rsum / static_cast<Real>(planned.size());
+    m->eng.skin = skin ? *skin : 0.5 * rmean;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 
     // ---- every needed pair table has a provider
@@ -576,6 +585,14 @@ void Scene::Impl::build_report() {
         tot += b;
     }
     r += fmt::format("  fields (bytes/particle):{} = {}\n", cols, tot);
+    {
+        const std::size_t np = std::max(P.size(), planned_r.size());
+        const std::size_t bc = pp.bytes_per_contact() + 15 * 8; // store row + batch columns
+        r += fmt::format(
+            "  memory estimate: {} particles x {} B + ~{} contact candidates x {} B = {:.1f} MB "
+            "(assumes ~12 candidates per particle)\n",
+            np, tot, 12 * np, bc, (np * tot + 12.0 * np * bc) / 1e6);
+    }
     r += fmt::format("  rotation: {}\n", P.has_rotation() ? "yes (omega, torque, inertia)" : "no");
     std::string hs;
     for (const auto& h : history) hs += fmt::format(" {} {}", h.name, h.width * 8);
@@ -647,7 +664,11 @@ void Scene::Impl::compute_forces(bool allow_rebuild) {
     if (P.has_rotation())
         for (auto& tq : P.torque) tq.setZero();
     if (models.empty()) return;
-    if (allow_rebuild && eng.needs_rebuild(P, geoms, t)) eng.rebuild(P, geoms, t, pp, pw);
+    if (allow_rebuild) {
+        const int r = eng.needs_rebuild(P, geoms, t);
+        if (r == 2) eng.rebuild(P, geoms, t, pp, pw);
+        if (r == 1) eng.rebuild_walls(P, geoms, t, pw);
+    }
     eng.kinematics(P, geoms, geom_species, static_cast<int>(species.size()), pp, pw);
     const bool rot = P.has_rotation();
     ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
@@ -835,8 +856,9 @@ RunSummary Scene::run() {
             for (auto& tq : m.P.torque) tq.setZero();
         clock::time_point c3 = c2, c4 = c2, c5 = c2, c6 = c2;
         if (!m.models.empty()) {
-            if (m.eng.needs_rebuild(m.P, m.geoms, m.t))
-                m.eng.rebuild(m.P, m.geoms, m.t, m.pp, m.pw);
+            const int rb = m.eng.needs_rebuild(m.P, m.geoms, m.t);
+            if (rb == 2) m.eng.rebuild(m.P, m.geoms, m.t, m.pp, m.pw);
+            if (rb == 1) m.eng.rebuild_walls(m.P, m.geoms, m.t, m.pw);
             c3 = clock::now();
             m.eng.kinematics(m.P, m.geoms, m.geom_species, static_cast<int>(m.species.size()), m.pp,
                              m.pw);

@@ -61,7 +61,7 @@ TEST_CASE("cell grid equals brute force, radius ratio 5, with motion and rebuild
     std::vector<Geometry*> G{&slab};
     int rebuilds = 0;
     for (int round = 0; round < 25; ++round) {
-        if (eng.needs_rebuild(P, G, 0.0)) {
+        if (eng.needs_rebuild(P, G, 0.0) == 2) {
             eng.rebuild(P, G, 0.0, pp, pw);
             ++rebuilds;
             CHECK(engine_pairs(P, pp) == brute_force_pairs(P, eng.skin));
@@ -81,7 +81,7 @@ TEST_CASE("cell grid equals brute force, radius ratio 5, with motion and rebuild
         for (std::size_t a = 0; a < n; ++a)
             P.x[a] += 0.4 * eng.skin * Vec3(dv(rng), dv(rng), dv(rng)) / std::sqrt(3.0);
         // between rebuilds, the candidate list must hold every overlapping pair
-        if (!eng.needs_rebuild(P, G, 0.0)) {
+        if (eng.needs_rebuild(P, G, 0.0) == 0) {
             auto cand = engine_pairs(P, pp);
             for (const auto& pr : brute_force_pairs(P, 0.0))
                 CHECK(std::binary_search(cand.begin(), cand.end(), pr));

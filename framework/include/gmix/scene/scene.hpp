@@ -84,6 +84,10 @@ public:
     std::pair<std::size_t, std::size_t> active_contacts() const;
     std::int64_t rebuilds() const;
     const std::string& name() const;
+    /// Names of the geometries (config 'name'), in order.
+    const std::vector<std::string>& geometry_names() const;
+    /// Force and torque (about the origin) the particles exerted on geometry g at the last step.
+    WallLoads geometry_loads(std::size_t g) const;
 
     struct Impl;
 
@@ -107,6 +111,8 @@ public:
     Vec3 gravity() const { return s_->gravity(); }
     Real contact_potential_energy() const { return s_->contact_potential_energy(); }
     std::pair<std::size_t, std::size_t> active_contacts() const { return s_->active_contacts(); }
+    const std::vector<std::string>& geometry_names() const { return s_->geometry_names(); }
+    WallLoads geometry_loads(std::size_t g) const { return s_->geometry_loads(g); }
 
 private:
     const Scene* s_;

@@ -26,8 +26,17 @@ public:
         axis_ = axis_of(p.choice("axis", "z", {"x", "y", "z"}, "the vessel axis"));
         bins_ = p.get<int>("bins", 10, gt(1),
                            "axial: S bins; cross_section: bins per direction (S = bins^2)");
-        source_ = p.choice("label_source", "species", {"species", "column"},
-                           "which particles are 'red': a species, or a non-zero integer column");
+        source_ = p.choice(
+            "label_source", "species", {"species", "column", "axial_split", "radial_split"},
+            "which particles are 'red': a species, a non-zero integer column, or labels set "
+            "at t_label: axial_split (red below the split along the axis), radial_split "
+            "(red outside the mass-median distance from the axis)");
+        split_ = p.get<std::string>(
+            "split", "midplane", any(),
+            "axial_split: 'midplane' (of split_range), 'mass_median', or a coordinate (m)");
+        split_range_ =
+            p.get<std::vector<Real>>("split_range", {0.0, 0.15}, any(),
+                                     "axial_split midplane: [z_min, z_max] of the vessel (m)");
         red_species_ = p.get<std::string>("red_species", "", any(),
                                           "label_source species: the red species name");
         column_ = p.get<std::string>("label_column", "", any(),
@@ -50,6 +59,13 @@ public:
         if (auto lo = p.maybe<Real>("fit_start_m", any(), "fit from the first t' with M >= this"))
             fopt_.fit_start_m = *lo;
         if (p.describing()) return;
+        if (source_ == "axial_split" && split_ != "midplane" && split_ != "mass_median") {
+            try {
+                split_value_ = std::stod(split_);
+            } catch (...) {
+                p.fail_key("split", "expected midplane, mass_median or a coordinate in m");
+            }
+        }
         if (source_ == "species" && red_species_.empty())
             p.fail_key("red_species", "label_source species needs red_species: <species name>");
         if (source_ == "column" && column_.empty())
@@ -58,7 +74,9 @@ public:
     }
     Schedule schedule() const override { return sched_; }
     void bind(const BindContext& ctx) override {
-        if (source_ == "species") {
+        if (source_ == "axial_split" || source_ == "radial_split") {
+            return;
+        } else if (source_ == "species") {
             red_id_ = ctx.species_id(red_species_);
             if (red_id_ < 0)
                 throw ConfigError(
@@ -76,7 +94,13 @@ public:
         const std::size_t n = P.size();
         mass_.assign(P.mass.begin(), P.mass.end());
         red_.resize(n);
-        if (source_ == "species")
+        if (source_ == "axial_split" || source_ == "radial_split") {
+            if (by_id_.empty()) make_labels(P);
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto id = static_cast<std::size_t>(P.id[i]);
+                red_[i] = id < by_id_.size() ? by_id_[id] : 0;
+            }
+        } else if (source_ == "species")
             for (std::size_t i = 0; i < n; ++i) red_[i] = P.species[i] == red_id_;
         else {
             const ExtraColumn* c = P.column(column_);
@@ -122,7 +146,15 @@ public:
                  std::string("mass: equal-mass bins, mass fractions; sigma0^2 = f(1-f), "
                              "sigma_r^2 = f(1-f)/n_mean, f from the same particles"));
         out.attr("", "labels",
-                 source_ == "species" ? "species " + red_species_ : "column " + column_);
+                 source_ == "species" ? "species " + red_species_
+                 : source_ == "column"
+                     ? "column " + column_
+                     : source_ + (source_ == "axial_split" ? " (" + split_ + ")" : ""));
+        if (!by_id_.empty()) {
+            out.attr("", "label_split", label_split_);
+            out.attr("", "label_red_mass_fraction", label_f_);
+            out.attr("", "label_time", label_time_);
+        }
         out.attr("", "t_label", t_label_);
         out.attr("", "units",
                  std::string("t: s since t_label; M, sigma2, f: -; n_mean: particles per bin"));
@@ -149,6 +181,49 @@ public:
     }
 
 private:
+    /// Labels at the first sample at or after t_label, kept per particle id (hsbr.md section 7).
+    void make_labels(const ParticleStore& P) {
+        const std::size_t n = P.size();
+        std::int64_t maxid = 0;
+        for (auto id : P.id) maxid = std::max(maxid, id);
+        by_id_.assign(static_cast<std::size_t>(maxid + 1), 0);
+        std::vector<Real> c(n);
+        for (std::size_t i = 0; i < n; ++i)
+            c[i] = source_ == "axial_split"
+                       ? P.x[i][axis_]
+                       : std::hypot(P.x[i][axis_ == 0 ? 1 : 0], P.x[i][axis_ == 2 ? 1 : 2]);
+        Real mt = 0;
+        for (Real m : P.mass) mt += m;
+        Real split = split_value_;
+        if (source_ == "radial_split" || split_ == "mass_median") {
+            std::vector<std::size_t> idx(n);
+            std::iota(idx.begin(), idx.end(), 0);
+            std::sort(idx.begin(), idx.end(),
+                      [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
+            Real acc = 0;
+            split = n ? c[idx.back()] : 0;
+            for (std::size_t i : idx) {
+                acc += P.mass[i];
+                if (acc >= 0.5 * mt) {
+                    split = c[i];
+                    break;
+                }
+            }
+        } else if (split_ == "midplane") {
+            split = 0.5 * (split_range_.at(0) + split_range_.at(1));
+        }
+        Real mr = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            // axial: red below the split; radial: red outside (blue inner, r <= r_split)
+            const bool red = source_ == "axial_split" ? c[i] < split : c[i] > split;
+            by_id_[static_cast<std::size_t>(P.id[i])] = red;
+            if (red) mr += P.mass[i];
+        }
+        label_split_ = split;
+        label_f_ = mt > 0 ? mr / mt : NAN;
+        label_time_ = t_label_;
+    }
+
     lacey::Result frozen_axial() {
         if (edges_.empty()) {
             std::vector<int> bin(a_.size());
@@ -208,6 +283,10 @@ private:
     std::vector<std::vector<Real>> cell_edges_;
     std::vector<int> red_;
     std::vector<Real> t_, m_, s2_, nm_, se_, f_;
+    std::string split_;
+    std::vector<Real> split_range_;
+    Real split_value_ = NAN, label_split_ = NAN, label_f_ = NAN, label_time_ = NAN;
+    std::vector<std::int8_t> by_id_;
 };
 } // namespace
 

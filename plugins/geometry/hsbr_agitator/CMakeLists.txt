@@ -1,0 +1,1 @@
+gmix_add_plugin(hsbr_agitator src/hsbr_agitator.cpp)

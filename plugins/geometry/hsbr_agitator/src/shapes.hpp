@@ -1,0 +1,69 @@
+#pragma once
+// Exact signed distances of a point to convex primitives (pure functions, tested against
+// brute-force surface sampling). Convention: d > 0 outside, d < 0 inside; n is the unit normal
+// from the closest surface point towards the point (outward when inside the primitive).
+#include <gmix/core/types.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gmix::shapes {
+
+/// Axis-aligned box [lo, hi] in its own frame.
+inline Real box_distance(const Vec3& p, const Vec3& lo, const Vec3& hi, Vec3& n) {
+    const Vec3 q = p.cwiseMax(lo).cwiseMin(hi);
+    const Vec3 d = p - q;
+    const Real l = d.norm();
+    if (l > 0) {
+        n = d / l;
+        return l;
+    }
+    // inside: the nearest face
+    Real best = kInf;
+    n = Vec3(-1, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+        const Real a = p[k] - lo[k], b = hi[k] - p[k];
+        if (a < best) {
+            best = a;
+            n = Vec3::Zero();
+            n[k] = -1;
+        }
+        if (b < best) {
+            best = b;
+            n = Vec3::Zero();
+            n[k] = 1;
+        }
+    }
+    return -best;
+}
+
+/// Solid finite cylinder of radius R about the z axis, z0 <= z <= z1.
+inline Real cylinder_distance(const Vec3& p, Real R, Real z0, Real z1, Vec3& n) {
+    const Real r = std::hypot(p.x(), p.y());
+    const Vec3 er = r > 0 ? Vec3(p.x() / r, p.y() / r, 0) : Vec3(1, 0, 0);
+    const Real dr = r - R;                            // radial excess
+    const Real dz = std::max(z0 - p.z(), p.z() - z1); // axial excess
+    if (dr <= 0 && dz <= 0) {                         // inside
+        if (dr >= dz) {
+            n = er;
+            return dr;
+        }
+        n = p.z() < 0.5 * (z0 + z1) ? Vec3(0, 0, -1) : Vec3(0, 0, 1);
+        return dz;
+    }
+    if (dz <= 0) {
+        n = er;
+        return dr;
+    }
+    const Real sz = p.z() < z0 ? -1.0 : 1.0;
+    if (dr <= 0) {
+        n = Vec3(0, 0, sz);
+        return dz;
+    }
+    const Vec3 v = dr * er + Vec3(0, 0, sz * dz); // to the rim
+    const Real l = v.norm();
+    n = v / l;
+    return l;
+}
+
+} // namespace gmix::shapes

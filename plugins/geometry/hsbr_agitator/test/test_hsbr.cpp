@@ -1,0 +1,268 @@
+// The HSBR scene: exact primitive distances against brute force, particles carried by a blade,
+// restitution on the shaft, insertion to the fill target, labels, no escape.
+#include <doctest/doctest.h>
+#include <gmix/core/psd.hpp>
+#include <gmix/io/result_sink.hpp>
+#include <gmix/testing/harness.hpp>
+
+#include "shapes.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <numbers>
+#include <random>
+
+using namespace gmix;
+
+namespace {
+/// Brute force: the closest of a dense sample of the surface points.
+template <class Surface>
+Real brute(const Vec3& p, Surface&& surf, int n, Vec3& best) {
+    Real d = kInf;
+    surf(n, [&](const Vec3& q) {
+        const Real l = (p - q).norm();
+        if (l < d) {
+            d = l;
+            best = q;
+        }
+    });
+    return d;
+}
+} // namespace
+
+TEST_CASE("sphere-box distance and normal against brute-force sampling (inside, outside, edges, "
+          "corners)") {
+    const Vec3 lo(0.01, -0.0015, 0.02), hi(0.06, 0.0015, 0.04);
+    auto surface = [&](int n, auto&& f) {
+        for (int a = 0; a <= n; ++a)
+            for (int b = 0; b <= n; ++b) {
+                const Real u = static_cast<Real>(a) / n, v = static_cast<Real>(b) / n;
+                for (int k = 0; k < 3; ++k) {
+                    const int i = (k + 1) % 3, j = (k + 2) % 3;
+                    for (Real side : {lo[k], hi[k]}) {
+                        Vec3 q;
+                        q[k] = side;
+                        q[i] = lo[i] + u * (hi[i] - lo[i]);
+                        q[j] = lo[j] + v * (hi[j] - lo[j]);
+                        f(q);
+                    }
+                }
+            }
+    };
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<Real> ux(0.0, 0.07), uy(-0.01, 0.01), uz(0.01, 0.05);
+    int outside = 0, inside = 0;
+    for (int t = 0; t < 400; ++t) {
+        const Vec3 p(ux(rng), uy(rng), uz(rng));
+        Vec3 n = Vec3::Zero(), q = Vec3::Zero();
+        const Real d = shapes::box_distance(p, lo, hi, n);
+        const bool in = (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
+        if (in) {
+            ++inside;
+            Real face = kInf;
+            for (int k = 0; k < 3; ++k) face = std::min({face, p[k] - lo[k], hi[k] - p[k]});
+            CHECK(d == doctest::Approx(-face).epsilon(1e-12));
+            // moving along n by |d| reaches the surface
+            const Vec3 s = p + n * (-d);
+            Vec3 n2;
+            CHECK(std::fabs(shapes::box_distance(s, lo, hi, n2)) < 1e-12);
+        } else {
+            ++outside;
+            const Real db = brute(p, surface, 120, q);
+            CHECK(d <= db + 1e-12);               // the exact distance is never above a sample's
+            CHECK(d >= db - 4e-4);                // and within the sample spacing
+            CHECK((p - d * n - q).norm() < 6e-4); // the closest point agrees
+        }
+    }
+    CHECK(inside > 5);
+    CHECK(outside > 300);
+    // edges and corners exactly
+    Vec3 n = Vec3::Zero();
+    CHECK(shapes::box_distance(hi + Vec3(0.003, 0.004, 0), lo, hi, n) == doctest::Approx(0.005));
+    CHECK(shapes::box_distance(hi + Vec3(0.001, 0.002, 0.002), lo, hi, n) ==
+          doctest::Approx(0.003));
+    CHECK((n - Vec3(1, 2, 2) / 3.0).norm() < 1e-12);
+}
+
+TEST_CASE("sphere-cylinder (shaft) distance against brute force, including the rims") {
+    const Real R = 0.01, z0 = 0, z1 = 0.15;
+    auto surface = [&](int n, auto&& f) {
+        for (int a = 0; a < 4 * n; ++a) {
+            const Real th = 2 * std::numbers::pi * a / (4 * n);
+            for (int b = 0; b <= 4 * n; ++b)
+                f(Vec3(R * std::cos(th), R * std::sin(th), z0 + (z1 - z0) * b / (4 * n)));
+            for (int b = 0; b <= n / 4; ++b)
+                for (Real z : {z0, z1})
+                    f(Vec3(R * b / (n / 4) * std::cos(th), R * b / (n / 4) * std::sin(th), z));
+        }
+    };
+    std::mt19937_64 rng(2);
+    std::uniform_real_distribution<Real> u(-0.03, 0.03), uz(-0.02, 0.17);
+    for (int t = 0; t < 200; ++t) {
+        const Vec3 p(u(rng), u(rng), uz(rng));
+        Vec3 n = Vec3::Zero(), q = Vec3::Zero();
+        const Real d = shapes::cylinder_distance(p, R, z0, z1, n);
+        const Real r = std::hypot(p.x(), p.y());
+        if (r < R && p.z() > z0 && p.z() < z1) {
+            CHECK(d == doctest::Approx(-std::min({R - r, p.z() - z0, z1 - p.z()})).epsilon(1e-12));
+        } else {
+            const Real db = brute(p, surface, 200, q);
+            CHECK(d <= db + 1e-12);
+            CHECK(d >= db - 2e-3 * R - 1e-4);
+        }
+    }
+}
+
+namespace {
+std::string hsbr_scene(const std::string& particles, const std::string& agitator,
+                       const std::string& contact, const std::string& extra = "", Real dt = 2e-5,
+                       const std::string& gravity = "[0, -9.81, 0]") {
+    return fmt::format(R"(
+time: {{dt: {dt}, steps: 1, v_check: 0.5}}
+gravity: {g}
+species: [{{name: pp, density: 669}}]
+particles:
+{particles}
+contact:
+{contact}
+geometry:
+  - {{model: cylinder_shell, name: vessel}}
+  - {{model: hsbr_agitator, name: agitator, {agitator}}}
+{extra}
+)",
+                       fmt::arg("dt", dt), fmt::arg("g", gravity), fmt::arg("particles", particles),
+                       fmt::arg("contact", contact), fmt::arg("agitator", agitator),
+                       fmt::arg("extra", extra));
+}
+const char* kFull =
+    "  - {model: hertz}\n  - {model: mindlin, mu_s: 0.8}\n  - {model: rolling, mu_r: 0.4}";
+} // namespace
+
+TEST_CASE("a particle resting on a rotating blade is carried at the blade speed") {
+    // blade of position 0 at angle 0 points along +x; its top face is y = +1.5 mm
+    const Real R = 2e-3, x0 = 0.04;
+    testing::Harness h(hsbr_scene(
+        fmt::format(
+            "  - {{species: pp, placement: explicit, radius: {}, positions: [[{}, {}, 0.010]]}}", R,
+            x0, 0.0015 + R - 1e-6),
+        "rpm: 10", kFull));
+    auto& P = h.particles();
+    const Real w = 10 * 2 * std::numbers::pi / 60;
+    h.scene->advance(static_cast<std::int64_t>(0.25 / h.scene->dt()));
+    const Vec3 vb(-w * P.x[0].y(), w * P.x[0].x(),
+                  0); // the blade's velocity at the particle centre
+    INFO("particle v = " << P.v[0].transpose() << ", blade " << vb.transpose());
+    CHECK((P.v[0] - vb).norm() < 0.03 * vb.norm());
+    CHECK(std::hypot(P.x[0].x(), P.x[0].y()) ==
+          doctest::Approx(x0).epsilon(0.01));        // did not slide off
+    CHECK(std::atan2(P.x[0].y(), P.x[0].x()) > 0.2); // turned with the blade
+}
+
+TEST_CASE("a particle dropped on the shaft bounces with the configured restitution") {
+    // position 1 (z 20-40 mm) has its blades at 180 and 270 degrees: the top of the shaft is free
+    const Real R = 2e-3, v = 0.3;
+    const Real dt = 5e-6;
+    testing::Harness h(hsbr_scene(
+        fmt::format(
+            "  - {{species: pp, placement: explicit, radius: {}, positions: [[0, {}, 0.03]], "
+            "velocities: [[0, {}, 0]]}}",
+            R, 0.01 + R + 1e-5, -v),
+        "rpm: 0", "  - {model: hertz, restitution: 0.5}", "", dt, "[0, 0, 0]"));
+    auto& P = h.particles();
+    bool touched = false;
+    for (int s = 0; s < 200000; ++s) {
+        h.scene->advance(1);
+        const bool touching = P.x[0].y() < 0.01 + R;
+        touched |= touching;
+        if (touched && !touching) break;
+    }
+    REQUIRE(touched);
+    MESSAGE("rebound on the shaft: e_eff = " << P.v[0].y() / v);
+    CHECK(P.v[0].y() / v == doctest::Approx(0.5).epsilon(0.01));
+}
+
+TEST_CASE("a short HSBR run: the fill target is inserted, nothing escapes, labels split the mass") {
+    const std::string out = (std::filesystem::temp_directory_path() / "gmix_hsbr_test").string();
+    std::filesystem::remove_all(out);
+    const Real target = 0.03; // kg
+    const std::string parts =
+        fmt::format("  - {{species: pp, mass: {}, radius: {{psd: {{d: [506.0e-6, 712.7e-6, "
+                    "904.6e-6, 1123.0e-6, 1345.0e-6], "
+                    "Q3: [0.10, 0.25, 0.50, 0.75, 0.90], size_scale: 5, lower_tail: clip}}}}, "
+                    "region: {{min: [-0.067, -0.067, 0.0], max: [0.067, 0.067, 0.15], "
+                    "cylinder_radius: 0.067}}, "
+                    "insert: {{interval: 0.01, duration: 0.2, fill_floor: true, fill_radius: "
+                    "0.067, fill_length: 0.15, wall_margin: 0.0015, max_drop_height: 0.02}}}}",
+                    target);
+    const std::string obs =
+        "observers:\n"
+        "  - {model: lacey, name: ax, label_source: axial_split, t_label: 0.5, interval: 0.05}\n"
+        "  - {model: lacey, name: rad, mode: cross_section, label_source: radial_split, t_label: "
+        "0.5, interval: 0.05}\n"
+        "  - {model: power_draw, interval: 0.01}\n"
+        "checks: {abort_overlap: 3.0}\n"; // tip-edge pinches: see docs/hsbr.md
+    testing::Harness h(
+        hsbr_scene(parts, "rpm: 40", "  - {model: hertz}\n  - {model: mindlin}", obs, 3.5e-5), {},
+        {"time.steps=23000"}, true, out);
+    CHECK(h.scene->composition_report().find("rolling_spring") ==
+          std::string::npos); // no rolling composed
+    h.scene->run();
+    const auto& P = h.particles();
+    Real mass = 0, mmax = 0;
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        mass += P.mass[a];
+        mmax = std::max(mmax, P.mass[a]);
+        CHECK(std::hypot(P.x[a].x(), P.x[a].y()) < 0.067);
+        CHECK(P.x[a].z() > 0);
+        CHECK(P.x[a].z() < 0.15);
+    }
+    MESSAGE(fmt::format("inserted {} particles, {:.6f} kg (target {} kg, largest particle {:.3g} "
+                        "kg), max overlap {:.3f} R*",
+                        P.size(), mass, target, mmax, h.scene->max_overlap_ratio()));
+    CHECK(std::fabs(mass - target) <= mmax);
+    CHECK(h.scene->max_overlap_ratio() < 3.0);
+    const std::string f = out + "/results.h5";
+    const Real fr = read_attr_real(f, "/observers/rad", "label_red_mass_fraction");
+    CHECK(std::fabs(fr - 0.5) <= mmax / mass);
+    const Real fa = read_attr_real(f, "/observers/ax", "label_red_mass_fraction");
+    CHECK(fa > 0.3);
+    CHECK(fa < 0.7);
+    CHECK(read_attr_real(f, "/observers/rad", "label_split") > 0.01);
+    const auto tq = read_dataset(f, "/observers/power_draw/shaft_torque");
+    CHECK(tq.size() > 50);
+    Real sum = 0;
+    for (std::size_t k = tq.size() / 2; k < tq.size(); ++k) sum += tq[k];
+    CHECK(sum > 0); // the motor works against the bed
+    std::filesystem::remove_all(out);
+}
+
+TEST_CASE("PSD: for 2e5 samples the volume-weighted CDF matches the table within 0.005 at all five "
+          "points") {
+    const std::vector<Real> d{506.0e-6, 712.7e-6, 904.6e-6, 1123.0e-6, 1345.0e-6},
+        q{0.10, 0.25, 0.50, 0.75, 0.90};
+    const Psd p = Psd::from_table(d, q, 3.0, "linear", "point_mass", "exact");
+    std::mt19937_64 rng(5);
+    const auto s = p.sample(200000, rng);
+    Real vt = 0;
+    for (Real x : s) vt += x * x * x;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+        Real v = 0;
+        for (Real x : s)
+            if (x < 3.0 * d[k] * (1 - 1e-12))
+                v += x * x * x; // below d_k (the point mass sits at d_90)
+        INFO("d = " << d[k]);
+        CHECK(std::fabs(v / vt - q[k]) < 0.005);
+    }
+    // number fractions of the spec (hsbr.md section 4): lowest class 0.530, point mass 0.012
+    CHECK(p.classes.front().p == doctest::Approx(0.530).epsilon(0.01));
+    CHECK(p.classes.back().p == doctest::Approx(0.012).epsilon(0.05));
+    CHECK(p.mean_diameter() == doctest::Approx(1.69e-3).epsilon(0.01));
+    CHECK(p.d_min() == doctest::Approx(3 * 299.3e-6).epsilon(1e-3));
+    // never below the lower bound
+    for (Real x : s) CHECK(x >= p.d_min() * (1 - 1e-12));
+    // particles per m^3 of solid: 2.343e8 at scale 3 (hsbr.md section 6)
+    CHECK(1.0 / p.mean_volume() == doctest::Approx(2.343e8).epsilon(0.01));
+    // discrete classes (the peer scene's kind)
+    const Psd c = Psd::from_classes({1e-3, 2e-3}, {0.5, 0.5}, 1.0);
+    CHECK(c.classes[0].p == doctest::Approx(8.0 / 9.0));
+}

@@ -1,0 +1,74 @@
+// power_draw: shaft torque and power of a rotating geometry (the HSBR agitator) over time, from
+// the loads the particles exert on it: motor torque = -(torque of the particles about the axis),
+// power = motor torque x Omega.
+#include <gmix/io/result_sink.hpp>
+#include <gmix/plugin/plugin.hpp>
+#include <gmix/scene/scene.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace {
+using namespace gmix;
+
+class PowerDraw final : public Observer {
+public:
+    explicit PowerDraw(Params& p) : sched_(parse_schedule(p, 100)) {
+        geometry_ = p.get<std::string>("geometry", "", any(),
+                                       "geometry name; default: the first rotating geometry");
+        t_from_ = p.get<Real>("average_from", 0.0, ge(0),
+                              "time from which the mean torque and power are taken (s)");
+    }
+    Schedule schedule() const override { return sched_; }
+    void sample(const SceneView& s, const StepInfo& info) override {
+        if (g_ < 0) {
+            const auto& names = s.geometry_names();
+            for (std::size_t k = 0; k < names.size() && g_ < 0; ++k)
+                if (geometry_.empty() ? s.geometries()[k]->max_surface_speed() > 0
+                                      : names[k] == geometry_)
+                    g_ = static_cast<int>(k);
+            if (g_ < 0)
+                throw RuntimeError(
+                    fmt::format("power_draw: no {} geometry",
+                                geometry_.empty() ? "rotating" : "'" + geometry_ + "'"));
+        }
+        const Vec3 w = s.geometries()[static_cast<std::size_t>(g_)]->angular_velocity();
+        const WallLoads L = s.geometry_loads(static_cast<std::size_t>(g_));
+        const Real axis_torque = w.norm() > 0 ? L.torque.dot(w.normalized()) : L.torque.z();
+        const Real motor = -axis_torque; // the motor holds the speed against the particles
+        t_.push_back(info.t);
+        torque_.push_back(motor);
+        power_.push_back(motor * w.norm());
+        fy_.push_back(L.force.y());
+    }
+    void finish(ResultSink& out) override {
+        out.write_table("", {"t", "shaft_torque", "power", "force_y"}, {t_, torque_, power_, fy_});
+        Real st = 0, sp = 0;
+        int n = 0;
+        for (std::size_t k = 0; k < t_.size(); ++k)
+            if (t_[k] >= t_from_) {
+                st += torque_[k];
+                sp += power_[k];
+                ++n;
+            }
+        out.attr("", "mean_shaft_torque", n ? st / n : NAN);
+        out.attr("", "mean_power", n ? sp / n : NAN);
+        out.attr("", "average_from", t_from_);
+        out.attr(
+            "", "units",
+            std::string("t: s, shaft_torque: N m (motor), power: W, force_y: N (on the geometry)"));
+    }
+
+private:
+    Schedule sched_;
+    std::string geometry_;
+    Real t_from_ = 0;
+    int g_ = -1;
+    std::vector<Real> t_, torque_, power_, fy_;
+};
+} // namespace
+
+GMIX_PLUGIN("power_draw", "0.1.0",
+            GMIX_OBSERVER(PowerDraw, "power_draw",
+                          "shaft torque and power draw of a rotating geometry"))
