@@ -5,7 +5,7 @@ name: hsbr_demo
 seed: 1
 time:
   dt: {rayleigh_fraction: 0.2}   # physics.md section 9
-  end: 4.3                    # s = t_L (1.3 s) + t_run (3.0 s)
+  end: 2.8                    # s = t_L (1.3 s) + t_run (1.5 s)
   v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.251 m/s); physics.md uses 1 m/s
 species:
   - {name: pp, density: 669.1}   # rho_p = rho_b / phi = 368.0 / 0.55 kg/m^3 (phi: planning value, to be calibrated)

@@ -266,3 +266,38 @@ TEST_CASE("PSD: for 2e5 samples the volume-weighted CDF matches the table within
     const Psd c = Psd::from_classes({1e-3, 2e-3}, {0.5, 0.5}, 1.0);
     CHECK(c.classes[0].p == doctest::Approx(8.0 / 9.0));
 }
+
+TEST_CASE(
+    "packing_fraction: a simple cubic lattice in a cylinder has phi = pi/6 (a/2r)^3 in the core") {
+    const std::string out = (std::filesystem::temp_directory_path() / "gmix_packing_test").string();
+    std::filesystem::remove_all(out);
+    const Real r = 1e-3, a = 2.05e-3, R = 0.03, H = 0.06;
+    std::string pos;
+    int n = 0;
+    for (Real z = r; z <= H - r; z += a)
+        for (Real y = -R + r; y <= R - r; y += a)
+            for (Real x = -R + r; x <= R - r; x += a)
+                if (std::hypot(x, y) <= R - r) {
+                    pos += fmt::format("{}[{:.9g}, {:.9g}, {:.9g}]", n ? ", " : "", x, y, z);
+                    ++n;
+                }
+    testing::Harness h(fmt::format(R"(
+time: {{dt: 1.0e-5, steps: 0}}
+gravity: [0, 0, 0]
+species: [{{name: pp, density: 700}}]
+particles:
+  - {{species: pp, radius: {}, placement: explicit, positions: [{}]}}
+observers:
+  - {{model: packing_fraction, cylinder_radius: {}, margin: 0.006, bulk_density: 368}}
+)",
+                                   r, pos, R),
+                       {}, {}, true, out);
+    h.scene->run();
+    const Real phi = read_attr_real(out + "/results.h5", "/observers/packing_fraction", "phi");
+    const Real expect = std::numbers::pi / 6 * std::pow(2 * r / a, 3);
+    MESSAGE("lattice core phi = " << phi << " (analytic " << expect << ", " << n << " spheres)");
+    CHECK(phi == doctest::Approx(expect).epsilon(0.03));
+    CHECK(read_attr_real(out + "/results.h5", "/observers/packing_fraction",
+                         "rho_p_for_bulk_density") == doctest::Approx(368 / phi).epsilon(1e-12));
+    std::filesystem::remove_all(out);
+}

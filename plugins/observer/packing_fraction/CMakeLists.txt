@@ -1,0 +1,1 @@
+gmix_add_plugin(packing_fraction src/packing_fraction.cpp)
