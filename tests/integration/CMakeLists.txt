@@ -15,5 +15,5 @@ add_test(NAME plot_lacey_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/mixing_box.yaml --out ${PROJECT_BINARY_DIR}/plot_smoke --set particles.0.count=40 --set particles.1.count=40 --set time.end=0.05 >/dev/null 2>&1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_lacey.py ${PROJECT_BINARY_DIR}/plot_smoke/results.h5 ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && test -s ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && echo '1 passed, 0 failed'")
 # every paper config (and the base and demo) passes gmix check
 add_test(NAME hsbr_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 50 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
