@@ -478,17 +478,23 @@ std::string Inserter::report(const std::vector<Species>& species) const {
         }
         const Real rho = species[static_cast<std::size_t>(g.species)].density;
         r += fmt::format(
-            "  particles[{}]: {} {} particles, solid volume {:.5g} m^3, mass {:.5g} kg, radius "
-            "{:.4g}-{:.4g} m{}{}\n",
-            k, g.radii.size(), species[static_cast<std::size_t>(g.species)].name, vs, vs * rho,
+            "  particles[{}]: {} {} particles, solid volume {:.5g} m^3, mass {:.5g} kg (rho_p "
+            "{:.5g} "
+            "kg/m^3), radius {:.4g}-{:.4g} m{}{}\n",
+            k, g.radii.size(), species[static_cast<std::size_t>(g.species)].name, vs, vs * rho, rho,
             rmin, rmax,
             g.psd ? fmt::format(
                         " (PSD bounds d = {:.4g}-{:.4g} m, number-mean d {:.4g} m, d_v50 {:.4g} m)",
                         g.psd->d_min(), g.psd->d_max(), g.psd->mean_diameter(),
                         g.psd->volume_quantile(0.5))
                   : "",
-            g.dynamic ? fmt::format(", inserted from t = {} s every {} s, {} per batch", g.start,
-                                    g.interval, g.per_event)
+            g.dynamic ? fmt::format(", inserted from t = {} s every {} s, {} per batch{}", g.start,
+                                    g.interval, g.per_event,
+                                    g.fill_floor
+                                        ? fmt::format(" above the fill level for a settled solid "
+                                                      "fraction phi = {}",
+                                                      g.fill_phi)
+                                        : "")
                       : "");
     }
     return r;

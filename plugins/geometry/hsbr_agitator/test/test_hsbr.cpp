@@ -206,6 +206,22 @@ TEST_CASE("a short HSBR run: the fill target is inserted, nothing escapes, label
         {"time.steps=23000"}, true, out);
     CHECK(h.scene->composition_report().find("rolling_spring") ==
           std::string::npos); // no rolling composed
+    {
+        // the first batch: no overlap with each other or with the walls at insertion
+        h.scene->advance(1);
+        const auto& P0 = h.particles();
+        REQUIRE(P0.size() > 50);
+        Real worst = kInf;
+        for (std::size_t a = 0; a < P0.size(); ++a) {
+            for (std::size_t b = a + 1; b < P0.size(); ++b)
+                worst = std::min(worst, ((P0.x[a] - P0.x[b]).norm() - P0.radius[a] - P0.radius[b]) /
+                                            P0.radius[a]);
+            worst = std::min(worst, (0.067 - std::hypot(P0.x[a].x(), P0.x[a].y()) - P0.radius[a]) /
+                                        P0.radius[a]);
+        }
+        MESSAGE("first batch: " << P0.size() << " particles, smallest gap " << worst << " R");
+        CHECK(worst > -1e-3); // at most 0.1 % of a radius after one step from rest
+    }
     h.scene->run();
     const auto& P = h.particles();
     Real mass = 0, mmax = 0;
