@@ -7,6 +7,17 @@
 
 namespace gmix {
 
+namespace {
+/// Normal and tangential parts of the contact-point velocity; zero the slot outputs.
+inline void split_velocity(BatchData& B, std::size_t m, const Vec3& vc, const Vec3& nrm) {
+    const Real vn = vc.dot(nrm);
+    B.vn[m] = vn;
+    B.vt[m] = vc - vn * nrm;
+    B.fn[m] = 0;
+    B.ft[m].setZero();
+}
+} // namespace
+
 void BatchData::reserve(std::size_t cap, bool rotation) {
     if (i.size() >= cap) return;
     cap = std::max<std::size_t>(cap, 16) * 5 / 4;
@@ -260,11 +271,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 B.wrel[m] = P.omega[a] - P.omega[b];
                 B.tr[m].setZero();
             }
-            const Real vn = vc.dot(nrm);
-            B.vn[m] = vn;
-            B.vt[m] = vc - vn * nrm;
-            B.fn[m] = 0;
-            B.ft[m].setZero();
+            split_velocity(B, m, vc, nrm);
             ++m;
         }
         B.n = m;
@@ -321,11 +328,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                     B.wrel[m] = P.omega[a] - wg;
                     B.tr[m].setZero();
                 }
-                const Real vn = vc.dot(nrm);
-                B.vn[m] = vn;
-                B.vt[m] = vc - vn * nrm;
-                B.fn[m] = 0;
-                B.ft[m].setZero();
+                split_velocity(B, m, vc, nrm);
                 ++m;
             }
             c0 = c1;
