@@ -127,7 +127,8 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
                 cell_start_[static_cast<std::size_t>(c)];
         cell_items_.resize(n);
         {
-            std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
+            fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+            auto& fill = fill_;
             for (std::size_t a = 0; a < n; ++a)
                 cell_items_[static_cast<std::size_t>(
                     fill[static_cast<std::size_t>(cell_of_[a])]++)] = static_cast<Index>(a);
@@ -210,22 +211,29 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
             }
         }
     }
-    // keys are generated in (g, e) order; sort ids within each run
-    {
-        std::vector<std::size_t> perm(key_.size());
-        for (std::size_t c = 0; c < perm.size(); ++c) perm[c] = c;
-        std::sort(perm.begin(), perm.end(),
+    // keys are generated in (g, e) order and particle index order within a run; they are sorted
+    // already when ids follow the storage order (the usual case), else sort by permutation
+    if (!std::is_sorted(key_.begin(), key_.end())) {
+        perm_.resize(key_.size());
+        for (std::size_t c = 0; c < perm_.size(); ++c) perm_[c] = c;
+        std::sort(perm_.begin(), perm_.end(),
                   [&](std::size_t a, std::size_t b) { return key_[a] < key_[b]; });
-        std::vector<std::uint64_t> k2(perm.size());
-        std::vector<Index> i2(perm.size()), j2(perm.size()), e2(perm.size());
-        for (std::size_t c = 0; c < perm.size(); ++c) {
-            k2[c] = key_[perm[c]];
-            i2[c] = ki_[perm[c]];
-            j2[c] = kj_[perm[c]];
-            e2[c] = ke_[perm[c]];
+        k2_.resize(perm_.size());
+        i2_.resize(perm_.size());
+        j2_.resize(perm_.size());
+        e2_.resize(perm_.size());
+        for (std::size_t c = 0; c < perm_.size(); ++c) {
+            k2_[c] = key_[perm_[c]];
+            i2_[c] = ki_[perm_[c]];
+            j2_[c] = kj_[perm_[c]];
+            e2_[c] = ke_[perm_[c]];
         }
-        pw.replace(k2, i2, j2, e2);
+        key_.swap(k2_);
+        ki_.swap(i2_);
+        kj_.swap(j2_);
+        ke_.swap(e2_);
     }
+    pw.replace(key_, ki_, kj_, ke_);
     pw_batch.reserve(pw.size(), P.has_rotation());
 }
 

@@ -50,7 +50,9 @@ private:
     std::vector<std::int64_t> cell_of_;
     std::vector<Index> cell_start_, cell_items_;
     std::vector<std::uint64_t> key_;
-    std::vector<Index> ki_, kj_, ke_;
+    std::vector<Index> ki_, kj_, ke_, fill_, i2_, j2_, e2_;
+    std::vector<std::uint64_t> k2_;
+    std::vector<std::size_t> perm_;
     std::vector<std::pair<std::uint64_t, std::array<Index, 3>>> tmp_;
     std::vector<Vec3> qx_, qn_, qv_;
     std::vector<Real> qr_, qd_;

@@ -153,7 +153,12 @@ struct Scene::Impl {
     std::size_t inserted_total = 0;
     void maybe_insert();
 
-    void compute_forces(bool allow_rebuild);
+    using PhaseTimes = std::array<double, static_cast<int>(Phase::count)>;
+    std::vector<Geometry*> moving; // geometries with prescribed motion
+    void compute_forces(bool allow_rebuild, PhaseTimes* ph = nullptr);
+    /// One step of the fixed phase list (insertion, integrate_pre, move_geometry, forces,
+    /// body_forces, integrate_post); adds the wall time of each phase to ph if given.
+    void step_once(PhaseTimes* ph);
     Real fastest_wall() const {
         Real v = 0;
         for (const Geometry* g : geoms) v = std::max(v, g->max_surface_speed());
@@ -563,6 +568,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         else
             e.every = 1;
     }
+    for (Geometry* g : m->geoms)
+        if (g->max_surface_speed() > 0) m->moving.push_back(g);
     m->build_report();
     for (const auto& w : m->warnings) std::fprintf(stderr, "gmix: warning: %s\n", w.c_str());
     return std::unique_ptr<Scene>(new Scene(std::move(m)));
@@ -659,7 +666,14 @@ void Scene::Impl::body_forces() {
     for (std::size_t a = 0; a < n; ++a) P.f[a] += P.mass[a] * g;
 }
 
-void Scene::Impl::compute_forces(bool allow_rebuild) {
+void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
+    using clock = std::chrono::steady_clock;
+    auto lap = [&, last = ph ? clock::now() : clock::time_point{}](Phase p) mutable {
+        if (!ph) return;
+        const auto now = clock::now();
+        (*ph)[static_cast<std::size_t>(p)] += std::chrono::duration<double>(now - last).count();
+        last = now;
+    };
     for (auto& f : P.f) f.setZero();
     if (P.has_rotation())
         for (auto& tq : P.torque) tq.setZero();
@@ -669,7 +683,9 @@ void Scene::Impl::compute_forces(bool allow_rebuild) {
         if (r == 2) eng.rebuild(P, geoms, t, pp, pw);
         if (r == 1) eng.rebuild_walls(P, geoms, t, pw);
     }
+    lap(Phase::neighbor);
     eng.kinematics(P, geoms, geom_species, static_cast<int>(species.size()), pp, pw);
+    lap(Phase::contact_kinematics);
     const bool rot = P.has_rotation();
     ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
     ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
@@ -677,7 +693,34 @@ void Scene::Impl::compute_forces(bool allow_rebuild) {
         cm->compute(bpp);
         cm->compute(bpw);
     }
+    lap(Phase::contact_slots);
     eng.assemble(P, geoms);
+    lap(Phase::assemble);
+}
+
+void Scene::Impl::step_once(PhaseTimes* ph) {
+    using clock = std::chrono::steady_clock;
+    clock::time_point last = ph ? clock::now() : clock::time_point{};
+    auto lap = [&](Phase p) {
+        if (!ph) return;
+        const auto now = clock::now();
+        (*ph)[static_cast<std::size_t>(p)] += std::chrono::duration<double>(now - last).count();
+        last = now;
+    };
+    maybe_insert();
+    integ->pre(P, dt);
+    lap(Phase::integrate_pre); // insertion counts with the first phase
+    const Real t0 = t;
+    for (Geometry* g : moving) g->advance(t0, dt);
+    ++step;
+    t = static_cast<Real>(step) * dt;
+    lap(Phase::move_geometry);
+    compute_forces(true, ph); // times neighbor .. assemble itself
+    if (ph) last = clock::now();
+    body_forces();
+    lap(Phase::body_forces);
+    integ->post(P, dt);
+    lap(Phase::integrate_post);
 }
 
 void Scene::Impl::check_finite() const {
@@ -789,15 +832,7 @@ void Scene::advance(std::int64_t n) {
         m.forces_valid = true;
     }
     for (std::int64_t k = 0; k < n; ++k) {
-        m.maybe_insert();
-        m.integ->pre(m.P, m.dt);
-        const Real t0 = m.t;
-        for (Geometry* g : m.geoms) g->advance(t0, m.dt);
-        ++m.step;
-        m.t = static_cast<Real>(m.step) * m.dt;
-        m.compute_forces(true);
-        m.body_forces();
-        m.integ->post(m.P, m.dt);
+        m.step_once(nullptr);
         if (m.step % m.check_every == 0) m.run_checks();
     }
     m.run_checks();
@@ -834,63 +869,16 @@ RunSummary Scene::run() {
         }
     };
     sample_due(true, false);
-    const bool rot = m.P.has_rotation();
-    const bool grav = m.g.squaredNorm() > 0;
-    std::vector<Geometry*> moving;
-    for (Geometry* g : m.geoms)
-        if (g->max_surface_speed() > 0) moving.push_back(g);
     const std::int64_t rebuild0 = m.eng.rebuilds;
     std::size_t maxc = 0;
     for (std::int64_t s = 0; s < m.total; ++s) {
-        m.maybe_insert();
-        auto c0 = clock::now();
-        m.integ->pre(m.P, m.dt);
-        auto c1 = clock::now();
-        const Real t0 = m.t;
-        for (Geometry* g : moving) g->advance(t0, m.dt);
-        ++m.step;
-        m.t = static_cast<Real>(m.step) * m.dt;
-        auto c2 = clock::now();
-        for (auto& f : m.P.f) f.setZero();
-        if (rot)
-            for (auto& tq : m.P.torque) tq.setZero();
-        clock::time_point c3 = c2, c4 = c2, c5 = c2, c6 = c2;
-        if (!m.models.empty()) {
-            const int rb = m.eng.needs_rebuild(m.P, m.geoms, m.t);
-            if (rb == 2) m.eng.rebuild(m.P, m.geoms, m.t, m.pp, m.pw);
-            if (rb == 1) m.eng.rebuild_walls(m.P, m.geoms, m.t, m.pw);
-            c3 = clock::now();
-            m.eng.kinematics(m.P, m.geoms, m.geom_species, static_cast<int>(m.species.size()), m.pp,
-                             m.pw);
-            c4 = clock::now();
-            ContactBatch bpp = m.eng.pp_batch.view(false, m.dt, m.pp, rot);
-            ContactBatch bpw = m.eng.pw_batch.view(true, m.dt, m.pw, rot);
-            for (auto& [cm, nm] : m.models) {
-                cm->compute(bpp);
-                cm->compute(bpw);
-            }
-            c5 = clock::now();
-            m.eng.assemble(m.P, m.geoms);
-            c6 = clock::now();
-            maxc = std::max(maxc, m.eng.pp_batch.n + m.eng.pw_batch.n);
-        }
-        if (grav) m.body_forces();
-        auto c7 = clock::now();
-        m.integ->post(m.P, m.dt);
-        auto c8 = clock::now();
+        m.step_once(&ph);
+        maxc = std::max(maxc, m.eng.pp_batch.n + m.eng.pw_batch.n);
+        const auto c8 = clock::now();
         const bool last = (s + 1 == m.total);
         sample_due(false, last);
-        auto c9 = clock::now();
+        ph[static_cast<std::size_t>(Phase::observe)] += secs(c8, clock::now());
         if (m.step % m.check_every == 0 || last) m.run_checks();
-        ph[0] += secs(c0, c1);
-        ph[1] += secs(c1, c2);
-        ph[2] += secs(c2, c3);
-        ph[3] += secs(c3, c4);
-        ph[4] += secs(c4, c5);
-        ph[5] += secs(c5, c6);
-        ph[6] += secs(c6, c7);
-        ph[7] += secs(c7, c8);
-        ph[8] += secs(c8, c9);
     }
     S.steps = m.total;
     S.t_end = m.t;
