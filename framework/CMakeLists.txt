@@ -36,7 +36,7 @@ install(FILES ${PROJECT_BINARY_DIR}/gmixConfig.cmake ${PROJECT_BINARY_DIR}/gmixC
 
 # gmix::fit: the analysis fits (Ceres), used by observer plugins, not by the kernel.
 find_package(Ceres REQUIRED)
-add_library(gmixfit SHARED src/fit/fit.cpp)
+add_library(gmixfit SHARED src/fit/fit.cpp src/fit/diffusion.cpp)
 add_library(gmix::fit ALIAS gmixfit)
 target_link_libraries(gmixfit PUBLIC gmix PRIVATE Ceres::ceres)
 set_target_properties(gmixfit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}

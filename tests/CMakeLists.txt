@@ -23,3 +23,4 @@ add_subdirectory(contact-models)
 # plugin tests live next to their plugins
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/lacey/test ${PROJECT_BINARY_DIR}/plugin-tests/lacey)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/geometry/hsbr_agitator/test ${PROJECT_BINARY_DIR}/plugin-tests/hsbr_agitator)
+add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/transport/test ${PROJECT_BINARY_DIR}/plugin-tests/transport)

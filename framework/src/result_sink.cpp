@@ -190,9 +190,10 @@ struct File {
 };
 } // namespace
 
-std::vector<Real> read_dataset(const std::string& file, const std::string& path) {
-    File f(file);
-    hid_t ds = H5Dopen2(f.id, path.c_str(), H5P_DEFAULT);
+namespace {
+std::vector<Real> dataset_of(hid_t f, const std::string& path, const std::string& file) {
+    hid_t ds =
+        H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0 ? H5Dopen2(f, path.c_str(), H5P_DEFAULT) : -1;
     if (ds < 0) throw Error(fmt::format("no dataset '{}' in '{}'", path, file));
     hid_t space = H5Dget_space(ds);
     const hssize_t n = H5Sget_simple_extent_npoints(space);
@@ -201,6 +202,42 @@ std::vector<Real> read_dataset(const std::string& file, const std::string& path)
     H5Sclose(space);
     H5Dclose(ds);
     return out;
+}
+
+hid_t attr_of(hid_t f, const std::string& path, const std::string& key, const std::string& file) {
+    hid_t a = H5Lexists(f, path.c_str(), H5P_DEFAULT) > 0 || path == "/"
+                  ? H5Aopen_by_name(f, path.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT)
+                  : -1;
+    if (a < 0) throw Error(fmt::format("no attribute '{}' on '{}' in '{}'", key, path, file));
+    return a;
+}
+
+std::string attr_string_of(hid_t f, const std::string& path, const std::string& key,
+                           const std::string& file) {
+    hid_t a = attr_of(f, path, key, file);
+    hid_t t = H5Aget_type(a);
+    const std::size_t n = H5Tget_size(t);
+    std::string s(n, '\0');
+    H5Aread(a, t, s.data());
+    H5Tclose(t);
+    H5Aclose(a);
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+}
+
+Real attr_real_of(hid_t f, const std::string& path, const std::string& key,
+                  const std::string& file) {
+    hid_t a = attr_of(f, path, key, file);
+    Real v = 0;
+    H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+    H5Aclose(a);
+    return v;
+}
+} // namespace
+
+std::vector<Real> read_dataset(const std::string& file, const std::string& path) {
+    File f(file);
+    return dataset_of(f.id, path, file);
 }
 
 std::string read_string(const std::string& file, const std::string& path) {
@@ -220,26 +257,30 @@ std::string read_string(const std::string& file, const std::string& path) {
 std::string read_attr_string(const std::string& file, const std::string& path,
                              const std::string& key) {
     File f(file);
-    hid_t a = H5Aopen_by_name(f.id, path.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0) throw Error(fmt::format("no attribute '{}' on '{}' in '{}'", key, path, file));
-    hid_t t = H5Aget_type(a);
-    const std::size_t n = H5Tget_size(t);
-    std::string s(n, '\0');
-    H5Aread(a, t, s.data());
-    H5Tclose(t);
-    H5Aclose(a);
-    while (!s.empty() && s.back() == '\0') s.pop_back();
-    return s;
+    return attr_string_of(f.id, path, key, file);
 }
 
 Real read_attr_real(const std::string& file, const std::string& path, const std::string& key) {
     File f(file);
-    hid_t a = H5Aopen_by_name(f.id, path.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT);
-    if (a < 0) throw Error(fmt::format("no attribute '{}' on '{}' in '{}'", key, path, file));
-    Real v = 0;
-    H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-    H5Aclose(a);
-    return v;
+    return attr_real_of(f.id, path, key, file);
+}
+
+bool ResultSink::has(const std::string& path, const std::string& key) const {
+    const std::string p = impl_->full(path);
+    if (p != "/" && H5Lexists(impl_->file, p.c_str(), H5P_DEFAULT) <= 0) return false;
+    return key.empty() || H5Aexists_by_name(impl_->file, p.c_str(), key.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<Real> ResultSink::read(const std::string& path) const {
+    return dataset_of(impl_->file, impl_->full(path), impl_->tmp);
+}
+
+Real ResultSink::read_attr_real(const std::string& path, const std::string& key) const {
+    return attr_real_of(impl_->file, impl_->full(path), key, impl_->tmp);
+}
+
+std::string ResultSink::read_attr_string(const std::string& path, const std::string& key) const {
+    return attr_string_of(impl_->file, impl_->full(path), key, impl_->tmp);
 }
 
 } // namespace gmix

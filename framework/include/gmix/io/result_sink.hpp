@@ -31,6 +31,12 @@ public:
                      const std::vector<std::vector<Real>>& columns);
     void attr(const std::string& path, const std::string& key, Real value);
     void attr(const std::string& path, const std::string& key, const std::string& value);
+    /// Reading back what was written so far (absolute or group-relative paths): an observer's
+    /// finish() may use the results of observers that finished before it.
+    bool has(const std::string& path, const std::string& key = "") const;
+    std::vector<Real> read(const std::string& path) const;
+    Real read_attr_real(const std::string& path, const std::string& key) const;
+    std::string read_attr_string(const std::string& path, const std::string& key) const;
     /// Close, flush and rename into place.
     void commit();
     const std::string& path() const { return path_; }

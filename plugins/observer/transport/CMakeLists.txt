@@ -1,0 +1,1 @@
+gmix_add_plugin(transport SOURCES src/transport.cpp LIBS gmix::fit)
