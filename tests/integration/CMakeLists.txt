@@ -17,3 +17,10 @@ add_test(NAME plot_lacey_smoke COMMAND bash -c
 add_test(NAME hsbr_configs_check COMMAND bash -c
   "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
+# the transport plots run on the results of the in-situ transport test
+add_test(NAME plot_transport_smoke COMMAND bash -c
+  "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_transport.py ${PROJECT_BINARY_DIR}/transport_insitu/results.h5 ${PROJECT_BINARY_DIR}/transport_insitu/plots && n=$(ls ${PROJECT_BINARY_DIR}/transport_insitu/plots/*.png | wc -l) && [ $n -eq 4 ] && echo '4 passed, 0 failed'")
+set_tests_properties(plot_transport_smoke PROPERTIES FIXTURES_REQUIRED transport_results)
+# trajectory output: H5MD, XDMF against the HDF5 datasets, subset writer, failed-run safety
+add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/traj_check)

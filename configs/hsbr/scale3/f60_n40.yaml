@@ -34,6 +34,11 @@ geometry:
 observers:
   - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, t_label: 3.0, interval: 0.1}
   - {model: lacey, name: lacey_radial, mode: cross_section, label_source: radial_split, t_label: 3.0, interval: 0.1}
+  - {model: cycle_time, name: cycle_time, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03}   # d_v75 = s x 1123 um
+  - {model: cycle_dispersion, name: cycle_dispersion, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03}
+  - {model: einstein_dispersion, name: einstein, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03, einstein_dt: 50, alpha_range: [25, 100]}
+  - {model: cg_angular_velocity, name: cg, t_label: 3.0, interval: 0.1, window: [0, 120], radius: 0.067, length: 0.15, r_exclude: 0.01}
+  - {model: diffusion_model, name: diffusion_model, lacey: lacey_axial, dispersion: [einstein, cycle_dispersion]}
   - {model: power_draw, interval: 0.01, average_from: 3.0}
   - {model: energy, interval: 0.1}
   - {model: progress}

@@ -9,3 +9,4 @@ set_target_properties(gmix_prescribed_motion PROPERTIES PREFIX "lib"
 target_compile_definitions(test_transport PRIVATE
   GMIX_TEST_PRESCRIBED="$<TARGET_FILE:gmix_prescribed_motion>")
 add_dependencies(test_transport gmix_prescribed_motion gmix_transport gmix_lacey)
+set_tests_properties(test_transport PROPERTIES FIXTURES_SETUP transport_results)

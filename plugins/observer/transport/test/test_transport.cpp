@@ -463,8 +463,7 @@ TEST_CASE("mixing-time fit of the diffusion-model curve: tm = 0.95 L^2/(2 pi^2 D
 TEST_CASE("in situ: all five observers on a prescribed rotating scene with known answers") {
     // rigid rotation with T = 1.5 s plus axial Brownian motion (D = 2e-4 m^2/s, reflected at
     // 0 and L): cycle time T, omega = 2 pi / T, MSD of bounded diffusion, diffusion-model D
-    const std::string out =
-        (std::filesystem::temp_directory_path() / "gmix_transport_test").string();
+    const std::string out = std::string(GMIX_TEST_BUILD_DIR) + "/transport_insitu"; // plotted too
     std::filesystem::remove_all(out);
     const Real T = 1.5, D = 2e-4, L = 0.15;
     testing::Harness h(R"(

@@ -1,0 +1,365 @@
+// h5md_writer: particle trajectories in the H5MD layout (HDF5), chunked and optionally compressed,
+// flushed after every frame, with an XDMF sidecar so that ParaView opens them as a time series.
+// Rows are particles in order of id (a particle keeps its row), so a frame can be read without
+// the id column; rows of particles not yet inserted hold NaN (and id -1).
+#include <gmix/plugin/plugin.hpp>
+#include <gmix/scene/scene.hpp>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+namespace {
+using namespace gmix;
+
+const std::vector<std::string> kFields{
+    "position", "velocity", "angular_velocity", "force", "radius", "species", "id"};
+
+/// One time-dependent H5MD element: step, time and value datasets that grow by one frame.
+struct Series {
+    hid_t group = -1, step = -1, time = -1, value = -1;
+    int cols = 1; // 3 for vectors
+    hid_t type = -1;
+    std::size_t frames = 0;
+};
+
+class H5mdWriter final : public Observer {
+public:
+    explicit H5mdWriter(Params& p) : sched_(parse_schedule(p, 1000)) {
+        file_ = p.get<std::string>("file", "trajectory.h5", any(),
+                                   "trajectory file, relative to the output folder");
+        fields_ = p.get<std::vector<std::string>>(
+            "fields", {"position", "velocity", "radius", "species", "id"}, any(),
+            "per-particle fields: position, velocity, angular_velocity, force, radius, species, "
+            "id (m, m/s, rad/s, N, m, index, -)");
+        subset_ = p.choice("subset", "all", {"all", "large"},
+                           "all particles, or only those with d > d_large (e.g. high-rate "
+                           "tracking of the large class)");
+        if (auto d = p.maybe<Real>("d_large", gt(0),
+                                   "subset large: diameter threshold (m); "
+                                   "default d_v75 of the planned particles"))
+            d_large_ = *d;
+        level_ = p.get<int>("compression", 4, in_range(0, 9), "gzip level (0: none)");
+        group_ = p.get<std::string>("group", "all", any(), "H5MD particle group name");
+        xdmf_ = p.get<bool>("xdmf", true, any(), "write the XDMF sidecar for ParaView");
+        if (p.describing()) return;
+        for (const auto& f : fields_)
+            if (std::find(kFields.begin(), kFields.end(), f) == kFields.end())
+                p.fail_key("fields", fmt::format("unknown field '{}'; valid: position, velocity, "
+                                                 "angular_velocity, force, radius, species, id",
+                                                 f));
+        if (std::find(fields_.begin(), fields_.end(), "position") == fields_.end())
+            fields_.insert(fields_.begin(), "position");
+        where_ = p.where();
+    }
+    ~H5mdWriter() override { close(); }
+    Schedule schedule() const override { return sched_; }
+    void bind(const BindContext& ctx) override {
+        if (ctx.out_dir.empty())
+            throw ConfigError(fmt::format("{}: h5md_writer needs an output folder (gmix run "
+                                          "CONFIG --out DIR)",
+                                          where_));
+        path_ = (std::filesystem::path(ctx.out_dir) / file_).string();
+        tmp_ = path_ + ".part";
+        const auto& planned = *ctx.planned_radius;
+        if (subset_ == "large" && !std::isfinite(d_large_)) {
+            std::vector<std::size_t> idx(planned.size());
+            std::iota(idx.begin(), idx.end(), 0);
+            std::sort(idx.begin(), idx.end(),
+                      [&](auto a, auto b) { return planned[a] < planned[b]; });
+            Real tot = 0, acc = 0;
+            for (Real r : planned) tot += r * r * r;
+            for (std::size_t i : idx) {
+                acc += planned[i] * planned[i] * planned[i];
+                if (acc >= 0.75 * tot) {
+                    d_large_ = 2 * planned[i];
+                    break;
+                }
+            }
+        }
+        rows_ = 0;
+        for (Real r : planned)
+            if (subset_ == "all" || 2 * r > d_large_) ++rows_;
+        rotation_ = ctx.particles->has_rotation();
+        if (!rotation_ &&
+            std::find(fields_.begin(), fields_.end(), "angular_velocity") != fields_.end())
+            throw ConfigError(fmt::format("{}: field angular_velocity needs a composition with "
+                                          "rotation (a friction or rolling model)",
+                                          where_));
+    }
+    std::string report() const override {
+        std::size_t per = 0;
+        for (const auto& f : fields_)
+            per += f == "radius" ? 8 : f == "species" ? 4 : f == "id" ? 8 : 24;
+        return fmt::format("  {}: {} rows x {} B per frame ({:.1f} MB before compression) to {}",
+                           where_, rows_, per, 1e-6 * static_cast<double>(rows_ * per), path_);
+    }
+    void sample(const SceneView& s, const StepInfo& info) override {
+        if (file_id_ < 0) open();
+        const ParticleStore& P = s.particles();
+        // rows for particles seen for the first time, in order of id
+        fresh_.clear();
+        for (std::size_t i = 0; i < P.size(); ++i) {
+            const auto id = static_cast<std::size_t>(P.id[i]);
+            if (id >= row_of_.size()) row_of_.resize(id + 1, -2);
+            if (row_of_[id] == -2)
+                row_of_[id] = subset_ == "all" || 2 * P.radius[i] > d_large_ ? -3 : -1;
+            if (row_of_[id] == -3) fresh_.push_back(P.id[i]);
+        }
+        std::sort(fresh_.begin(), fresh_.end());
+        for (auto id : fresh_) {
+            if (next_row_ >= rows_)
+                throw RuntimeError(
+                    fmt::format("{}: more particles than planned ({})", where_, rows_));
+            row_of_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(next_row_++);
+        }
+        for (auto& [name, se] : series_) {
+            buf_.assign(rows_ * static_cast<std::size_t>(se.cols), NAN);
+            ibuf_.assign(rows_, -1);
+            for (std::size_t i = 0; i < P.size(); ++i) {
+                const std::int64_t r = row_of_[static_cast<std::size_t>(P.id[i])];
+                if (r < 0) continue;
+                const auto k = static_cast<std::size_t>(r);
+                auto put3 = [&](const Vec3& v) {
+                    buf_[3 * k] = v.x();
+                    buf_[3 * k + 1] = v.y();
+                    buf_[3 * k + 2] = v.z();
+                };
+                if (name == "position")
+                    put3(P.x[i]);
+                else if (name == "velocity")
+                    put3(P.v[i]);
+                else if (name == "angular_velocity")
+                    put3(P.omega[i]);
+                else if (name == "force")
+                    put3(P.f[i]);
+                else if (name == "radius")
+                    buf_[k] = P.radius[i];
+                else if (name == "species")
+                    ibuf_[k] = P.species[i];
+                else if (name == "id")
+                    ibuf_[k] = P.id[i];
+            }
+            append(se, info.step, info.t,
+                   name == "species" || name == "id" ? static_cast<const void*>(ibuf_.data())
+                                                     : static_cast<const void*>(buf_.data()));
+        }
+        times_.push_back(info.t);
+        steps_.push_back(info.step);
+        if (H5Fflush(file_id_, H5F_SCOPE_GLOBAL) < 0)
+            throw RuntimeError(fmt::format("{}: cannot write '{}' (disk full?)", where_, tmp_));
+        if (xdmf_ && (times_.size() % 20 == 1)) write_xdmf(tmp_, tmp_ + ".xdmf");
+    }
+    void finish(ResultSink&) override {
+        if (file_id_ < 0) return;
+        close();
+        std::error_code ec;
+        std::filesystem::rename(tmp_, path_, ec);
+        if (ec)
+            throw RuntimeError(fmt::format("{}: cannot rename '{}' to '{}': {}", where_, tmp_,
+                                           path_, ec.message()));
+        std::filesystem::remove(tmp_ + ".xdmf", ec);
+        if (xdmf_) write_xdmf(path_, std::filesystem::path(path_).replace_extension(".xdmf"));
+    }
+
+private:
+    void open() {
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        std::error_code ec;
+        std::filesystem::create_directories(std::filesystem::path(tmp_).parent_path(), ec);
+        file_id_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        if (file_id_ < 0)
+            throw RuntimeError(
+                fmt::format("{}: cannot create '{}' (is the folder writable?)", where_, tmp_));
+        hid_t h5md = H5Gcreate2(file_id_, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        const int version[2] = {1, 1};
+        {
+            hsize_t two = 2;
+            hid_t sp = H5Screate_simple(1, &two, nullptr);
+            hid_t a = H5Acreate2(h5md, "version", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, H5T_NATIVE_INT, version);
+            H5Aclose(a);
+            H5Sclose(sp);
+        }
+        hid_t creator = H5Gcreate2(h5md, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        str_attr(creator, "name", "gmix");
+        str_attr(creator, "version", GMIX_BUILD_ID);
+        H5Gclose(creator);
+        hid_t author = H5Gcreate2(h5md, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        str_attr(author, "name", "gmix h5md_writer");
+        H5Gclose(author);
+        H5Gclose(h5md);
+        hid_t parts = H5Gcreate2(file_id_, "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        pgroup_ = H5Gcreate2(parts, group_.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        H5Gclose(parts);
+        hid_t box = H5Gcreate2(pgroup_, "box", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        {
+            hid_t sp = H5Screate(H5S_SCALAR);
+            const int dim = 3;
+            hid_t a = H5Acreate2(box, "dimension", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, H5T_NATIVE_INT, &dim);
+            H5Aclose(a);
+            H5Sclose(sp);
+        }
+        str_attr(box, "boundary", "none none none");
+        H5Gclose(box);
+        str_attr(pgroup_, "units",
+                 "position m, velocity m/s, angular_velocity rad/s, force N, "
+                 "radius m, time s");
+        str_attr(pgroup_, "subset", subset_ == "all" ? "all" : fmt::format("d > {} m", d_large_));
+        for (const auto& f : fields_) {
+            Series se;
+            se.cols = f == "radius" || f == "species" || f == "id" ? 1 : 3;
+            se.type = f == "species" || f == "id" ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+            se.group = H5Gcreate2(pgroup_, f.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            se.step = make(se.group, "step", H5T_NATIVE_INT64, 0);
+            se.time = make(se.group, "time", H5T_NATIVE_DOUBLE, 0);
+            se.value = make(se.group, "value", se.type, se.cols);
+            const char* unit = f == "position" || f == "radius" ? "m"
+                               : f == "velocity"                ? "m s-1"
+                               : f == "angular_velocity"        ? "rad s-1"
+                               : f == "force"                   ? "N"
+                                                                : "";
+            if (*unit) str_attr(se.value, "unit", unit);
+            str_attr(se.time, "unit", "s");
+            series_.emplace_back(f, se);
+            layout_.emplace_back(f, se.cols);
+        }
+    }
+    /// Extendible dataset: [frames] for step/time, [frames, rows(, 3)] for value.
+    hid_t make(hid_t g, const char* name, hid_t type, int cols) {
+        const int rank = cols == 0 ? 1 : cols == 1 ? 2 : 3;
+        hsize_t dims[3] = {0, rows_, 3}, maxd[3] = {H5S_UNLIMITED, rows_, 3},
+                chunk[3] = {cols == 0 ? 256u : 1u, std::max<hsize_t>(rows_, 1), 3};
+        hid_t sp = H5Screate_simple(rank, dims, maxd);
+        hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_chunk(pl, rank, chunk);
+        if (level_ > 0 && cols > 0) {
+            H5Pset_shuffle(pl);
+            H5Pset_deflate(pl, static_cast<unsigned>(level_));
+        }
+        hid_t ds = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+        H5Pclose(pl);
+        H5Sclose(sp);
+        if (ds < 0)
+            throw RuntimeError(fmt::format("{}: cannot create '{}' in '{}'", where_, name, tmp_));
+        return ds;
+    }
+    void append(Series& se, std::int64_t step, Real t, const void* data) {
+        const hsize_t k = se.frames;
+        auto grow = [&](hid_t ds, int rank, const void* src, hid_t type) {
+            hsize_t dims[3] = {k + 1, rows_, 3}, start[3] = {k, 0, 0}, count[3] = {1, rows_, 3};
+            if (H5Dset_extent(ds, dims) < 0) return false;
+            hid_t fs = H5Dget_space(ds);
+            H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
+            hid_t ms = H5Screate_simple(rank, count, nullptr);
+            const herr_t e = H5Dwrite(ds, type, ms, fs, H5P_DEFAULT, src);
+            H5Sclose(ms);
+            H5Sclose(fs);
+            return e >= 0;
+        };
+        const bool ok = grow(se.step, 1, &step, H5T_NATIVE_INT64) &&
+                        grow(se.time, 1, &t, H5T_NATIVE_DOUBLE) &&
+                        grow(se.value, se.cols == 1 ? 2 : 3, data, se.type);
+        if (!ok)
+            throw RuntimeError(
+                fmt::format("{}: cannot write frame {} to '{}' (disk full?)", where_, k, tmp_));
+        ++se.frames;
+    }
+    static void str_attr(hid_t obj, const char* key, const std::string& v) {
+        hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, std::max<std::size_t>(v.size(), 1));
+        hid_t sp = H5Screate(H5S_SCALAR);
+        hid_t a = H5Acreate2(obj, key, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, t, v.empty() ? "" : v.c_str());
+        H5Aclose(a);
+        H5Sclose(sp);
+        H5Tclose(t);
+    }
+    void close() {
+        for (auto& [n, se] : series_) {
+            H5Dclose(se.step);
+            H5Dclose(se.time);
+            H5Dclose(se.value);
+            H5Gclose(se.group);
+        }
+        series_.clear();
+        if (pgroup_ >= 0) H5Gclose(pgroup_);
+        pgroup_ = -1;
+        if (file_id_ >= 0) H5Fclose(file_id_);
+        file_id_ = -1;
+    }
+    /// XDMF 3 temporal collection: one Polyvertex grid per frame, hyperslabs into the HDF5 file.
+    void write_xdmf(const std::string& h5, const std::filesystem::path& out) const {
+        const std::string h5name = std::filesystem::path(h5).filename().string();
+        const std::size_t F = times_.size();
+        std::string x = "<?xml version=\"1.0\" ?>\n<!-- written by gmix h5md_writer; open in "
+                        "ParaView with the XDMF3 reader -->\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+                        "<Grid Name=\"particles\" GridType=\"Collection\" "
+                        "CollectionType=\"Temporal\">\n";
+        auto slab = [&](std::size_t k, const std::string& name, int cols, const char* nt,
+                        int prec) {
+            const std::string d = cols == 3 ? fmt::format("{} 3", rows_) : fmt::format("{}", rows_);
+            const std::string full =
+                cols == 3 ? fmt::format("{} {} 3", F, rows_) : fmt::format("{} {}", F, rows_);
+            const int rank = cols == 3 ? 3 : 2;
+            std::string sel = rank == 3 ? fmt::format("{} 0 0 1 1 1 1 {} 3", k, rows_)
+                                        : fmt::format("{} 0 1 1 1 {}", k, rows_);
+            return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\">\n"
+                               "<DataItem Dimensions=\"3 {}\" Format=\"XML\">{}</DataItem>\n"
+                               "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
+                               "Format=\"HDF\">{}:/particles/{}/{}/value</DataItem>\n</DataItem>\n",
+                               d, rank, sel, full, nt, prec, h5name, group_, name);
+        };
+        for (std::size_t k = 0; k < F; ++k) {
+            x += fmt::format(
+                "<Grid Name=\"frame{}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n"
+                "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n"
+                "<Geometry GeometryType=\"XYZ\">\n{}</Geometry>\n",
+                k, times_[k], rows_, slab(k, "position", 3, "Float", 8));
+            for (const auto& [name, cols] : layout_) {
+                if (name == "position") continue;
+                const bool vec = cols == 3, integer = name == "species" || name == "id";
+                x += fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n{}"
+                                 "</Attribute>\n",
+                                 name, vec ? "Vector" : "Scalar",
+                                 slab(k, name, cols, integer ? "Int" : "Float", 8));
+            }
+            x += "</Grid>\n";
+        }
+        x += "</Grid>\n</Domain>\n</Xdmf>\n";
+        const std::string tmp = out.string() + ".tmp";
+        {
+            std::ofstream f(tmp);
+            f << x;
+            if (!f) throw RuntimeError(fmt::format("{}: cannot write '{}'", where_, tmp));
+        }
+        std::filesystem::rename(tmp, out);
+    }
+
+    Schedule sched_;
+    std::string file_, subset_, group_, where_, path_, tmp_;
+    std::vector<std::string> fields_;
+    Real d_large_ = NAN;
+    int level_ = 4;
+    bool xdmf_ = true, rotation_ = false;
+    std::size_t rows_ = 0, next_row_ = 0;
+    hid_t file_id_ = -1, pgroup_ = -1;
+    std::vector<std::pair<std::string, Series>> series_;
+    std::vector<std::pair<std::string, int>> layout_; // field and columns, for the XDMF
+    std::vector<std::int64_t> row_of_;                // id -> row; -1 not in the subset, -2 unseen
+    std::vector<std::int64_t> fresh_, ibuf_, steps_;
+    std::vector<Real> buf_, times_;
+};
+} // namespace
+
+GMIX_PLUGIN("h5md_writer", "0.1.0",
+            GMIX_OBSERVER(H5mdWriter, "h5md_writer",
+                          "particle trajectories in H5MD (HDF5) with an XDMF sidecar for "
+                          "ParaView"))
