@@ -35,6 +35,8 @@ commands:
   describe NAME [--markdown]
                       the YAML keys of component NAME: type, default, constraint, meaning
   bench accuracy [--out DIR] [--quick]
+  bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--steps 2000]
+               [--warm 200] [--variant NAME:key=v;key=v]... [--set key=v] [--data DIR] [--quick]
                       time step and stiffness sweep of Hertz impacts: errors and cost
   version             print the version and build id
 
@@ -210,7 +212,9 @@ int main(int argc, char** argv) {
             std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
             const std::string what = argc >= 3 ? argv[2] : "";
             if (what == "accuracy") return bench::accuracy(rest);
-            throw ConfigError(fmt::format("unknown benchmark '{}'; available: accuracy", what));
+            if (what == "scenes") return bench::scenes(rest);
+            throw ConfigError(
+                fmt::format("unknown benchmark '{}'; available: accuracy, scenes", what));
         }
         const Cli cli = parse(argc, argv);
         if (cli.command == "run") return cmd_run(cli, false);

@@ -80,15 +80,9 @@ int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geome
     return walls ? 1 : 0;
 }
 
-void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
-                            ContactStore& pp, ContactStore& pw) {
-    ++rebuilds;
+void ContactEngine::make_grid(const ParticleStore& P) {
     const std::size_t n = P.size();
-    x_build_ = P.x;
-    t_build_ = t;
-    tmp_.clear();
-    // ---- particle-particle: cell grid, cell size >= 2 Rmax + skin (any radius ratio)
-    if (n > 1) {
+    {
         Aabb box;
         Real rmax = 0;
         for (std::size_t a = 0; a < n; ++a) {
@@ -133,6 +127,36 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
                 cell_items_[static_cast<std::size_t>(
                     fill[static_cast<std::size_t>(cell_of_[a])]++)] = static_cast<Index>(a);
         }
+        lo_ = box.lo;
+        h_ = h;
+        dims_ = d;
+    }
+}
+
+void ContactEngine::spatial_order(const ParticleStore& P, std::vector<Index>& order) {
+    if (P.size() < 2) {
+        order.assign(P.size(), 0);
+        return;
+    }
+    make_grid(P);
+    order.assign(cell_items_.begin(), cell_items_.end());
+}
+
+void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
+                            ContactStore& pp, ContactStore& pw) {
+    ++rebuilds;
+    const std::size_t n = P.size();
+    x_build_ = P.x;
+    t_build_ = t;
+    tmp_.clear();
+    // ---- particle-particle: cell grid, cell size >= 2 Rmax + skin (any radius ratio)
+    if (n > 1) {
+        make_grid(P);
+        const auto& d = dims_;
+        auto coord = [&](const Vec3& x, int k) {
+            std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
+            return std::clamp<std::int64_t>(c, 0, d[k] - 1);
+        };
         for (std::size_t a = 0; a < n; ++a) {
             const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1), cz = coord(P.x[a], 2);
             for (std::int64_t z = std::max<std::int64_t>(0, cz - 1);
@@ -150,9 +174,8 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
                                 P.radius[a] + P.radius[static_cast<std::size_t>(b)] + skin;
                             if ((P.x[a] - P.x[static_cast<std::size_t>(b)]).squaredNorm() <
                                 cut * cut) {
-                                const std::uint64_t k =
-                                    (static_cast<std::uint64_t>(P.id[a]) << 32) |
-                                    static_cast<std::uint64_t>(P.id[static_cast<std::size_t>(b)]);
+                                const std::uint64_t k = (static_cast<std::uint64_t>(a) << 32) |
+                                                        static_cast<std::uint64_t>(b);
                                 tmp_.push_back({k, {static_cast<Index>(a), b, -1}});
                             }
                         }
@@ -203,7 +226,7 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
                 if (qd_[a] < P.radius[a] + skin) {
                     key_.push_back((static_cast<std::uint64_t>(g) << 56) |
                                    (static_cast<std::uint64_t>(e) << 32) |
-                                   static_cast<std::uint64_t>(P.id[a]));
+                                   static_cast<std::uint64_t>(a));
                     ki_.push_back(static_cast<Index>(a));
                     kj_.push_back(static_cast<Index>(g));
                     ke_.push_back(static_cast<Index>(e));

@@ -33,6 +33,10 @@ public:
                        ContactStore& pw);
     std::int64_t wall_rebuilds = 0;
 
+    /// Particle order by cell of the neighbour grid (z, y, x raster), for spatial sorting.
+    void spatial_order(const ParticleStore& P, std::vector<Index>& order);
+    int sort_every = 0; // full rebuilds between spatial sorts (0: never)
+
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                     const std::vector<int>& geom_species, int n_species, ContactStore& pp,
@@ -48,6 +52,10 @@ private:
     Real t_build_ = 0, t_walls_ = 0;
     // scratch (kept to avoid per-step allocation)
     std::vector<std::int64_t> cell_of_;
+    Vec3 lo_ = Vec3::Zero();
+    Real h_ = 0;
+    std::array<std::int64_t, 3> dims_{};
+    void make_grid(const ParticleStore& P);
     std::vector<Index> cell_start_, cell_items_;
     std::vector<std::uint64_t> key_;
     std::vector<Index> ki_, kj_, ke_, fill_, i2_, j2_, e2_;

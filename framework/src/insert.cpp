@@ -1,6 +1,10 @@
 #include "insert.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +12,75 @@
 #include <unordered_map>
 
 namespace gmix {
+
+namespace {
+/// Reads a LAMMPS/LIGGGHTS data file of atom_style sphere (the peers' shared start states):
+/// "Atoms" rows id type diameter density x y z [ix iy iz], "Velocities" rows id vx vy vz wx wy wz.
+/// Particles are taken in order of id; every density must equal the species density.
+void read_data_file(const std::string& path, Real rho, Inserter::Group& g) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError(fmt::format("cannot open data file '{}'", path));
+    struct Row {
+        std::int64_t id;
+        Vec3 x, v, w;
+        Real r;
+    };
+    std::vector<Row> rows;
+    std::map<std::int64_t, std::size_t> by_id;
+    std::string line, section;
+    std::size_t lineno = 0;
+    while (std::getline(in, line)) {
+        ++lineno;
+        const auto hash = line.find('#');
+        const std::string body = line.substr(0, hash);
+        std::istringstream ss(body);
+        std::string first;
+        if (!(ss >> first)) continue;
+        if (std::isalpha(static_cast<unsigned char>(first[0]))) {
+            section = first;
+            continue;
+        }
+        if (section == "Atoms") {
+            Row r{};
+            int type = 0;
+            Real d = 0, dens = 0;
+            std::istringstream rs(body);
+            if (!(rs >> r.id >> type >> d >> dens >> r.x.x() >> r.x.y() >> r.x.z()))
+                throw ConfigError(
+                    fmt::format("{}:{}: expected 'id type diameter density x y z'", path, lineno));
+            if (std::fabs(dens - rho) > 1e-9 * rho)
+                throw ConfigError(fmt::format("{}:{}: density {} differs from the species "
+                                              "density {} kg/m^3",
+                                              path, lineno, dens, rho));
+            r.r = 0.5 * d;
+            r.v = r.w = Vec3::Zero();
+            by_id[r.id] = rows.size();
+            rows.push_back(r);
+        } else if (section == "Velocities") {
+            std::istringstream rs(body);
+            std::int64_t id = 0;
+            Vec3 v = Vec3::Zero(), w = Vec3::Zero();
+            if (!(rs >> id >> v.x() >> v.y() >> v.z() >> w.x() >> w.y() >> w.z()))
+                throw ConfigError(
+                    fmt::format("{}:{}: expected 'id vx vy vz wx wy wz'", path, lineno));
+            auto it = by_id.find(id);
+            if (it == by_id.end())
+                throw ConfigError(fmt::format("{}:{}: velocity of unknown atom id {} (Velocities "
+                                              "must follow Atoms)",
+                                              path, lineno, id));
+            rows[it->second].v = v;
+            rows[it->second].w = w;
+        }
+    }
+    if (rows.empty()) throw ConfigError(fmt::format("no 'Atoms' rows in data file '{}'", path));
+    for (const auto& [id, k] : by_id) {
+        g.positions.push_back(rows[k].x);
+        g.velocities.push_back(rows[k].v);
+        g.omegas.push_back(rows[k].w);
+        g.radii.push_back(rows[k].r);
+    }
+}
+} // namespace
 
 namespace {
 
@@ -108,9 +181,9 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                                    all.empty() ? "(none: add a species: list)" : all));
         }
         const Real rho = species[static_cast<std::size_t>(g.species)].density;
-        g.placement = p.choice("placement", "random", {"random", "lattice", "explicit"},
-                               "random non-overlapping fill, a simple cubic lattice, or explicit "
-                               "positions");
+        g.placement = p.choice("placement", "random", {"random", "lattice", "explicit", "file"},
+                               "random non-overlapping fill, a simple cubic lattice, explicit "
+                               "positions, or a state file (LAMMPS/LIGGGHTS data file)");
         // how many: count, mass or solid_volume (explicit: the positions)
         std::optional<std::int64_t> count;
         std::optional<Real> volume;
@@ -126,6 +199,23 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                                                      g.velocities.size(), g.positions.size()));
             count = static_cast<std::int64_t>(g.positions.size());
             p.consume("count");
+        } else if (g.placement == "file") {
+            std::string f = p.get<std::string>(
+                "file", any(),
+                "LAMMPS atom_style sphere data file (id type diameter density x y z ...; "
+                "Velocities: id vx vy vz wx wy wz), relative to the config file");
+            if (!p.describing()) {
+                std::filesystem::path fp(f);
+                if (fp.is_relative() && p.file().find('<') == std::string::npos)
+                    fp = std::filesystem::path(p.file()).parent_path() / fp;
+                try {
+                    read_data_file(fp.string(), rho, g);
+                } catch (const ConfigError& e) {
+                    p.fail_key("file", e.what());
+                }
+            }
+            count = static_cast<std::int64_t>(g.positions.size());
+            p.consume("count");
         } else {
             count = p.maybe<std::int64_t>("count", gt(0), "number of particles");
             const auto mass =
@@ -138,76 +228,86 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
             if (sv) volume = *sv;
         }
         // radius: a number, {uniform: [r_min, r_max]}, {psd: {...}} or {classes: {...}}
-        if (!p.has("radius"))
+        if (g.placement == "file") {
+            g.r_min_bound = g.radii.empty() ? 0 : *std::min_element(g.radii.begin(), g.radii.end());
+        } else if (!p.has("radius"))
             p.fail("missing required key 'radius' (m: a number, {uniform: [min, max]}, {psd: ...} "
                    "or {classes: ...})");
-        Params rp = p.child(
-            "radius", "m: a number, {uniform: [r_min, r_max]}, {psd: {...}}, {classes: {...}}");
-        auto fixed_count = [&]() -> std::size_t {
-            if (!count)
-                p.fail("mass or solid_volume needs a size distribution; with a fixed radius give "
-                       "count");
-            return static_cast<std::size_t>(*count);
-        };
-        if (rp.is_scalar()) {
-            const Real r = p.get<Real>("radius", gt(0), "radius (m)");
-            std::size_t n = 0;
-            if (count)
-                n = static_cast<std::size_t>(*count);
-            else
-                n = static_cast<std::size_t>(std::max<Real>(
-                    1, std::llround(*volume / (4.0 / 3.0 * std::numbers::pi * r * r * r))));
-            g.radii.assign(n, r);
-            g.r_min_bound = r;
-        } else if (rp.has("uniform")) {
-            const std::vector<Real> u = rp.get<std::vector<Real>>(
-                "uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
-            if (u.size() != 2 || u[0] > u[1])
-                rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
-            std::uniform_real_distribution<Real> dist(u[0], u[1]);
-            const std::size_t n = fixed_count();
-            for (std::size_t k = 0; k < n; ++k) g.radii.push_back(dist(rng));
-            g.r_min_bound = u[0];
-        } else if (rp.has("psd") || rp.has("classes")) {
-            if (rp.has("psd")) {
-                Params q = rp.child("psd", "cumulative volume table");
-                const auto d = q.get<std::vector<Real>>("d", gt(0), "diameters (m), ascending");
-                const auto q3 =
-                    q.get<std::vector<Real>>("Q3", in_range(0, 1), "cumulative volume fractions");
-                const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
-                const std::string lt = q.choice("lower_tail", "linear", {"linear", "clip"},
-                                                "below d_1: linear to 2 d_1 - d_2, or none");
-                const std::string ut =
-                    q.choice("upper_tail", "point_mass", {"point_mass", "linear"},
-                             "above d_n: a point mass at d_n, or linear to 2 d_n - d_(n-1)");
-                const std::string cv = q.choice("conversion", "exact", {"exact", "mercury_approx"},
-                                                "volume -> number conversion");
-                try {
-                    g.psd = Psd::from_table(d, q3, s, lt, ut, cv);
-                } catch (const ConfigError& e) {
-                    q.fail(e.what());
+        if (g.placement != "file") {
+            Params rp = p.child(
+                "radius", "m: a number, {uniform: [r_min, r_max]}, {psd: {...}}, {classes: {...}}");
+            auto fixed_count = [&]() -> std::size_t {
+                if (!count)
+                    p.fail(
+                        "mass or solid_volume needs a size distribution; with a fixed radius give "
+                        "count");
+                return static_cast<std::size_t>(*count);
+            };
+            if (rp.is_scalar()) {
+                const Real r = p.get<Real>("radius", gt(0), "radius (m)");
+                std::size_t n = 0;
+                if (count)
+                    n = static_cast<std::size_t>(*count);
+                else
+                    n = static_cast<std::size_t>(std::max<Real>(
+                        1, std::llround(*volume / (4.0 / 3.0 * std::numbers::pi * r * r * r))));
+                g.radii.assign(n, r);
+                g.r_min_bound = r;
+            } else if (rp.has("uniform")) {
+                const std::vector<Real> u = rp.get<std::vector<Real>>(
+                    "uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
+                if (u.size() != 2 || u[0] > u[1])
+                    rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
+                std::uniform_real_distribution<Real> dist(u[0], u[1]);
+                const std::size_t n = fixed_count();
+                for (std::size_t k = 0; k < n; ++k) g.radii.push_back(dist(rng));
+                g.r_min_bound = u[0];
+            } else if (rp.has("psd") || rp.has("classes")) {
+                if (rp.has("psd")) {
+                    Params q = rp.child("psd", "cumulative volume table");
+                    const auto d = q.get<std::vector<Real>>("d", gt(0), "diameters (m), ascending");
+                    const auto q3 = q.get<std::vector<Real>>("Q3", in_range(0, 1),
+                                                             "cumulative volume fractions");
+                    const Real s =
+                        q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+                    const std::string lt = q.choice("lower_tail", "linear", {"linear", "clip"},
+                                                    "below d_1: linear to 2 d_1 - d_2, or none");
+                    const std::string ut =
+                        q.choice("upper_tail", "point_mass", {"point_mass", "linear"},
+                                 "above d_n: a point mass at d_n, or linear to 2 d_n - d_(n-1)");
+                    const std::string cv =
+                        q.choice("conversion", "exact", {"exact", "mercury_approx"},
+                                 "volume -> number conversion");
+                    try {
+                        g.psd = Psd::from_table(d, q3, s, lt, ut, cv);
+                    } catch (const ConfigError& e) {
+                        q.fail(e.what());
+                    }
+                } else {
+                    Params q = rp.child("classes", "discrete diameters");
+                    const auto d =
+                        q.get<std::vector<Real>>("diameter", gt(0), "class diameters (m)");
+                    const auto v = q.get<std::vector<Real>>("volume_fraction", ge(0),
+                                                            "volume fraction of each class");
+                    const Real s =
+                        q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+                    try {
+                        g.psd = Psd::from_classes(d, v, s);
+                    } catch (const ConfigError& e) {
+                        q.fail(e.what());
+                    }
                 }
+                std::vector<Real> dia = count ? g.psd->sample(static_cast<std::size_t>(*count), rng)
+                                              : g.psd->sample_volume(*volume, rng);
+                for (Real x : dia) g.radii.push_back(0.5 * x);
+                g.r_min_bound = 0.5 * g.psd->d_min();
             } else {
-                Params q = rp.child("classes", "discrete diameters");
-                const auto d = q.get<std::vector<Real>>("diameter", gt(0), "class diameters (m)");
-                const auto v = q.get<std::vector<Real>>("volume_fraction", ge(0),
-                                                        "volume fraction of each class");
-                const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
-                try {
-                    g.psd = Psd::from_classes(d, v, s);
-                } catch (const ConfigError& e) {
-                    q.fail(e.what());
-                }
-            }
-            std::vector<Real> dia = count ? g.psd->sample(static_cast<std::size_t>(*count), rng)
-                                          : g.psd->sample_volume(*volume, rng);
-            for (Real x : dia) g.radii.push_back(0.5 * x);
-            g.r_min_bound = 0.5 * g.psd->d_min();
-        } else {
-            rp.fail("radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
+                rp.fail(
+                    "radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
                     "{classes: {diameter, volume_fraction}}");
+            }
         }
-        if (g.placement != "explicit") {
+        if (g.placement != "explicit" && g.placement != "file") {
             Params reg = p.child("region", "box to fill (random, lattice)");
             g.lo = reg.get<Vec3>("min", any(), "lower corner (m)");
             g.hi = reg.get<Vec3>("max", any(), "upper corner (m)");
@@ -259,7 +359,7 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                     static_cast<std::size_t>(std::ceil(static_cast<Real>(g.radii.size()) / events));
             }
             g.next_time = g.start;
-        } else if (g.placement != "explicit") {
+        } else if (g.placement != "explicit" && g.placement != "file") {
             std::sort(g.radii.begin(), g.radii.end(), std::greater<>()); // largest first fills best
         }
         groups_.push_back(std::move(g));
@@ -299,7 +399,7 @@ void Inserter::place_initial(const std::vector<Geometry*>& geoms, ParticleStore&
         const Real rho = species[static_cast<std::size_t>(g.species)].density;
         std::vector<Real>& radii = g.radii;
         std::vector<Vec3> pos;
-        if (g.placement == "explicit") {
+        if (g.placement == "explicit" || g.placement == "file") {
             pos = g.positions; // given as is: overlapping states are the user's choice
         } else if (g.placement == "lattice") {
             const Real a = g.spacing > 0 ? g.spacing : 2.02 * radii.front();
@@ -367,6 +467,7 @@ void Inserter::place_initial(const std::vector<Geometry*>& geoms, ParticleStore&
             P.mass[q] = 4.0 / 3.0 * std::numbers::pi * rho * std::pow(radii[k], 3);
             P.inv_mass[q] = 1.0 / P.mass[q];
             P.species[q] = g.species;
+            if (!g.omegas.empty() && P.has_rotation()) P.omega[q] = g.omegas[k];
         }
         g.next = pos.size();
     }

@@ -20,7 +20,7 @@ public:
         std::string placement;
         Vec3 lo, hi, vel;
         Real spread = 0;
-        std::vector<Vec3> positions, velocities;
+        std::vector<Vec3> positions, velocities, omegas;
         std::int64_t attempts = 2000;
         Real spacing = 0;
         Real cyl_radius = 0; // > 0: the region is also inside this cylinder about the z axis

@@ -159,6 +159,10 @@ struct Scene::Impl {
     /// One step of the fixed phase list (insertion, integrate_pre, move_geometry, forces,
     /// body_forces, integrate_post); adds the wall time of each phase to ph if given.
     void step_once(PhaseTimes* ph);
+    /// Reorder the particles by neighbour cell (cache locality); contacts follow by renumbering.
+    void sort_particles();
+    std::vector<Index> order_, new_of_old_;
+    std::int64_t sorts = 0;
     Real fastest_wall() const {
         Real v = 0;
         for (const Geometry* g : geoms) v = std::max(v, g->max_surface_speed());
@@ -340,6 +344,10 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     Params N = R.child("neighbor", "neighbour search");
     const auto skin =
         N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: half the mean radius");
+    const int sort_every = N.get<int>(
+        "sort_every", 10, ge(0),
+        "reorder the particles by neighbour cell every this many full rebuilds, for cache "
+        "locality (0: never); results depend on it only through summation order");
 
     // geometry
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
@@ -452,6 +460,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     for (Real r : planned) rsum += r;
     const Real rmean = planned.empty() ? 1e-3 : rsum / static_cast<Real>(planned.size());
     m->eng.skin = skin ? *skin : 0.5 * rmean;
+    m->eng.sort_every = sort_every;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 
     // ---- every needed pair table has a provider
@@ -680,6 +689,7 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
     if (models.empty()) return;
     if (allow_rebuild) {
         const int r = eng.needs_rebuild(P, geoms, t);
+        if (r == 2 && eng.sort_every > 0 && eng.rebuilds % eng.sort_every == 0) sort_particles();
         if (r == 2) eng.rebuild(P, geoms, t, pp, pw);
         if (r == 1) eng.rebuild_walls(P, geoms, t, pw);
     }
@@ -696,6 +706,21 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
     lap(Phase::contact_slots);
     eng.assemble(P, geoms);
     lap(Phase::assemble);
+}
+
+void Scene::Impl::sort_particles() {
+    eng.spatial_order(P, order_);
+    new_of_old_.resize(order_.size());
+    bool same = true;
+    for (std::size_t k = 0; k < order_.size(); ++k) {
+        new_of_old_[static_cast<std::size_t>(order_[k])] = static_cast<Index>(k);
+        same = same && order_[k] == static_cast<Index>(k);
+    }
+    if (same) return;
+    P.permute(order_);
+    pp.renumber(new_of_old_, false);
+    pw.renumber(new_of_old_, true);
+    ++sorts;
 }
 
 void Scene::Impl::step_once(PhaseTimes* ph) {
@@ -836,6 +861,33 @@ void Scene::advance(std::int64_t n) {
         if (m.step % m.check_every == 0) m.run_checks();
     }
     m.run_checks();
+}
+
+RunSummary Scene::advance_timed(std::int64_t n) {
+    using clock = std::chrono::steady_clock;
+    Impl& m = *impl_;
+    if (!m.forces_valid) {
+        m.compute_forces(true);
+        m.body_forces();
+        m.forces_valid = true;
+    }
+    RunSummary s;
+    Impl::PhaseTimes ph{};
+    const std::int64_t r0 = m.eng.rebuilds;
+    const auto t0 = clock::now();
+    for (std::int64_t k = 0; k < n; ++k) {
+        m.step_once(&ph);
+        if (m.step % m.check_every == 0) m.run_checks();
+    }
+    s.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    s.steps = n;
+    s.t_end = m.t;
+    s.rebuilds = m.eng.rebuilds - r0;
+    s.phase_seconds = ph;
+    s.particle_steps_per_second = s.wall_seconds > 0 ? static_cast<double>(m.P.size()) *
+                                                           static_cast<double>(n) / s.wall_seconds
+                                                     : 0;
+    return s;
 }
 
 RunSummary Scene::run() {

@@ -9,6 +9,33 @@
 
 namespace gmix {
 
+void ParticleStore::permute(const std::vector<Index>& order) {
+    auto apply = [&](auto& v) {
+        if (v.empty()) return;
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        std::vector<T> t(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) t[k] = v[static_cast<std::size_t>(order[k])];
+        v.swap(t);
+    };
+    apply(id);
+    apply(x);
+    apply(v);
+    apply(f);
+    apply(radius);
+    apply(mass);
+    apply(inv_mass);
+    apply(species);
+    apply(omega);
+    apply(torque);
+    apply(inertia);
+    apply(inv_inertia);
+    for (auto& [name, c] : extra_) {
+        apply(c.real);
+        apply(c.integer);
+        apply(c.vec3);
+    }
+}
+
 std::size_t ExtraColumn::bytes_per_particle() const {
     switch (type) {
     case ColumnType::real:
@@ -112,6 +139,57 @@ void ContactStore::clear_history(std::size_t c) {
     for (std::size_t h = 0; h < specs_.size(); ++h) {
         const std::size_t w = static_cast<std::size_t>(specs_[h].width);
         std::fill_n(hist_[h].begin() + static_cast<std::ptrdiff_t>(c * w), w, 0.0);
+    }
+}
+
+void ContactStore::renumber(const std::vector<Index>& new_of_old, bool walls) {
+    const std::size_t n = key.size();
+    for (std::size_t c = 0; c < n; ++c) {
+        i[c] = new_of_old[static_cast<std::size_t>(i[c])];
+        if (walls) {
+            key[c] = (key[c] & ~std::uint64_t{0xffffffff}) | static_cast<std::uint64_t>(i[c]);
+        } else {
+            j[c] = new_of_old[static_cast<std::size_t>(j[c])];
+            key[c] = (static_cast<std::uint64_t>(i[c]) << 32) | static_cast<std::uint64_t>(j[c]);
+        }
+    }
+    perm_.resize(n);
+    if (walls) {
+        for (std::size_t c = 0; c < n; ++c) perm_[c] = c;
+        std::sort(perm_.begin(), perm_.end(),
+                  [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    } else {
+        // counting sort by i, then insertion sort by key within each i (a few entries): O(n)
+        std::size_t np = 0;
+        for (std::size_t c = 0; c < n; ++c) np = std::max(np, static_cast<std::size_t>(i[c]) + 1);
+        std::vector<std::size_t> start(np + 1, 0);
+        for (std::size_t c = 0; c < n; ++c) ++start[static_cast<std::size_t>(i[c]) + 1];
+        for (std::size_t a = 0; a < np; ++a) start[a + 1] += start[a];
+        std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t c = 0; c < n; ++c) perm_[fill[static_cast<std::size_t>(i[c])]++] = c;
+        for (std::size_t a = 0; a < np; ++a)
+            for (std::size_t u = start[a] + 1; u < start[a + 1]; ++u)
+                for (std::size_t w = u; w > start[a] && key[perm_[w]] < key[perm_[w - 1]]; --w)
+                    std::swap(perm_[w], perm_[w - 1]);
+    }
+    auto apply = [&](auto& v) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        std::vector<T> t(v.size());
+        for (std::size_t c = 0; c < v.size(); ++c) t[c] = v[perm_[c]];
+        v.swap(t);
+    };
+    apply(key);
+    apply(i);
+    apply(j);
+    if (!element.empty()) apply(element);
+    apply(touching);
+    for (std::size_t h = 0; h < specs_.size(); ++h) {
+        const std::size_t w = static_cast<std::size_t>(specs_[h].width);
+        std::vector<Real> t(hist_[h].size());
+        for (std::size_t c = 0; c < n; ++c)
+            std::copy_n(hist_[h].begin() + static_cast<std::ptrdiff_t>(perm_[c] * w), w,
+                        t.begin() + static_cast<std::ptrdiff_t>(c * w));
+        hist_[h].swap(t);
     }
 }
 

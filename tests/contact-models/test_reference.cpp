@@ -83,8 +83,18 @@ State run(const std::string& law, const std::vector<Ball>& balls, bool wall, int
     h->scene->advance(steps);
     State s;
     const auto& P = h->particles();
-    s.f = P.f;
-    if (P.has_rotation()) s.t = P.torque;
+    // by particle id, and contact keys in ids: the kernel may reorder particles (spatial sort)
+    s.f.resize(P.size());
+    if (P.has_rotation()) s.t.resize(P.size());
+    for (std::size_t k = 0; k < P.size(); ++k) {
+        s.f[static_cast<std::size_t>(P.id[k])] = P.f[k];
+        if (P.has_rotation()) s.t[static_cast<std::size_t>(P.id[k])] = P.torque[k];
+    }
+    auto id_key = [&](const ContactStore* C, std::size_t c) {
+        const auto idi = static_cast<std::uint64_t>(P.id[static_cast<std::size_t>(C->i[c])]);
+        if (C == &h->scene->pw_contacts()) return (C->key[c] & ~std::uint64_t{0xffffffff}) | idi;
+        return (idi << 32) | static_cast<std::uint64_t>(P.id[static_cast<std::size_t>(C->j[c])]);
+    };
     for (const ContactStore* C : {&h->scene->pp_contacts(), &h->scene->pw_contacts()})
         for (std::size_t c = 0; c < C->size(); ++c) {
             if (!C->touching[c]) continue;
@@ -95,8 +105,10 @@ State run(const std::string& law, const std::vector<Ball>& balls, bool wall, int
                         q))[c * static_cast<std::size_t>(C->width(static_cast<int>(q))) +
                             static_cast<std::size_t>(w)]);
             s.hist.push_back(
-                {C->key[c] ^ (C == &h->scene->pw_contacts() ? (1ull << 63) : 0ull), v});
+                {id_key(C, c) ^ (C == &h->scene->pw_contacts() ? (1ull << 63) : 0ull), v});
         }
+    std::sort(s.hist.begin(), s.hist.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     return s;
 }
 

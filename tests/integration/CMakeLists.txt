@@ -24,3 +24,6 @@ set_tests_properties(plot_transport_smoke PROPERTIES FIXTURES_REQUIRED transport
 # trajectory output: H5MD, XDMF against the HDF5 datasets, subset writer, failed-run safety
 add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_check.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/traj_check)
+# gmix bench scenes in its tiny smoke mode (the real benchmark is never a test)
+add_test(NAME bench_scenes_smoke COMMAND bash -c
+  "$<TARGET_FILE:gmix_cli> bench scenes --quick --out ${PROJECT_BINARY_DIR}/bench_scenes_smoke > ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt 2>&1 && grep -c '^| hsbr | base | 2 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && grep -q '^| static_bed | base | 1 | 6790 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && echo '1 passed, 0 failed'")

@@ -381,12 +381,15 @@ TEST_CASE("frame objectivity: rotating the whole scene rotates all forces and to
         b.scene->advance(1);
     }
     Real worst = 0;
+    const auto& A = a.particles();
+    const auto& B = b.particles();
+    std::vector<std::size_t> kb(B.size()); // the rotated scene may sort its particles differently
+    for (std::size_t k = 0; k < B.size(); ++k) kb[static_cast<std::size_t>(B.id[k])] = k;
     for (std::size_t k = 0; k < balls.size(); ++k) {
-        const auto& A = a.particles();
-        const auto& B = b.particles();
-        worst = std::max(worst, (Q * A.f[k] - B.f[k]).norm() / (A.f[k].norm() + 1e-30));
+        const std::size_t q = kb[static_cast<std::size_t>(A.id[k])];
+        worst = std::max(worst, (Q * A.f[k] - B.f[q]).norm() / (A.f[k].norm() + 1e-30));
         worst =
-            std::max(worst, (Q * A.torque[k] - B.torque[k]).norm() / (A.torque[k].norm() + 1e-30));
+            std::max(worst, (Q * A.torque[k] - B.torque[q]).norm() / (A.torque[k].norm() + 1e-30));
     }
     MESSAGE(fmt::format("objectivity: worst relative difference {:.3g}", worst));
     CHECK(worst < 1e-8);

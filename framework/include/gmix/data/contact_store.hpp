@@ -19,8 +19,10 @@ struct HistorySpec {
 
 class GMIX_API ContactStore {
 public:
-    /// Key: particle-particle (id_i << 32 | id_j) with id_i < id_j;
-    /// particle-geometry (id_i << 32 | geometry << 20 | element).
+    /// Key: particle-particle (index_i << 32 | index_j), i the particle with the smaller id (the
+    /// orientation of the pair, and of its history, follows the ids); particle-geometry
+    /// (geometry << 56 | element << 32 | index_i). Storage indices change only when the particles
+    /// are sorted, and renumber() then maps every key.
     std::vector<std::uint64_t> key;
     std::vector<Index> i, j;            // particle indices (j = geometry index for walls)
     std::vector<Index> element;         // wall element (walls only)
@@ -38,6 +40,9 @@ public:
     /// entries that were touching. The new_* vectors are swapped in (no copy).
     void replace(std::vector<std::uint64_t>& new_key, std::vector<Index>& new_i,
                  std::vector<Index>& new_j, std::vector<Index>& new_element);
+    /// The particles were permuted (new index = new_of_old[old index]): map i (and j for
+    /// particle pairs), rebuild the keys and restore the key order, history rows included.
+    void renumber(const std::vector<Index>& new_of_old, bool walls);
     /// Zero the history of contact c (contact ended).
     void clear_history(std::size_t c);
 
@@ -48,6 +53,7 @@ private:
     std::vector<std::uint64_t> old_key_;
     std::vector<Index> old_i_, old_j_, old_e_;
     std::vector<std::uint8_t> old_touch_;
+    std::vector<std::size_t> perm_;
 };
 
 } // namespace gmix

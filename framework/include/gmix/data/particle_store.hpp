@@ -37,6 +37,9 @@ public:
     const ExtraColumn* column(const std::string& name) const;
     const std::map<std::string, ExtraColumn>& columns() const { return extra_; }
 
+    /// Reorder every column: new position k holds the particle that was at order[k] (spatial
+    /// sorting for cache locality; ids move with their particles).
+    void permute(const std::vector<Index>& order);
     /// Bytes per particle of every allocated column (for the composition report).
     std::vector<std::pair<std::string, std::size_t>> column_bytes() const;
 

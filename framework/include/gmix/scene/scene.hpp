@@ -55,6 +55,9 @@ public:
     RunSummary run();
     /// Advance n steps without observers or output (tests).
     void advance(std::int64_t n);
+    /// Advance n steps (no observers, no output) and time them: wall and per-phase seconds,
+    /// rebuilds during the n steps (benchmarks).
+    RunSummary advance_timed(std::int64_t n);
     /// Evaluate contact and body forces at the current state (rebuilding neighbours if needed),
     /// without integrating: for tests and reference fixtures.
     void compute_forces();

@@ -1,0 +1,277 @@
+// gmix bench scenes: the benchmark scenes of configs/bench (the peers' static bed and HSBR scene,
+// started from the peers' shared states), timed with every thread count and variant measured
+// alternately in one invocation, several repetitions each, printed as one table with medians.
+#include "bench.hpp"
+
+#include <gmix/scene/scene.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <random>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace gmix::bench {
+namespace fs = std::filesystem;
+namespace {
+
+double rss_mb() {
+    std::ifstream f("/proc/self/statm");
+    long pages = 0, rss = 0;
+    f >> pages >> rss;
+    return static_cast<double>(rss) * 4096.0 / 1e6;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// A small bed for --quick (CI smoke): one layer of 2 mm spheres along the lower half of the shell
+/// (outside the blade tips), written in the peers' data layout so the file reader is exercised.
+void write_quick_bed(const fs::path& f) {
+    std::vector<std::array<Real, 3>> x;
+    const Real r = 0.0655, a = 0.0021;
+    const int na = static_cast<int>(std::numbers::pi * r / a);
+    for (Real z = 0.002; z < 0.148; z += a)
+        for (int k = 0; k < na; ++k) {
+            const Real t = std::numbers::pi * (1 + (k + 0.5) / na);
+            x.push_back({r * std::cos(t), r * std::sin(t), z});
+        }
+    std::ofstream o(f);
+    o << "quick bed for gmix bench --quick\n\n" << x.size() << " atoms\n1 atom types\n\nAtoms\n\n";
+    for (std::size_t k = 0; k < x.size(); ++k)
+        o << fmt::format("{} 1 0.002 640 {} {} {} 0 0 0\n", k + 1, x[k][0], x[k][1], x[k][2]);
+}
+
+struct Measure {
+    double pss = 0, wall = 0, rss = 0;
+    RunSummary s;
+    std::size_t n = 0, contacts = 0;
+    double bytes_particle = 0, bytes_contact = 0;
+};
+
+Measure run_once(const std::string& config, const std::vector<std::string>& sets, int threads,
+                 std::int64_t warm, std::int64_t steps) {
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#else
+    (void)threads;
+#endif
+    PluginRegistry reg;
+    reg.scan(PluginRegistry::default_dirs());
+    Params root = Params::from_file(config);
+    for (const auto& s : sets) root.set_override(s);
+    BuildOptions opt;
+    opt.threads = threads;
+    auto scene = Scene::build(root, reg, opt);
+    scene->advance(warm);
+    Measure m;
+    m.s = scene->advance_timed(steps);
+    m.pss = m.s.particle_steps_per_second;
+    m.wall = m.s.wall_seconds;
+    m.rss = rss_mb();
+    m.n = scene->particles().size();
+    m.contacts = scene->pp_contacts().size() + scene->pw_contacts().size();
+    std::size_t bp = 0;
+    for (const auto& [name, b] : scene->particles().column_bytes()) bp += b;
+    m.bytes_particle = static_cast<double>(bp);
+    m.bytes_contact = static_cast<double>(scene->pp_contacts().bytes_per_contact());
+    return m;
+}
+
+} // namespace
+
+int scenes(const std::vector<std::string>& args) {
+    std::vector<std::string> names{"static_bed", "hsbr"}, sets;
+    std::vector<int> threads{1, 2};
+    std::vector<std::pair<std::string, std::vector<std::string>>> variants{{"base", {}}};
+    int repeat = 3;
+    std::int64_t warm = 200, steps = 2000;
+    bool quick = false;
+    std::string data, out;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        auto val = [&]() -> std::string {
+            if (k + 1 >= args.size())
+                throw ConfigError(fmt::format("gmix bench scenes: {} needs a value", args[k]));
+            return args[++k];
+        };
+        const std::string& a = args[k];
+        auto list = [](const std::string& s) {
+            std::vector<std::string> v;
+            std::size_t p = 0;
+            while (p <= s.size()) {
+                const auto q = s.find(',', p);
+                v.push_back(s.substr(p, q == std::string::npos ? std::string::npos : q - p));
+                if (q == std::string::npos) break;
+                p = q + 1;
+            }
+            return v;
+        };
+        if (a == "--scene")
+            names = list(val());
+        else if (a == "--threads") {
+            threads.clear();
+            for (const auto& t : list(val())) threads.push_back(std::stoi(t));
+        } else if (a == "--repeat")
+            repeat = std::stoi(val());
+        else if (a == "--warm")
+            warm = std::stoll(val());
+        else if (a == "--steps")
+            steps = std::stoll(val());
+        else if (a == "--data")
+            data = val();
+        else if (a == "--set")
+            sets.push_back(val());
+        else if (a == "--variant") {
+            // NAME:key=value;key=value  (measured alternately with the base)
+            const std::string v = val();
+            const auto c = v.find(':');
+            if (c == std::string::npos)
+                throw ConfigError("gmix bench scenes: --variant expects NAME:key=value;key=value");
+            std::vector<std::string> kv;
+            std::size_t p = c + 1;
+            while (p < v.size()) {
+                const auto q = v.find(';', p);
+                kv.push_back(v.substr(p, q == std::string::npos ? std::string::npos : q - p));
+                if (q == std::string::npos) break;
+                p = q + 1;
+            }
+            variants.push_back({v.substr(0, c), kv});
+        } else if (a == "--quick")
+            quick = true;
+        else if (a == "--out")
+            out = val();
+        else
+            throw ConfigError(fmt::format(
+                "gmix bench scenes: unknown option '{}' (--scene, --threads, --repeat, --warm, "
+                "--steps, --data, --set, --variant, --quick, --out)",
+                a));
+    }
+    const fs::path src = GMIX_SOURCE_DIR;
+    const fs::path cache = out.empty() ? fs::temp_directory_path() / "gmix-bench" : fs::path(out);
+    fs::create_directories(cache);
+    if (quick) {
+        repeat = 1;
+        warm = 10;
+        steps = 40;
+        write_quick_bed(cache / "quick_bed.data");
+    } else {
+        if (data.empty()) {
+            if (const char* e = std::getenv("GMIX_PEERS_DIR"))
+                data = e;
+            else
+                data = (src / ".." / "shared" / "peers").string();
+        }
+        if (!fs::exists(fs::path(data) / "common" / "bed_static.data.gz"))
+            throw ConfigError(fmt::format(
+                "gmix bench scenes: no peer start states in '{}' (common/bed_static.data.gz, "
+                "data/spun_hsbr.data.gz); give --data DIR or set GMIX_PEERS_DIR, or use --quick",
+                data));
+        const std::pair<const char*, const char*> files[] = {
+            {"common/bed_static.data.gz", "bed_static.data"},
+            {"data/spun_hsbr.data.gz", "spun_hsbr.data"}};
+        for (auto [gz, plain] : files)
+            if (!fs::exists(cache / plain)) {
+                const std::string cmd =
+                    fmt::format("gzip -dc '{}' > '{}.part' && mv '{}.part' '{}'",
+                                (fs::path(data) / gz).string(), (cache / plain).string(),
+                                (cache / plain).string(), (cache / plain).string());
+                if (std::system(cmd.c_str()) != 0)
+                    throw RuntimeError(fmt::format("gmix bench scenes: cannot unpack '{}'", gz));
+            }
+    }
+    struct Key {
+        std::string scene, variant;
+        int threads;
+        bool operator<(const Key& o) const {
+            return std::tie(scene, variant, threads) < std::tie(o.scene, o.variant, o.threads);
+        }
+    };
+    std::map<Key, std::vector<Measure>> res;
+    fmt::print("gmix bench scenes: {} repetitions x {} timed steps after {} warm-up steps; "
+               "thread counts and variants alternate within each repetition\n",
+               repeat, steps, warm);
+    for (int r = 0; r < repeat; ++r)
+        for (const auto& name : names) {
+            if (name != "static_bed" && name != "hsbr")
+                throw ConfigError(fmt::format(
+                    "gmix bench scenes: unknown scene '{}'; available: static_bed, hsbr", name));
+            const std::string cfg = (src / "configs" / "bench" / (name + ".yaml")).string();
+            std::vector<std::string> base = sets;
+            base.push_back(
+                fmt::format("particles.0.file={}", (cache / (quick            ? "quick_bed.data"
+                                                             : name == "hsbr" ? "spun_hsbr.data"
+                                                                              : "bed_static.data"))
+                                                       .string()));
+            for (const auto& [vn, vs] : variants)
+                for (int t : threads) {
+                    std::vector<std::string> all = base;
+                    all.insert(all.end(), vs.begin(), vs.end());
+                    const Measure m = run_once(cfg, all, t, warm, steps);
+                    fmt::print("  run {}/{} {:<10} {:<12} {} thread(s): {:.3e} particle-steps/s "
+                               "({:.2f} s)\n",
+                               r + 1, repeat, name, vn, t, m.pss, m.wall);
+                    std::fflush(stdout);
+                    res[{name, vn, t}].push_back(m);
+                }
+        }
+    fmt::print("\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
+               "median [min-max] | ns/particle-step | ratio | neighbor % | kinematics % | "
+               "slots % | assemble % | other % | rebuilds | RSS MB | B/particle | B/contact |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& name : names)
+        for (const auto& [vn, vs] : variants)
+            for (int t : threads) {
+                const auto& ms = res[{name, vn, t}];
+                std::vector<double> p, w;
+                for (const auto& m : ms) {
+                    p.push_back(m.pss);
+                    w.push_back(m.wall);
+                }
+                const double pm = median(p);
+                const double base = median([&] {
+                    std::vector<double> b;
+                    for (const auto& m : res[{name, variants.front().first, threads.front()}])
+                        b.push_back(m.pss);
+                    return b;
+                }());
+                // phase shares of the median run
+                const Measure& mm = *std::min_element(ms.begin(), ms.end(), [&](auto& a, auto& b) {
+                    return std::fabs(a.pss - pm) < std::fabs(b.pss - pm);
+                });
+                const auto& ph = mm.s.phase_seconds;
+                double tot = 0;
+                for (double x : ph) tot += x;
+                auto pc = [&](Phase q) {
+                    return tot > 0 ? 100 * ph[static_cast<std::size_t>(q)] / tot : 0.0;
+                };
+                const double known = pc(Phase::neighbor) + pc(Phase::contact_kinematics) +
+                                     pc(Phase::contact_slots) + pc(Phase::assemble);
+                fmt::print(
+                    "| {} | {} | {} | {} | {} | {:.2f} | {:.3e} [{:.3e}-{:.3e}] | {:.0f} | "
+                    "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {} | {:.0f} | "
+                    "{:.0f} | {:.0f} |\n",
+                    name, vn, t, mm.n, steps, median(w), pm, *std::min_element(p.begin(), p.end()),
+                    *std::max_element(p.begin(), p.end()), 1e9 / pm, pm / base, pc(Phase::neighbor),
+                    pc(Phase::contact_kinematics), pc(Phase::contact_slots), pc(Phase::assemble),
+                    100 - known, mm.s.rebuilds, mm.rss, mm.bytes_particle, mm.bytes_contact);
+            }
+    fmt::print("\nratio: median particle-steps/s over that of the first variant on {} thread(s), "
+               "same scene, same invocation.\n",
+               threads.front());
+    return 0;
+}
+
+} // namespace gmix::bench
