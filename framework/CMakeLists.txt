@@ -16,6 +16,9 @@ target_include_directories(gmix PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gmix PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt hdf5::hdf5 ${CMAKE_DL_LIBS})
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(gmix PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_definitions(gmix PRIVATE GMIX_GIT_COMMIT="${GMIX_GIT_COMMIT}")
 set_target_properties(gmix PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME gmix)

@@ -1,4 +1,5 @@
 #include "engine.hpp"
+#include "parallel.hpp"
 
 #include <fmt/format.h>
 
@@ -69,14 +70,17 @@ int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geome
     // that moved since the last wall build); 0: nothing
     if (x_build_.size() != P.size() || x_walls_.size() != P.size()) return 2;
     const Real lim2 = 0.25 * skin * skin;
-    const std::size_t n = P.size();
-    bool walls = false;
-    for (std::size_t a = 0; a < n; ++a) {
-        if ((P.x[a] - x_build_[a]).squaredNorm() > lim2) return 2;
-        walls = walls || (P.x[a] - x_walls_[a]).squaredNorm() > lim2;
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
+    int full = 0, walls = 0;
+#pragma omp parallel for reduction(max : full, walls) schedule(static) if (P.size() > par::kMinWork)
+    for (std::ptrdiff_t a = 0; a < n; ++a) {
+        const auto k = static_cast<std::size_t>(a);
+        if ((P.x[k] - x_build_[k]).squaredNorm() > lim2) full = 1;
+        if ((P.x[k] - x_walls_[k]).squaredNorm() > lim2) walls = 1;
     }
+    if (full) return 2;
     for (const Geometry* g : G)
-        if (g->max_surface_speed() * (t - t_walls_) > 0.5 * skin) walls = true;
+        if (g->max_surface_speed() * (t - t_walls_) > 0.5 * skin) walls = 1;
     return walls ? 1 : 0;
 }
 
@@ -148,7 +152,6 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
     const std::size_t n = P.size();
     x_build_ = P.x;
     t_build_ = t;
-    tmp_.clear();
     // ---- particle-particle: cell grid, cell size >= 2 Rmax + skin (any radius ratio)
     if (n > 1) {
         make_grid(P);
@@ -157,44 +160,74 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
             std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
             return std::clamp<std::int64_t>(c, 0, d[k] - 1);
         };
-        for (std::size_t a = 0; a < n; ++a) {
-            const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1), cz = coord(P.x[a], 2);
-            for (std::int64_t z = std::max<std::int64_t>(0, cz - 1);
-                 z <= std::min(d[2] - 1, cz + 1); ++z)
-                for (std::int64_t y = std::max<std::int64_t>(0, cy - 1);
-                     y <= std::min(d[1] - 1, cy + 1); ++y)
-                    for (std::int64_t x = std::max<std::int64_t>(0, cx - 1);
-                         x <= std::min(d[0] - 1, cx + 1); ++x) {
-                        const std::int64_t c = (z * d[1] + y) * d[0] + x;
-                        for (Index q = cell_start_[static_cast<std::size_t>(c)];
-                             q < cell_start_[static_cast<std::size_t>(c + 1)]; ++q) {
-                            const Index b = cell_items_[static_cast<std::size_t>(q)];
-                            if (P.id[static_cast<std::size_t>(b)] <= P.id[a]) continue;
-                            const Real cut =
-                                P.radius[a] + P.radius[static_cast<std::size_t>(b)] + skin;
-                            if ((P.x[a] - P.x[static_cast<std::size_t>(b)]).squaredNorm() <
-                                cut * cut) {
-                                const std::uint64_t k = (static_cast<std::uint64_t>(a) << 32) |
-                                                        static_cast<std::uint64_t>(b);
-                                tmp_.push_back({k, {static_cast<Index>(a), b, -1}});
+        // candidates per thread over contiguous ranges of a, concatenated in thread order: the
+        // serial order (a ascending, then b by cell traversal, sorted within each a below)
+        int T = par::max_threads();
+        if (static_cast<int>(tl_.size()) < T) tl_.resize(static_cast<std::size_t>(T));
+#pragma omp parallel num_threads(T) if (n > par::kMinWork)
+        {
+            const int tn = par::team_size(), tid = par::thread_id();
+#pragma omp single
+            T = tn;
+            auto [a0, a1] = par::chunk(n, tid, tn);
+            auto& out = tl_[static_cast<std::size_t>(tid)];
+            out.clear();
+            for (std::size_t a = a0; a < a1; ++a) {
+                const std::size_t first = out.size();
+                const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1),
+                                   cz = coord(P.x[a], 2);
+                for (std::int64_t z = std::max<std::int64_t>(0, cz - 1);
+                     z <= std::min(d[2] - 1, cz + 1); ++z)
+                    for (std::int64_t y = std::max<std::int64_t>(0, cy - 1);
+                         y <= std::min(d[1] - 1, cy + 1); ++y)
+                        for (std::int64_t x = std::max<std::int64_t>(0, cx - 1);
+                             x <= std::min(d[0] - 1, cx + 1); ++x) {
+                            const std::int64_t c = (z * d[1] + y) * d[0] + x;
+                            for (Index q = cell_start_[static_cast<std::size_t>(c)];
+                                 q < cell_start_[static_cast<std::size_t>(c + 1)]; ++q) {
+                                const auto b = static_cast<std::size_t>(
+                                    cell_items_[static_cast<std::size_t>(q)]);
+                                if (P.id[b] <= P.id[a]) continue;
+                                const Real cut = P.radius[a] + P.radius[b] + skin;
+                                if ((P.x[a] - P.x[b]).squaredNorm() < cut * cut)
+                                    out.push_back(static_cast<Index>(b));
                             }
                         }
-                    }
+                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+                out.push_back(-1 - static_cast<Index>(a)); // end marker of a's run
+            }
         }
+        std::size_t total = 0;
+        for (int t = 0; t < T; ++t) total += tl_[static_cast<std::size_t>(t)].size();
+        key_.clear();
+        ki_.clear();
+        kj_.clear();
+        key_.reserve(total);
+        ki_.reserve(total);
+        kj_.reserve(total);
+        for (int t = 0; t < T; ++t) {
+            std::vector<Index>& out = tl_[static_cast<std::size_t>(t)];
+            std::size_t run = 0;
+            for (std::size_t k = 0; k < out.size(); ++k) {
+                if (out[k] >= 0) continue;
+                const auto a = static_cast<std::size_t>(-1 - out[k]);
+                for (std::size_t q = run; q < k; ++q) {
+                    key_.push_back((static_cast<std::uint64_t>(a) << 32) |
+                                   static_cast<std::uint64_t>(out[q]));
+                    ki_.push_back(static_cast<Index>(a));
+                    kj_.push_back(out[q]);
+                }
+                run = k + 1;
+            }
+        }
+    } else {
+        key_.clear();
+        ki_.clear();
+        kj_.clear();
     }
-    std::sort(tmp_.begin(), tmp_.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
-    key_.resize(tmp_.size());
-    ki_.resize(tmp_.size());
-    kj_.resize(tmp_.size());
-    ke_.resize(tmp_.size());
-    for (std::size_t c = 0; c < tmp_.size(); ++c) {
-        key_[c] = tmp_[c].first;
-        ki_[c] = tmp_[c].second[0];
-        kj_[c] = tmp_[c].second[1];
-        ke_[c] = -1;
-    }
+    ke_.assign(key_.size(), -1);
     pp.replace(key_, ki_, kj_, ke_);
+    index_pairs(n, pp);
 
     pp_batch.reserve(pp.size(), P.has_rotation());
     rebuild_walls(P, G, t, pw);
@@ -215,24 +248,45 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
     qd_.resize(n);
     qn_.resize(n);
     qv_.resize(n);
-    for (std::size_t g = 0; g < G.size(); ++g) {
-        const int ne = G[g]->elements();
-        for (int e = 0; e < ne; ++e) {
-            std::fill(qe_.begin(), qe_.end(), static_cast<Index>(e));
-            SphereBatch sb{n, P.x.data(), P.radius.data(), qe_.data()};
-            SurfaceHits hits{qd_.data(), qn_.data(), qv_.data()};
-            if (n) G[g]->query(sb, hits);
-            for (std::size_t a = 0; a < n; ++a) {
-                if (qd_[a] < P.radius[a] + skin) {
-                    key_.push_back((static_cast<std::uint64_t>(g) << 56) |
-                                   (static_cast<std::uint64_t>(e) << 32) |
-                                   static_cast<std::uint64_t>(a));
-                    ki_.push_back(static_cast<Index>(a));
-                    kj_.push_back(static_cast<Index>(g));
-                    ke_.push_back(static_cast<Index>(e));
-                }
-            }
+    // every element against the particles of contiguous chunks, one chunk per thread; lists per
+    // (geometry, element) and thread, concatenated in (g, e, thread) order = (g, e, index) order
+    std::vector<std::pair<std::size_t, int>> ge;
+    for (std::size_t g = 0; g < G.size(); ++g)
+        for (int e = 0; e < G[g]->elements(); ++e) ge.push_back({g, e});
+    int T = par::max_threads();
+    if (static_cast<int>(wl_.size()) < T) wl_.resize(static_cast<std::size_t>(T));
+#pragma omp parallel num_threads(T) if (n > par::kMinWork)
+    {
+        const int tn = par::team_size(), tid = par::thread_id();
+#pragma omp single
+        T = tn;
+        const auto [a0, a1] = par::chunk(n, tid, tn);
+        auto& lists = wl_[static_cast<std::size_t>(tid)];
+        lists.resize(ge.size());
+        for (std::size_t q = 0; q < ge.size(); ++q) {
+            const auto [g, e] = ge[q];
+            lists[q].clear();
+            if (a1 <= a0) continue;
+            std::fill(qe_.begin() + static_cast<std::ptrdiff_t>(a0),
+                      qe_.begin() + static_cast<std::ptrdiff_t>(a1), static_cast<Index>(e));
+            SphereBatch sb{a1 - a0, P.x.data() + a0, P.radius.data() + a0, qe_.data() + a0};
+            SurfaceHits hits{qd_.data() + a0, qn_.data() + a0, qv_.data() + a0};
+            G[g]->query(sb, hits);
+            for (std::size_t a = a0; a < a1; ++a)
+                if (qd_[a] < P.radius[a] + skin) lists[q].push_back(static_cast<Index>(a));
         }
+    }
+    for (std::size_t q = 0; q < ge.size(); ++q) {
+        const auto [g, e] = ge[q];
+        for (int t = 0; t < T; ++t)
+            for (Index a : wl_[static_cast<std::size_t>(t)][q]) {
+                key_.push_back((static_cast<std::uint64_t>(g) << 56) |
+                               (static_cast<std::uint64_t>(e) << 32) |
+                               static_cast<std::uint64_t>(a));
+                ki_.push_back(a);
+                kj_.push_back(static_cast<Index>(g));
+                ke_.push_back(static_cast<Index>(e));
+            }
     }
     // keys are generated in (g, e) order and particle index order within a run; they are sorted
     // already when ids follow the storage order (the usual case), else sort by permutation
@@ -257,60 +311,115 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
         ke_.swap(e2_);
     }
     pw.replace(key_, ki_, kj_, ke_);
+    index_walls(n, pw);
     pw_batch.reserve(pw.size(), P.has_rotation());
+}
+
+namespace {
+/// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
+void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
+            std::vector<Index>& list) {
+    start.assign(np + 1, 0);
+    for (Index a : idx) ++start[static_cast<std::size_t>(a) + 1];
+    for (std::size_t p = 0; p < np; ++p) start[p + 1] += start[p];
+    list.resize(idx.size());
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < idx.size(); ++c)
+        list[static_cast<std::size_t>(fill[static_cast<std::size_t>(idx[c])]++)] =
+            static_cast<Index>(c);
+}
+} // namespace
+
+void ContactEngine::index_pairs(std::size_t np, const ContactStore& pp) {
+    // candidates are sorted by i: a range per particle; by j through a list
+    istart_.assign(np + 1, 0);
+    for (Index a : pp.i) ++istart_[static_cast<std::size_t>(a) + 1];
+    for (std::size_t p = 0; p < np; ++p) istart_[p + 1] += istart_[p];
+    csr_by(pp.j, np, jstart_, jlist_);
+}
+
+void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
+    csr_by(pw.i, np, wstart_, wlist_);
 }
 
 void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                const std::vector<int>& geom_species, int n_species,
                                ContactStore& pp, ContactStore& pw) {
     const bool rot = P.has_rotation();
-    // ---- particle-particle
+    const int T = par::max_threads();
+    cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
+    // ---- particle-particle: pass 1 marks the overlapping candidates and ends contacts, pass 2
+    // writes each overlapping one at its position in candidate order (independent of threads)
     {
         BatchData& B = pp_batch;
-        std::size_t m = 0;
         const std::size_t nc = pp.size();
-        for (std::size_t c = 0; c < nc; ++c) {
-            const std::size_t a = static_cast<std::size_t>(pp.i[c]);
-            const std::size_t b = static_cast<std::size_t>(pp.j[c]);
-            const Vec3 d = P.x[a] - P.x[b];
-            const Real rs = P.radius[a] + P.radius[b];
-            const Real d2 = d.squaredNorm();
-            if (d2 >= rs * rs) {
-                if (pp.touching[c]) {
+        flag_.resize(nc);
+        m_pp_.resize(nc);
+        int used = 1;
+#pragma omp parallel num_threads(T) if (nc > par::kMinWork)
+        {
+            const int tn = par::team_size(), tid = par::thread_id();
+#pragma omp single
+            used = tn;
+            const auto [c0, c1] = par::chunk(nc, tid, tn);
+            std::size_t m = 0;
+            for (std::size_t c = c0; c < c1; ++c) {
+                const std::size_t a = static_cast<std::size_t>(pp.i[c]);
+                const std::size_t b = static_cast<std::size_t>(pp.j[c]);
+                const Real rs = P.radius[a] + P.radius[b];
+                const bool touch = (P.x[a] - P.x[b]).squaredNorm() < rs * rs;
+                if (!touch && pp.touching[c]) {
                     pp.clear_history(c);
                     pp.touching[c] = 0;
                 }
-                continue;
+                flag_[c] = touch;
+                m += touch;
             }
-            pp.touching[c] = 1;
-            const Real dist = std::sqrt(d2);
-            const Vec3 nrm = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
-            const Real delta = rs - dist;
-            B.i[m] = static_cast<Index>(a);
-            B.j[m] = static_cast<Index>(b);
-            B.row[m] = static_cast<Index>(c);
-            B.pair[m] = P.species[a] * n_species + P.species[b];
-            B.normal[m] = nrm;
-            B.overlap[m] = delta;
-            B.rstar[m] = P.radius[a] * P.radius[b] / rs;
-            B.mstar[m] = P.mass[a] * P.mass[b] / (P.mass[a] + P.mass[b]);
-            Vec3 vc = P.v[a] - P.v[b];
-            if (rot) {
-                // c - x_a = -(R_a - delta/2) n ; c - x_b = (R_b - delta/2) n
-                vc += P.omega[a].cross(-(P.radius[a] - 0.5 * delta) * nrm) -
-                      P.omega[b].cross((P.radius[b] - 0.5 * delta) * nrm);
-                B.wrel[m] = P.omega[a] - P.omega[b];
-                B.tr[m].setZero();
+            cnt_[static_cast<std::size_t>(tid) + 1] = m;
+#pragma omp barrier
+#pragma omp single
+            for (int t = 0; t < tn; ++t)
+                cnt_[static_cast<std::size_t>(t) + 1] += cnt_[static_cast<std::size_t>(t)];
+            std::size_t w = cnt_[static_cast<std::size_t>(tid)];
+            for (std::size_t c = c0; c < c1; ++c) {
+                if (!flag_[c]) {
+                    m_pp_[c] = -1;
+                    continue;
+                }
+                const std::size_t a = static_cast<std::size_t>(pp.i[c]);
+                const std::size_t b = static_cast<std::size_t>(pp.j[c]);
+                const Vec3 d = P.x[a] - P.x[b];
+                const Real rs = P.radius[a] + P.radius[b];
+                pp.touching[c] = 1;
+                const Real dist = std::sqrt(d.squaredNorm());
+                const Vec3 nrm = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
+                const Real delta = rs - dist;
+                m_pp_[c] = static_cast<Index>(w);
+                B.i[w] = static_cast<Index>(a);
+                B.j[w] = static_cast<Index>(b);
+                B.row[w] = static_cast<Index>(c);
+                B.pair[w] = P.species[a] * n_species + P.species[b];
+                B.normal[w] = nrm;
+                B.overlap[w] = delta;
+                B.rstar[w] = P.radius[a] * P.radius[b] / rs;
+                B.mstar[w] = P.mass[a] * P.mass[b] / (P.mass[a] + P.mass[b]);
+                Vec3 vc = P.v[a] - P.v[b];
+                if (rot) {
+                    // c - x_a = -(R_a - delta/2) n ; c - x_b = (R_b - delta/2) n
+                    vc += P.omega[a].cross(-(P.radius[a] - 0.5 * delta) * nrm) -
+                          P.omega[b].cross((P.radius[b] - 0.5 * delta) * nrm);
+                    B.wrel[w] = P.omega[a] - P.omega[b];
+                    B.tr[w].setZero();
+                }
+                split_velocity(B, w, vc, nrm);
+                ++w;
             }
-            split_velocity(B, m, vc, nrm);
-            ++m;
         }
-        B.n = m;
+        B.n = cnt_[static_cast<std::size_t>(used)];
     }
-    // ---- particle-geometry (candidates are grouped by geometry)
+    // ---- particle-geometry (candidates are grouped by geometry): queries in parallel chunks
     {
         BatchData& B = pw_batch;
-        std::size_t m = 0;
         const std::size_t nc = pw.size();
         qx_.resize(nc);
         qr_.resize(nc);
@@ -318,93 +427,170 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
         qd_.resize(std::max(qd_.size(), nc));
         qn_.resize(std::max(qn_.size(), nc));
         qv_.resize(std::max(qv_.size(), nc));
-        for (std::size_t c = 0; c < nc; ++c) {
-            qx_[c] = P.x[static_cast<std::size_t>(pw.i[c])];
-            qr_[c] = P.radius[static_cast<std::size_t>(pw.i[c])];
-            qe_[c] = pw.element[c];
-        }
-        std::size_t c0 = 0;
-        while (c0 < nc) {
-            const Index g = pw.j[c0];
+        flag_.resize(std::max(flag_.size(), nc));
+        m_pw_.resize(nc);
+        groups_.clear();
+        for (std::size_t c0 = 0; c0 < nc;) {
             std::size_t c1 = c0;
-            while (c1 < nc && pw.j[c1] == g) ++c1;
-            SphereBatch sb{c1 - c0, qx_.data() + c0, qr_.data() + c0, qe_.data() + c0};
-            SurfaceHits hits{qd_.data() + c0, qn_.data() + c0, qv_.data() + c0};
-            G[static_cast<std::size_t>(g)]->query(sb, hits);
-            const Vec3 wg = rot ? G[static_cast<std::size_t>(g)]->angular_velocity() : Vec3::Zero();
-            const int sg = geom_species[static_cast<std::size_t>(g)];
+            while (c1 < nc && pw.j[c1] == pw.j[c0]) ++c1;
+            groups_.push_back({c0, c1});
+            c0 = c1;
+        }
+        cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
+        wg_.resize(G.size());
+        for (std::size_t g = 0; g < G.size(); ++g)
+            wg_[g] = rot ? G[g]->angular_velocity() : Vec3::Zero();
+        int used = 1;
+#pragma omp parallel num_threads(T) if (nc > par::kMinWork / 4)
+        {
+            const int tn = par::team_size(), tid = par::thread_id();
+#pragma omp single
+            used = tn;
+            const auto [c0, c1] = par::chunk(nc, tid, tn);
             for (std::size_t c = c0; c < c1; ++c) {
-                const std::size_t a = static_cast<std::size_t>(pw.i[c]);
-                const Real delta = P.radius[a] - qd_[c];
-                if (delta <= 0) {
-                    if (pw.touching[c]) {
-                        pw.clear_history(c);
-                        pw.touching[c] = 0;
-                    }
+                qx_[c] = P.x[static_cast<std::size_t>(pw.i[c])];
+                qr_[c] = P.radius[static_cast<std::size_t>(pw.i[c])];
+                qe_[c] = pw.element[c];
+            }
+            // my chunk of every geometry group
+            for (const auto& [g0, g1] : groups_) {
+                const std::size_t lo = std::max(g0, c0), hi = std::min(g1, c1);
+                if (lo >= hi) continue;
+                SphereBatch sb{hi - lo, qx_.data() + lo, qr_.data() + lo, qe_.data() + lo};
+                SurfaceHits hits{qd_.data() + lo, qn_.data() + lo, qv_.data() + lo};
+                G[static_cast<std::size_t>(pw.j[lo])]->query(sb, hits);
+            }
+            std::size_t m = 0;
+            for (std::size_t c = c0; c < c1; ++c) {
+                const bool touch = P.radius[static_cast<std::size_t>(pw.i[c])] - qd_[c] > 0;
+                if (!touch && pw.touching[c]) {
+                    pw.clear_history(c);
+                    pw.touching[c] = 0;
+                }
+                flag_[c] = touch;
+                m += touch;
+            }
+            cnt_[static_cast<std::size_t>(tid) + 1] = m;
+#pragma omp barrier
+#pragma omp single
+            for (int t = 0; t < tn; ++t)
+                cnt_[static_cast<std::size_t>(t) + 1] += cnt_[static_cast<std::size_t>(t)];
+            std::size_t w = cnt_[static_cast<std::size_t>(tid)];
+            for (std::size_t c = c0; c < c1; ++c) {
+                if (!flag_[c]) {
+                    m_pw_[c] = -1;
                     continue;
                 }
+                const std::size_t a = static_cast<std::size_t>(pw.i[c]);
+                const Index g = pw.j[c];
+                const Real delta = P.radius[a] - qd_[c];
                 pw.touching[c] = 1;
                 const Vec3 nrm = qn_[c];
-                B.i[m] = static_cast<Index>(a);
-                B.j[m] = g;
-                B.row[m] = static_cast<Index>(c);
-                B.pair[m] = P.species[a] * n_species + sg;
-                B.normal[m] = nrm;
-                B.overlap[m] = delta;
-                B.rstar[m] = P.radius[a];
-                B.mstar[m] = P.mass[a];
+                m_pw_[c] = static_cast<Index>(w);
+                B.i[w] = static_cast<Index>(a);
+                B.j[w] = g;
+                B.row[w] = static_cast<Index>(c);
+                B.pair[w] = P.species[a] * n_species + geom_species[static_cast<std::size_t>(g)];
+                B.normal[w] = nrm;
+                B.overlap[w] = delta;
+                B.rstar[w] = P.radius[a];
+                B.mstar[w] = P.mass[a];
                 Vec3 vc = P.v[a] - qv_[c];
                 if (rot) {
                     vc += P.omega[a].cross(-(P.radius[a] - 0.5 * delta) * nrm);
-                    B.wrel[m] = P.omega[a] - wg;
-                    B.tr[m].setZero();
+                    B.wrel[w] = P.omega[a] - wg_[static_cast<std::size_t>(g)];
+                    B.tr[w].setZero();
                 }
-                split_velocity(B, m, vc, nrm);
-                ++m;
+                split_velocity(B, w, vc, nrm);
+                ++w;
             }
-            c0 = c1;
         }
-        B.n = m;
+        B.n = cnt_[static_cast<std::size_t>(used)];
+    }
+}
+
+void ContactEngine::compute_slots(const std::vector<ContactModel*>& models, ContactBatch& b) {
+    // the batch split into contiguous sub-batches, one per thread; models are stateless per call
+    const int T = par::max_threads();
+#pragma omp parallel num_threads(T) if (b.n > par::kMinWork / 2)
+    {
+        const int tn = par::team_size(), tid = par::thread_id();
+        const auto [k0, k1] = par::chunk(b.n, tid, tn);
+        if (k1 > k0) {
+            ContactBatch s = b;
+            s.n = k1 - k0;
+            s.i += k0;
+            s.j += k0;
+            s.row += k0;
+            s.pair += k0;
+            s.normal += k0;
+            s.overlap += k0;
+            s.rstar += k0;
+            s.mstar += k0;
+            s.vn += k0;
+            s.vt += k0;
+            if (s.wrel) s.wrel += k0;
+            s.fn += k0;
+            s.ft += k0;
+            if (s.tr) s.tr += k0;
+            for (ContactModel* cm : models) cm->compute(s);
+        }
     }
 }
 
 void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) {
     const bool rot = P.has_rotation();
-    {
-        const BatchData& B = pp_batch;
-        for (std::size_t k = 0; k < B.n; ++k) {
-            const std::size_t a = static_cast<std::size_t>(B.i[k]);
-            const std::size_t b = static_cast<std::size_t>(B.j[k]);
-            const Vec3 F = B.fn[k] * B.normal[k] + B.ft[k];
-            P.f[a] += F;
-            P.f[b] -= F;
-            if (rot) {
-                const Vec3 nxf = B.normal[k].cross(B.ft[k]);
-                const Real h = 0.5 * B.overlap[k];
-                P.torque[a] += -(P.radius[a] - h) * nxf + B.tr[k];
-                P.torque[b] += -(P.radius[b] - h) * nxf - B.tr[k];
+    const BatchData& A = pp_batch;
+    const BatchData& W = pw_batch;
+    const std::size_t np = P.size();
+    // gather per particle in a fixed order: contacts as i, as j, then walls
+#pragma omp parallel for schedule(static) if (np > par::kMinWork)
+    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(np); ++pi) {
+        const auto p = static_cast<std::size_t>(pi);
+        Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
+        const Real R = P.radius[p];
+        if (!istart_.empty() && p + 1 < istart_.size()) {
+            for (Index c = istart_[p]; c < istart_[p + 1]; ++c) {
+                const Index m = m_pp_[static_cast<std::size_t>(c)];
+                if (m < 0) continue;
+                const auto k = static_cast<std::size_t>(m);
+                F += A.fn[k] * A.normal[k] + A.ft[k];
+                if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) + A.tr[k];
+            }
+            for (Index q = jstart_[p]; q < jstart_[p + 1]; ++q) {
+                const Index m =
+                    m_pp_[static_cast<std::size_t>(jlist_[static_cast<std::size_t>(q)])];
+                if (m < 0) continue;
+                const auto k = static_cast<std::size_t>(m);
+                F -= A.fn[k] * A.normal[k] + A.ft[k];
+                if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) - A.tr[k];
             }
         }
-    }
-    {
-        const BatchData& B = pw_batch;
-        loads_.assign(G.size(), WallLoads{});
-        for (std::size_t k = 0; k < B.n; ++k) {
-            const std::size_t a = static_cast<std::size_t>(B.i[k]);
-            const Vec3 F = B.fn[k] * B.normal[k] + B.ft[k];
-            P.f[a] += F;
-            const Real lever = P.radius[a] - 0.5 * B.overlap[k];
-            WallLoads& L = loads_[static_cast<std::size_t>(B.j[k])];
-            const Vec3 cpt = P.x[a] - lever * B.normal[k];
-            L.force -= F;
-            L.torque -= cpt.cross(F);
-            if (rot) {
-                P.torque[a] += -lever * B.normal[k].cross(B.ft[k]) + B.tr[k];
-                L.torque -= B.tr[k];
+        if (!wstart_.empty() && p + 1 < wstart_.size())
+            for (Index q = wstart_[p]; q < wstart_[p + 1]; ++q) {
+                const Index m =
+                    m_pw_[static_cast<std::size_t>(wlist_[static_cast<std::size_t>(q)])];
+                if (m < 0) continue;
+                const auto k = static_cast<std::size_t>(m);
+                F += W.fn[k] * W.normal[k] + W.ft[k];
+                if (rot) Tq += -(R - 0.5 * W.overlap[k]) * W.normal[k].cross(W.ft[k]) + W.tr[k];
             }
-        }
-        for (std::size_t g = 0; g < G.size(); ++g) G[g]->accept_loads(loads_[g]);
+        P.f[p] += F;
+        if (rot) P.torque[p] += Tq;
     }
+    // loads on the geometries, in candidate order
+    loads_.assign(G.size(), WallLoads{});
+    for (std::size_t k = 0; k < W.n; ++k) {
+        const std::size_t a = static_cast<std::size_t>(W.i[k]);
+        const Vec3 F = W.fn[k] * W.normal[k] + W.ft[k];
+        const Real lever = P.radius[a] - 0.5 * W.overlap[k];
+        WallLoads& L = loads_[static_cast<std::size_t>(W.j[k])];
+        const Vec3 cpt = P.x[a] - lever * W.normal[k];
+        L.force -= F;
+        L.torque -= cpt.cross(F);
+        if (rot) L.torque -= W.tr[k];
+    }
+    for (std::size_t g = 0; g < G.size(); ++g) G[g]->accept_loads(loads_[g]);
 }
 
 std::vector<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const ParticleStore& P,

@@ -41,7 +41,10 @@ public:
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                     const std::vector<int>& geom_species, int n_species, ContactStore& pp,
                     ContactStore& pw);
-    /// Scatter slot outputs into f (and torque) in candidate order; loads on geometries.
+    /// Run the contact models on the batch, split into one contiguous sub-batch per thread.
+    void compute_slots(const std::vector<ContactModel*>& models, ContactBatch& b);
+    /// Gather slot outputs into f (and torque) per particle in a fixed order (contacts as i, as
+    /// j, walls), in parallel; loads on geometries in candidate order.
     void assemble(ParticleStore& P, const std::vector<Geometry*>& G);
 
     BatchData pp_batch, pw_batch;
@@ -61,7 +64,16 @@ private:
     std::vector<Index> ki_, kj_, ke_, fill_, i2_, j2_, e2_;
     std::vector<std::uint64_t> k2_;
     std::vector<std::size_t> perm_;
-    std::vector<std::pair<std::uint64_t, std::array<Index, 3>>> tmp_;
+    std::vector<std::vector<Index>> tl_;              // per-thread candidate lists of a rebuild
+    std::vector<std::vector<std::vector<Index>>> wl_; // per thread, per (geometry, element)
+    // per-particle views of the candidates (built at rebuild) and batch position per candidate
+    void index_pairs(std::size_t np, const ContactStore& pp);
+    void index_walls(std::size_t np, const ContactStore& pw);
+    std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
+    std::vector<std::uint8_t> flag_;
+    std::vector<Vec3> wg_;
+    std::vector<std::size_t> cnt_;
+    std::vector<std::pair<std::size_t, std::size_t>> groups_;
     std::vector<Vec3> qx_, qn_, qv_;
     std::vector<Real> qr_, qd_;
     std::vector<Index> qe_;

@@ -6,6 +6,7 @@
 
 #include "engine.hpp"
 #include "insert.hpp"
+#include "parallel.hpp"
 
 #include <fmt/format.h>
 
@@ -162,6 +163,7 @@ struct Scene::Impl {
     /// Reorder the particles by neighbour cell (cache locality); contacts follow by renumbering.
     void sort_particles();
     std::vector<Index> order_, new_of_old_;
+    std::vector<ContactModel*> model_ptrs_;
     std::int64_t sorts = 0;
     Real fastest_wall() const {
         Real v = 0;
@@ -671,8 +673,10 @@ void Scene::Impl::maybe_insert() {
 
 void Scene::Impl::body_forces() {
     if (g.squaredNorm() == 0) return;
-    const std::size_t n = P.size();
-    for (std::size_t a = 0; a < n; ++a) P.f[a] += P.mass[a] * g;
+    const auto n = static_cast<std::ptrdiff_t>(P.size());
+#pragma omp parallel for schedule(static) if (P.size() > par::kMinWork)
+    for (std::ptrdiff_t a = 0; a < n; ++a)
+        P.f[static_cast<std::size_t>(a)] += P.mass[static_cast<std::size_t>(a)] * g;
 }
 
 void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
@@ -699,10 +703,10 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
     const bool rot = P.has_rotation();
     ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
     ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
-    for (auto& [cm, nm] : models) {
-        cm->compute(bpp);
-        cm->compute(bpw);
-    }
+    model_ptrs_.clear();
+    for (auto& [cm, nm] : models) model_ptrs_.push_back(cm);
+    eng.compute_slots(model_ptrs_, bpp);
+    eng.compute_slots(model_ptrs_, bpw);
     lap(Phase::contact_slots);
     eng.assemble(P, geoms);
     lap(Phase::assemble);
@@ -995,6 +999,11 @@ void Scene::Impl::write_results(const RunSummary& s) {
         xs.clear();
         for (const auto& v : P.v) xs.insert(xs.end(), {v.x(), v.y(), v.z()});
         sink.write("/final/velocity", xs, 3);
+        if (P.has_rotation()) {
+            xs.clear();
+            for (const auto& w : P.omega) xs.insert(xs.end(), {w.x(), w.y(), w.z()});
+            sink.write("/final/angular_velocity", xs, 3);
+        }
         sink.write("/final/radius", P.radius);
         sink.write_int("/final/id", P.id);
     }

@@ -27,3 +27,7 @@ add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/traj
 # gmix bench scenes in its tiny smoke mode (the real benchmark is never a test)
 add_test(NAME bench_scenes_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> bench scenes --quick --out ${PROJECT_BINARY_DIR}/bench_scenes_smoke > ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt 2>&1 && grep -c '^| hsbr | base | 2 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && grep -q '^| static_bed | base | 1 | 6790 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && echo '1 passed, 0 failed'")
+# the thread count does not change a single bit of the result
+add_test(NAME threads_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/threads_bitwise.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/threads_bitwise)
+set_tests_properties(threads_bitwise PROPERTIES RUN_SERIAL TRUE)

@@ -1,1 +1,5 @@
-gmix_add_plugin(velocity_verlet src/velocity_verlet.cpp)
+if(OpenMP_CXX_FOUND)
+  gmix_add_plugin(velocity_verlet SOURCES src/velocity_verlet.cpp LIBS OpenMP::OpenMP_CXX)
+else()
+  gmix_add_plugin(velocity_verlet SOURCES src/velocity_verlet.cpp)
+endif()

@@ -7,22 +7,29 @@ using namespace gmix;
 class VelocityVerlet final : public Integrator {
 public:
     explicit VelocityVerlet(Params&) {}
+    // per particle, so any thread count gives the same numbers (OpenMP above 4096 particles)
     void pre(ParticleStore& P, Real dt) override {
-        const std::size_t n = P.size();
+        const auto n = static_cast<std::ptrdiff_t>(P.size());
         const Real h = 0.5 * dt;
-        for (std::size_t a = 0; a < n; ++a) {
+        const bool rot = P.has_rotation();
+#pragma omp parallel for schedule(static) if (n > 4096)
+        for (std::ptrdiff_t q = 0; q < n; ++q) {
+            const auto a = static_cast<std::size_t>(q);
             P.v[a] += h * P.inv_mass[a] * P.f[a];
             P.x[a] += dt * P.v[a];
+            if (rot) P.omega[a] += h * P.inv_inertia[a] * P.torque[a];
         }
-        if (P.has_rotation())
-            for (std::size_t a = 0; a < n; ++a) P.omega[a] += h * P.inv_inertia[a] * P.torque[a];
     }
     void post(ParticleStore& P, Real dt) override {
-        const std::size_t n = P.size();
+        const auto n = static_cast<std::ptrdiff_t>(P.size());
         const Real h = 0.5 * dt;
-        for (std::size_t a = 0; a < n; ++a) P.v[a] += h * P.inv_mass[a] * P.f[a];
-        if (P.has_rotation())
-            for (std::size_t a = 0; a < n; ++a) P.omega[a] += h * P.inv_inertia[a] * P.torque[a];
+        const bool rot = P.has_rotation();
+#pragma omp parallel for schedule(static) if (n > 4096)
+        for (std::ptrdiff_t q = 0; q < n; ++q) {
+            const auto a = static_cast<std::size_t>(q);
+            P.v[a] += h * P.inv_mass[a] * P.f[a];
+            if (rot) P.omega[a] += h * P.inv_inertia[a] * P.torque[a];
+        }
     }
 };
 } // namespace
