@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <cstdio>
 #include <random>
 
 #ifdef _OPENMP
@@ -101,6 +102,7 @@ int scenes(const std::vector<std::string>& args) {
     std::int64_t warm = 200, steps = 2000;
     bool quick = false;
     std::string data, out;
+    std::vector<std::string> peers;
     for (std::size_t k = 0; k < args.size(); ++k) {
         auto val = [&]() -> std::string {
             if (k + 1 >= args.size())
@@ -149,14 +151,16 @@ int scenes(const std::vector<std::string>& args) {
                 p = q + 1;
             }
             variants.push_back({v.substr(0, c), kv});
-        } else if (a == "--quick")
+        } else if (a == "--peers")
+            peers = list(val());
+        else if (a == "--quick")
             quick = true;
         else if (a == "--out")
             out = val();
         else
             throw ConfigError(fmt::format(
                 "gmix bench scenes: unknown option '{}' (--scene, --threads, --repeat, --warm, "
-                "--steps, --data, --set, --variant, --quick, --out)",
+                "--steps, --data, --set, --variant, --peers, --quick, --out)",
                 a));
     }
     const fs::path src = GMIX_SOURCE_DIR;
@@ -225,6 +229,36 @@ int scenes(const std::vector<std::string>& args) {
                                r + 1, repeat, name, vn, t, m.pss, m.wall);
                     std::fflush(stdout);
                     res[{name, vn, t}].push_back(m);
+                    if (&vn != &variants.front().first) continue;
+                    for (const auto& code : peers) {
+                        // the peer on the same scene and start state, right after ours
+                        const std::string cmd = fmt::format(
+                            "NWARM={} NMEAS={} GMIX_PEERS_DIR='{}' bash '{}' {} {} {} '{}'", warm,
+                            steps, data, (src / "apps/bench/peers/run_peer.sh").string(), code,
+                            name, t, cache.string());
+                        FILE* f = popen(cmd.c_str(), "r");
+                        if (!f) throw RuntimeError("gmix bench scenes: cannot start " + cmd);
+                        char buf[512];
+                        std::string line;
+                        while (std::fgets(buf, sizeof buf, f)) line += buf;
+                        const int rc = pclose(f);
+                        char c[64], sc[64];
+                        int np = 0;
+                        double pss = 0, loop = 0;
+                        if (rc != 0 || std::sscanf(line.c_str(), "PEER %63s %63s %d %lf %lf", c,
+                                                   sc, &np, &pss, &loop) != 5)
+                            throw RuntimeError(fmt::format(
+                                "gmix bench scenes: peer {} failed on {} ({})", code, name, line));
+                        Measure pm;
+                        pm.pss = pss;
+                        pm.wall = loop;
+                        pm.n = m.n;
+                        res[{name, "peer:" + code, t}].push_back(pm);
+                        fmt::print("  run {}/{} {:<10} {:<12} {} rank(s):   {:.3e} particle-steps/s "
+                                   "({:.2f} s)\n",
+                                   r + 1, repeat, name, code, t, pss, loop);
+                        std::fflush(stdout);
+                    }
                 }
         }
     fmt::print("\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
@@ -271,6 +305,22 @@ int scenes(const std::vector<std::string>& args) {
     fmt::print("\nratio: median particle-steps/s over that of the first variant on {} thread(s), "
                "same scene, same invocation.\n",
                threads.front());
+    if (!peers.empty()) {
+        fmt::print("\n| scene | threads/ranks | gmix median | peer | peer median [min-max] | "
+                   "gmix / peer |\n|---|---|---|---|---|---|\n");
+        for (const auto& name : names)
+            for (int t : threads)
+                for (const auto& code : peers) {
+                    std::vector<double> g, q;
+                    for (const auto& m : res[{name, variants.front().first, t}]) g.push_back(m.pss);
+                    for (const auto& m : res[{name, "peer:" + code, t}]) q.push_back(m.pss);
+                    fmt::print("| {} | {} | {:.3e} | {} | {:.3e} [{:.3e}-{:.3e}] | {:.2f} |\n", name,
+                               t, median(g), code, median(q), *std::min_element(q.begin(), q.end()),
+                               *std::max_element(q.begin(), q.end()), median(g) / median(q));
+                }
+        fmt::print("\nPeers run right after gmix for each scene and thread count, alternating, with "
+                   "the same start state, dt and step counts (apps/bench/peers/run_peer.sh).\n");
+    }
     return 0;
 }
 

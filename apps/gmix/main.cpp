@@ -36,7 +36,8 @@ commands:
                       the YAML keys of component NAME: type, default, constraint, meaning
   bench accuracy [--out DIR] [--quick]
   bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--steps 2000]
-               [--warm 200] [--variant NAME:key=v;key=v]... [--set key=v] [--data DIR] [--quick]
+               [--warm 200] [--variant NAME:key=v;key=v]... [--set key=v] [--data DIR]
+               [--peers liggghts,lammps] [--quick]
                       time step and stiffness sweep of Hertz impacts: errors and cost
   version             print the version and build id
 
