@@ -9,12 +9,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <cstdio>
 #include <random>
 
 #ifdef _OPENMP
@@ -76,6 +76,7 @@ Measure run_once(const std::string& config, const std::vector<std::string>& sets
     for (const auto& s : sets) root.set_override(s);
     BuildOptions opt;
     opt.threads = threads;
+    opt.out_dir = (fs::temp_directory_path() / "gmix-bench-run").string(); // writers need one
     auto scene = Scene::build(root, reg, opt);
     scene->advance(warm);
     Measure m;
@@ -245,8 +246,8 @@ int scenes(const std::vector<std::string>& args) {
                         char c[64], sc[64];
                         int np = 0;
                         double pss = 0, loop = 0;
-                        if (rc != 0 || std::sscanf(line.c_str(), "PEER %63s %63s %d %lf %lf", c,
-                                                   sc, &np, &pss, &loop) != 5)
+                        if (rc != 0 || std::sscanf(line.c_str(), "PEER %63s %63s %d %lf %lf", c, sc,
+                                                   &np, &pss, &loop) != 5)
                             throw RuntimeError(fmt::format(
                                 "gmix bench scenes: peer {} failed on {} ({})", code, name, line));
                         Measure pm;
@@ -254,9 +255,10 @@ int scenes(const std::vector<std::string>& args) {
                         pm.wall = loop;
                         pm.n = m.n;
                         res[{name, "peer:" + code, t}].push_back(pm);
-                        fmt::print("  run {}/{} {:<10} {:<12} {} rank(s):   {:.3e} particle-steps/s "
-                                   "({:.2f} s)\n",
-                                   r + 1, repeat, name, code, t, pss, loop);
+                        fmt::print(
+                            "  run {}/{} {:<10} {:<12} {} rank(s):   {:.3e} particle-steps/s "
+                            "({:.2f} s)\n",
+                            r + 1, repeat, name, code, t, pss, loop);
                         std::fflush(stdout);
                     }
                 }
@@ -314,12 +316,14 @@ int scenes(const std::vector<std::string>& args) {
                     std::vector<double> g, q;
                     for (const auto& m : res[{name, variants.front().first, t}]) g.push_back(m.pss);
                     for (const auto& m : res[{name, "peer:" + code, t}]) q.push_back(m.pss);
-                    fmt::print("| {} | {} | {:.3e} | {} | {:.3e} [{:.3e}-{:.3e}] | {:.2f} |\n", name,
-                               t, median(g), code, median(q), *std::min_element(q.begin(), q.end()),
+                    fmt::print("| {} | {} | {:.3e} | {} | {:.3e} [{:.3e}-{:.3e}] | {:.2f} |\n",
+                               name, t, median(g), code, median(q),
+                               *std::min_element(q.begin(), q.end()),
                                *std::max_element(q.begin(), q.end()), median(g) / median(q));
                 }
-        fmt::print("\nPeers run right after gmix for each scene and thread count, alternating, with "
-                   "the same start state, dt and step counts (apps/bench/peers/run_peer.sh).\n");
+        fmt::print(
+            "\nPeers run right after gmix for each scene and thread count, alternating, with "
+            "the same start state, dt and step counts (apps/bench/peers/run_peer.sh).\n");
     }
     return 0;
 }

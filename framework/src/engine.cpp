@@ -255,6 +255,9 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
         for (int e = 0; e < G[g]->elements(); ++e) ge.push_back({g, e});
     int T = par::max_threads();
     if (static_cast<int>(wl_.size()) < T) wl_.resize(static_cast<std::size_t>(T));
+    if (static_cast<int>(wscratch_.size()) < T) wscratch_.resize(static_cast<std::size_t>(T));
+    Real rmax = 0;
+    for (Real r : P.radius) rmax = std::max(rmax, r);
 #pragma omp parallel num_threads(T) if (n > par::kMinWork)
     {
         const int tn = par::team_size(), tid = par::thread_id();
@@ -263,10 +266,41 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
         const auto [a0, a1] = par::chunk(n, tid, tn);
         auto& lists = wl_[static_cast<std::size_t>(tid)];
         lists.resize(ge.size());
+        auto& sc = wscratch_[static_cast<std::size_t>(tid)];
         for (std::size_t q = 0; q < ge.size(); ++q) {
             const auto [g, e] = ge[q];
             lists[q].clear();
             if (a1 <= a0) continue;
+            Aabb box;
+            if (use_bounds && G[g]->element_bounds(e, box)) {
+                // only the particles within R_max + skin of the element's box
+                const Vec3 m = Vec3::Constant(rmax + skin);
+                const Vec3 lo = box.lo - m, hi = box.hi + m;
+                sc.idx.clear();
+                sc.x.clear();
+                sc.r.clear();
+                for (std::size_t a = a0; a < a1; ++a) {
+                    const Vec3& x = P.x[a];
+                    if (x.x() < lo.x() || x.y() < lo.y() || x.z() < lo.z() || x.x() > hi.x() ||
+                        x.y() > hi.y() || x.z() > hi.z())
+                        continue;
+                    sc.idx.push_back(static_cast<Index>(a));
+                    sc.x.push_back(x);
+                    sc.r.push_back(P.radius[a]);
+                }
+                const std::size_t k = sc.idx.size();
+                sc.e.assign(k, static_cast<Index>(e));
+                sc.d.resize(k);
+                sc.n.resize(k);
+                sc.v.resize(k);
+                if (k == 0) continue;
+                SphereBatch sb{k, sc.x.data(), sc.r.data(), sc.e.data()};
+                SurfaceHits hits{sc.d.data(), sc.n.data(), sc.v.data()};
+                G[g]->query(sb, hits);
+                for (std::size_t u = 0; u < k; ++u)
+                    if (sc.d[u] < sc.r[u] + skin) lists[q].push_back(sc.idx[u]);
+                continue;
+            }
             std::fill(qe_.begin() + static_cast<std::ptrdiff_t>(a0),
                       qe_.begin() + static_cast<std::ptrdiff_t>(a1), static_cast<Index>(e));
             SphereBatch sb{a1 - a0, P.x.data() + a0, P.radius.data() + a0, qe_.data() + a0};
@@ -316,6 +350,26 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
 }
 
 namespace {
+/// Entries [k0, k1) of a batch as a batch of their own (history stays indexed by row).
+ContactBatch sub_batch(ContactBatch s, std::size_t k0, std::size_t k1) {
+    s.n = k1 - k0;
+    s.i += k0;
+    s.j += k0;
+    s.row += k0;
+    s.pair += k0;
+    s.normal += k0;
+    s.overlap += k0;
+    s.rstar += k0;
+    s.mstar += k0;
+    s.vn += k0;
+    s.vt += k0;
+    if (s.wrel) s.wrel += k0;
+    s.fn += k0;
+    s.ft += k0;
+    if (s.tr) s.tr += k0;
+    return s;
+}
+
 /// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
 void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
             std::vector<Index>& list) {
@@ -344,7 +398,8 @@ void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
 
 void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                const std::vector<int>& geom_species, int n_species,
-                               ContactStore& pp, ContactStore& pw) {
+                               ContactStore& pp, ContactStore& pw,
+                               const std::vector<ContactModel*>* fuse, Real dt) {
     const bool rot = P.has_rotation();
     const int T = par::max_threads();
     cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
@@ -414,6 +469,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 split_velocity(B, w, vc, nrm);
                 ++w;
             }
+            if (fuse)
+                run_models(*fuse, B, false, dt, pp, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
         B.n = cnt_[static_cast<std::size_t>(used)];
     }
@@ -504,9 +561,19 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 split_velocity(B, w, vc, nrm);
                 ++w;
             }
+            if (fuse)
+                run_models(*fuse, B, true, dt, pw, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
         B.n = cnt_[static_cast<std::size_t>(used)];
     }
+}
+
+void ContactEngine::run_models(const std::vector<ContactModel*>& models, BatchData& B, bool wall,
+                               Real dt, ContactStore& store, bool rot, std::size_t k0,
+                               std::size_t k1) {
+    if (k1 <= k0) return;
+    ContactBatch s = sub_batch(B.view(wall, dt, store, rot), k0, k1);
+    for (ContactModel* cm : models) cm->compute(s);
 }
 
 void ContactEngine::compute_slots(const std::vector<ContactModel*>& models, ContactBatch& b) {
@@ -517,22 +584,7 @@ void ContactEngine::compute_slots(const std::vector<ContactModel*>& models, Cont
         const int tn = par::team_size(), tid = par::thread_id();
         const auto [k0, k1] = par::chunk(b.n, tid, tn);
         if (k1 > k0) {
-            ContactBatch s = b;
-            s.n = k1 - k0;
-            s.i += k0;
-            s.j += k0;
-            s.row += k0;
-            s.pair += k0;
-            s.normal += k0;
-            s.overlap += k0;
-            s.rstar += k0;
-            s.mstar += k0;
-            s.vn += k0;
-            s.vt += k0;
-            if (s.wrel) s.wrel += k0;
-            s.fn += k0;
-            s.ft += k0;
-            if (s.tr) s.tr += k0;
+            ContactBatch s = sub_batch(b, k0, k1);
             for (ContactModel* cm : models) cm->compute(s);
         }
     }

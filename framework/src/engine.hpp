@@ -35,12 +35,17 @@ public:
 
     /// Particle order by cell of the neighbour grid (z, y, x raster), for spatial sorting.
     void spatial_order(const ParticleStore& P, std::vector<Index>& order);
-    int sort_every = 0; // full rebuilds between spatial sorts (0: never)
+    int sort_every = 0;     // full rebuilds between spatial sorts (0: never)
+    bool use_bounds = true; // cull wall queries by the geometries' element bounds
 
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                     const std::vector<int>& geom_species, int n_species, ContactStore& pp,
-                    ContactStore& pw);
+                    ContactStore& pw, const std::vector<ContactModel*>* fuse = nullptr,
+                    Real dt = 0);
+    /// The models on batch entries [k0, k1) (one thread's part, right after its kinematics).
+    void run_models(const std::vector<ContactModel*>& models, BatchData& B, bool wall, Real dt,
+                    ContactStore& store, bool rot, std::size_t k0, std::size_t k1);
     /// Run the contact models on the batch, split into one contiguous sub-batch per thread.
     void compute_slots(const std::vector<ContactModel*>& models, ContactBatch& b);
     /// Gather slot outputs into f (and torque) per particle in a fixed order (contacts as i, as
@@ -66,6 +71,12 @@ private:
     std::vector<std::size_t> perm_;
     std::vector<std::vector<Index>> tl_;              // per-thread candidate lists of a rebuild
     std::vector<std::vector<std::vector<Index>>> wl_; // per thread, per (geometry, element)
+    struct WallScratch {
+        std::vector<Index> idx, e;
+        std::vector<Vec3> x, n, v;
+        std::vector<Real> r, d;
+    };
+    std::vector<WallScratch> wscratch_;
     // per-particle views of the candidates (built at rebuild) and batch position per candidate
     void index_pairs(std::size_t np, const ContactStore& pp);
     void index_walls(std::size_t np, const ContactStore& pw);

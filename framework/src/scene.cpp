@@ -164,6 +164,7 @@ struct Scene::Impl {
     void sort_particles();
     std::vector<Index> order_, new_of_old_;
     std::vector<ContactModel*> model_ptrs_;
+    bool fuse_slots = false; // kernel.fuse_slots
     std::int64_t sorts = 0;
     Real fastest_wall() const {
         Real v = 0;
@@ -346,6 +347,15 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     Params N = R.child("neighbor", "neighbour search");
     const auto skin =
         N.maybe<Real>("skin", gt(0), "Verlet skin (m); default: half the mean radius");
+    Params K = R.child("kernel", "kernel execution options");
+    const bool fuse = K.get<bool>(
+        "fuse_slots", false, any(),
+        "run the contact models right after the kinematics of each thread's chunk (cache reuse; "
+        "the kinematics phase time then includes the slots); false: separate, timed phases");
+    const bool wall_bounds = N.get<bool>(
+        "wall_bounds", true, any(),
+        "query a geometry element only for particles near its bounding box (when the geometry "
+        "gives one, e.g. the agitator blades)");
     const int sort_every = N.get<int>(
         "sort_every", 10, ge(0),
         "reorder the particles by neighbour cell every this many full rebuilds, for cache "
@@ -463,6 +473,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     const Real rmean = planned.empty() ? 1e-3 : rsum / static_cast<Real>(planned.size());
     m->eng.skin = skin ? *skin : 0.5 * rmean;
     m->eng.sort_every = sort_every;
+    m->eng.use_bounds = wall_bounds;
+    m->fuse_slots = fuse;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 
     // ---- every needed pair table has a provider
@@ -698,15 +710,18 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
         if (r == 1) eng.rebuild_walls(P, geoms, t, pw);
     }
     lap(Phase::neighbor);
-    eng.kinematics(P, geoms, geom_species, static_cast<int>(species.size()), pp, pw);
-    lap(Phase::contact_kinematics);
-    const bool rot = P.has_rotation();
-    ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
-    ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
     model_ptrs_.clear();
     for (auto& [cm, nm] : models) model_ptrs_.push_back(cm);
-    eng.compute_slots(model_ptrs_, bpp);
-    eng.compute_slots(model_ptrs_, bpw);
+    eng.kinematics(P, geoms, geom_species, static_cast<int>(species.size()), pp, pw,
+                   fuse_slots ? &model_ptrs_ : nullptr, dt);
+    lap(Phase::contact_kinematics);
+    if (!fuse_slots) {
+        const bool rot = P.has_rotation();
+        ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
+        ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
+        eng.compute_slots(model_ptrs_, bpp);
+        eng.compute_slots(model_ptrs_, bpw);
+    }
     lap(Phase::contact_slots);
     eng.assemble(P, geoms);
     lap(Phase::assemble);
@@ -879,8 +894,20 @@ RunSummary Scene::advance_timed(std::int64_t n) {
     Impl::PhaseTimes ph{};
     const std::int64_t r0 = m.eng.rebuilds;
     const auto t0 = clock::now();
+    StepInfo info;
+    info.total_steps = m.total;
+    info.dt = m.dt;
+    info.t_end = m.t_end;
+    const SceneView view(*this);
     for (std::int64_t k = 0; k < n; ++k) {
         m.step_once(&ph);
+        const auto c8 = clock::now();
+        info.step = m.step;
+        info.t = m.t;
+        for (auto& o : m.observers)
+            if (m.step % o.every == 0) o.obs->sample(view, info);
+        ph[static_cast<std::size_t>(Phase::observe)] +=
+            std::chrono::duration<double>(clock::now() - c8).count();
         if (m.step % m.check_every == 0) m.run_checks();
     }
     s.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();

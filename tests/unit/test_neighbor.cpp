@@ -114,3 +114,76 @@ TEST_CASE("kinematics: overlap, normal, effective radius and mass of a pp pair")
     CHECK(eng.pp_batch.vn[0] == doctest::Approx(-2.0)); // approaching
     CHECK(eng.pp_batch.vt[0].y() == doctest::Approx(0.5));
 }
+
+TEST_CASE("spatial sort: permuting the particles keeps every candidate and its history") {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<Real> ux(0.0, 1.0), ur(0.004, 0.02);
+    ParticleStore P;
+    const std::size_t n = 1500;
+    P.resize(n);
+    for (std::size_t a = 0; a < n; ++a) {
+        P.id[a] = static_cast<std::int64_t>(a);
+        P.x[a] = Vec3(ux(rng), ux(rng), 0.3 * ux(rng));
+        P.radius[a] = ur(rng);
+        P.mass[a] = 1.0 + static_cast<Real>(a);
+    }
+    ContactEngine eng;
+    eng.skin = 0.003;
+    ContactStore pp, pw;
+    pp.set_specs({{"h", 2, "test"}});
+    pw.set_specs({{"h", 2, "test"}});
+    Slab slab;
+    std::vector<Geometry*> G{&slab};
+    eng.rebuild(P, G, 0.0, pp, pw);
+    // a recognisable history per contact: the two ids (particle pairs) or id and element (walls)
+    auto tag = [&](const ContactStore& s, std::size_t c, bool wall) {
+        const Real a = static_cast<Real>(P.id[static_cast<std::size_t>(s.i[c])]);
+        const Real b = wall ? static_cast<Real>(s.element[c])
+                            : static_cast<Real>(P.id[static_cast<std::size_t>(s.j[c])]);
+        return std::pair<Real, Real>(a, b);
+    };
+    for (auto* s : {&pp, &pw})
+        for (std::size_t c = 0; c < s->size(); ++c) {
+            const auto [a, b] = tag(*s, c, s == &pw);
+            s->history(0)[2 * c] = a;
+            s->history(0)[2 * c + 1] = b;
+            s->touching[c] = 1;
+        }
+    const auto before = engine_pairs(P, pp);
+    const std::size_t pw_before = pw.size();
+    std::vector<Index> order, new_of_old(n);
+    eng.spatial_order(P, order);
+    REQUIRE(order.size() == n);
+    for (std::size_t k = 0; k < n; ++k)
+        new_of_old[static_cast<std::size_t>(order[k])] = static_cast<Index>(k);
+    CHECK(!std::is_sorted(order.begin(), order.end())); // the random set is reordered
+    P.permute(order);
+    pp.renumber(new_of_old, false);
+    pw.renumber(new_of_old, true);
+    CHECK(std::is_sorted(pp.key.begin(), pp.key.end()));
+    CHECK(std::is_sorted(pw.key.begin(), pw.key.end()));
+    CHECK(engine_pairs(P, pp) == before);
+    CHECK(pw.size() == pw_before);
+    // each history row still belongs to its pair; masses moved with their particles
+    std::size_t wrong = 0;
+    for (auto* s : {&pp, &pw})
+        for (std::size_t c = 0; c < s->size(); ++c) {
+            const auto [a, b] = tag(*s, c, s == &pw);
+            wrong += s->history(0)[2 * c] != a || s->history(0)[2 * c + 1] != b;
+        }
+    CHECK(wrong == 0);
+    for (std::size_t k = 0; k < n; ++k) CHECK(P.mass[k] == 1.0 + static_cast<Real>(P.id[k]));
+    // the orientation of a pair follows the ids: i is the particle with the smaller id
+    for (std::size_t c = 0; c < pp.size(); ++c)
+        CHECK(P.id[static_cast<std::size_t>(pp.i[c])] < P.id[static_cast<std::size_t>(pp.j[c])]);
+    // a rebuild in the new order carries every history over by key
+    eng.rebuild(P, G, 0.0, pp, pw);
+    CHECK(engine_pairs(P, pp) == brute_force_pairs(P, eng.skin));
+    wrong = 0;
+    for (auto* s : {&pp, &pw})
+        for (std::size_t c = 0; c < s->size(); ++c) {
+            const auto [a, b] = tag(*s, c, s == &pw);
+            wrong += s->history(0)[2 * c] != a || s->history(0)[2 * c + 1] != b;
+        }
+    CHECK(wrong == 0);
+}

@@ -137,6 +137,13 @@ public:
     /// Prescribed motion to time t + dt.
     virtual void advance(Real /*t*/, Real /*dt*/) {}
     virtual void accept_loads(const WallLoads&) {}
+    /// Optional bounding box of element e at the current time (world frame): the kernel then
+    /// queries only particles within R + skin of it when it collects wall candidates.
+    virtual bool element_bounds(int e, Aabb& box) const {
+        (void)e;
+        (void)box;
+        return false;
+    }
     /// Fastest speed of any surface point (m/s): for the time-step and speed checks.
     virtual Real max_surface_speed() const { return 0; }
     /// Angular velocity of the wall material (rad/s), for rolling resistance against walls.

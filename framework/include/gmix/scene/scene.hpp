@@ -55,8 +55,8 @@ public:
     RunSummary run();
     /// Advance n steps without observers or output (tests).
     void advance(std::int64_t n);
-    /// Advance n steps (no observers, no output) and time them: wall and per-phase seconds,
-    /// rebuilds during the n steps (benchmarks).
+    /// Advance n steps and time them (benchmarks): observers sample on their schedule, nothing
+    /// is finished or written at the end; wall and per-phase seconds, rebuilds during the steps.
     RunSummary advance_timed(std::int64_t n);
     /// Evaluate contact and body forces at the current state (rebuilding neighbours if needed),
     /// without integrating: for tests and reference fixtures.

@@ -102,6 +102,19 @@ public:
     Real max_surface_speed() const override { return std::fabs(omega_) * tip_; }
     Vec3 angular_velocity() const override { return Vec3(0, 0, t_ >= start_ ? omega_ : 0.0); }
 
+    bool element_bounds(int e, Aabb& box) const override {
+        if (e == 0) {
+            box = {Vec3(-shaft_r_, -shaft_r_, 0), Vec3(shaft_r_, shaft_r_, length_)};
+            return true;
+        }
+        const Blade& b = blades_[static_cast<std::size_t>(e - 1)];
+        const Real a = b.angle + angle(t_), c = std::cos(a), sn = std::sin(a);
+        box = Aabb{};
+        for (Real u : {b.r_in, b.r_out})
+            for (Real v : {-0.5 * b.thickness, 0.5 * b.thickness})
+                for (Real z : {b.z0, b.z1}) box.expand(Vec3(c * u - sn * v, sn * u + c * v, z));
+        return true;
+    }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         const Real phi = angle(t_);
         const Real w = t_ >= start_ ? omega_ : 0.0;

@@ -5,6 +5,7 @@
 #include <gmix/io/result_sink.hpp>
 #include <gmix/testing/harness.hpp>
 
+#include "engine.hpp"
 #include "shapes.hpp"
 
 #include <filesystem>
@@ -316,4 +317,47 @@ observers:
     CHECK(read_attr_real(out + "/results.h5", "/observers/packing_fraction",
                          "rho_p_for_bulk_density") == doctest::Approx(368 / phi).epsilon(1e-12));
     std::filesystem::remove_all(out);
+}
+
+TEST_CASE("wall candidates culled by the blades' bounding boxes equal the full query, at every "
+          "angle") {
+    // 20 000 random particles in the vessel, the agitator at 12 angles: the candidate keys with
+    // bounding-box culling are exactly those of querying every particle against every element
+    testing::Harness h(R"(
+time: {dt: 1.0e-5, steps: 1}
+gravity: [0, 0, 0]
+species: [{name: pp, density: 650}]
+particles:
+  - {species: pp, placement: explicit, radius: 0.001, positions: [[0.05, -0.03, 0.07]]}
+contact: [{model: hertz}]
+geometry:
+  - {model: hsbr_agitator, name: agitator, rpm: 40}
+)");
+    Geometry* agitator = h.scene->geometries().at(0);
+    std::vector<Geometry*> G{agitator};
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<Real> u(-0.067, 0.067), uz(0.0, 0.15), ur(0.0006, 0.002);
+    ParticleStore P;
+    P.resize(20000);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+        P.id[a] = static_cast<std::int64_t>(a);
+        do P.x[a] = Vec3(u(rng), u(rng), uz(rng));
+        while (P.x[a].head<2>().norm() > 0.067);
+        P.radius[a] = ur(rng);
+        P.mass[a] = 1;
+    }
+    std::size_t total = 0;
+    for (int k = 0; k < 12; ++k) {
+        agitator->advance(0.1 * k, 0.0); // 0.1 s steps: 24 degrees at 40 rpm
+        ContactEngine full, culled;
+        full.skin = culled.skin = 0.0005;
+        full.use_bounds = false;
+        ContactStore a, b;
+        full.rebuild_walls(P, G, 0.1 * k, a);
+        culled.rebuild_walls(P, G, 0.1 * k, b);
+        CHECK(a.key == b.key);
+        CHECK(a.size() > 100);
+        total += a.size();
+    }
+    MESSAGE("wall candidates over 12 angles: " << total);
 }
