@@ -69,7 +69,7 @@ int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geome
     // 2: particle pairs (and walls); 1: wall candidates only (a moving geometry, or particles
     // that moved since the last wall build); 0: nothing
     if (x_build_.size() != P.size() || x_walls_.size() != P.size()) return 2;
-    const Real lim2 = 0.25 * skin * skin;
+    const Real lim2 = rebuild_fraction * rebuild_fraction * skin * skin;
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
     int full = 0, walls = 0;
 #pragma omp parallel for reduction(max : full, walls) schedule(static) if (P.size() > par::kMinWork)
@@ -80,7 +80,7 @@ int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geome
     }
     if (full) return 2;
     for (const Geometry* g : G)
-        if (g->max_surface_speed() * (t - t_walls_) > 0.5 * skin) walls = 1;
+        if (g->max_surface_speed() * (t - t_walls_) > rebuild_fraction * skin) walls = 1;
     return walls ? 1 : 0;
 }
 
@@ -88,12 +88,17 @@ void ContactEngine::make_grid(const ParticleStore& P) {
     const std::size_t n = P.size();
     {
         Aabb box;
-        Real rmax = 0;
+        Real rmax = 0, rmin = kInf;
         for (std::size_t a = 0; a < n; ++a) {
             box.expand(P.x[a]);
             rmax = std::max(rmax, P.radius[a]);
+            rmin = std::min(rmin, P.radius[a]);
         }
-        Real h = 2 * rmax + skin;
+        // plain: one cell reaches any partner (2 R_max + skin); fine: cells of the smallest pair's
+        // cutoff (2 R_min + skin), each particle scans as many as its own reach R + R_max + skin
+        // needs
+        Real h = fine_grid ? 2 * rmin + skin : 2 * rmax + skin;
+        rmax_ = rmax;
         const Vec3 ext = box.hi - box.lo;
         auto dims_for = [&](Real hh) {
             std::array<std::int64_t, 3> d{};
@@ -176,12 +181,15 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
                 const std::size_t first = out.size();
                 const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1),
                                    cz = coord(P.x[a], 2);
-                for (std::int64_t z = std::max<std::int64_t>(0, cz - 1);
-                     z <= std::min(d[2] - 1, cz + 1); ++z)
-                    for (std::int64_t y = std::max<std::int64_t>(0, cy - 1);
-                         y <= std::min(d[1] - 1, cy + 1); ++y)
-                        for (std::int64_t x = std::max<std::int64_t>(0, cx - 1);
-                             x <= std::min(d[0] - 1, cx + 1); ++x) {
+                const std::int64_t k =
+                    std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(
+                                                  (P.radius[a] + rmax_ + skin) / h_ - 1e-12)));
+                for (std::int64_t z = std::max<std::int64_t>(0, cz - k);
+                     z <= std::min(d[2] - 1, cz + k); ++z)
+                    for (std::int64_t y = std::max<std::int64_t>(0, cy - k);
+                         y <= std::min(d[1] - 1, cy + k); ++y)
+                        for (std::int64_t x = std::max<std::int64_t>(0, cx - k);
+                             x <= std::min(d[0] - 1, cx + k); ++x) {
                             const std::int64_t c = (z * d[1] + y) * d[0] + x;
                             for (Index q = cell_start_[static_cast<std::size_t>(c)];
                                  q < cell_start_[static_cast<std::size_t>(c + 1)]; ++q) {

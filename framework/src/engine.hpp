@@ -35,8 +35,10 @@ public:
 
     /// Particle order by cell of the neighbour grid (z, y, x raster), for spatial sorting.
     void spatial_order(const ParticleStore& P, std::vector<Index>& order);
-    int sort_every = 0;     // full rebuilds between spatial sorts (0: never)
-    bool use_bounds = true; // cull wall queries by the geometries' element bounds
+    int sort_every = 0;          // full rebuilds between spatial sorts (0: never)
+    bool use_bounds = true;      // cull wall queries by the geometries' element bounds
+    Real rebuild_fraction = 0.5; // rebuild when something moved more than this x skin
+    bool fine_grid = false;      // size-aware search: cells of 2 R_min + skin, reach per particle
 
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
@@ -61,7 +63,7 @@ private:
     // scratch (kept to avoid per-step allocation)
     std::vector<std::int64_t> cell_of_;
     Vec3 lo_ = Vec3::Zero();
-    Real h_ = 0;
+    Real h_ = 0, rmax_ = 0;
     std::array<std::int64_t, 3> dims_{};
     void make_grid(const ParticleStore& P);
     std::vector<Index> cell_start_, cell_items_;

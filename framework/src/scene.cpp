@@ -356,6 +356,14 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         "wall_bounds", true, any(),
         "query a geometry element only for particles near its bounding box (when the geometry "
         "gives one, e.g. the agitator blades)");
+    const bool fine_grid =
+        N.choice("grid", "plain", {"plain", "fine"},
+                 "plain: cells of 2 R_max + skin, 27 per search; fine: cells of 2 R_min + skin, "
+                 "each particle scans the cells its own reach R + R_max + skin needs") == "fine";
+    const Real rebuild_fraction = N.get<Real>(
+        "rebuild_fraction", 0.5, in_range_open_lo(0, 0.5),
+        "rebuild when a particle (or a moving wall surface) moved more than this x skin since the "
+        "last build; 0.5 is the largest safe value (two particles closing in)");
     const int sort_every = N.get<int>(
         "sort_every", 10, ge(0),
         "reorder the particles by neighbour cell every this many full rebuilds, for cache "
@@ -474,6 +482,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     m->eng.skin = skin ? *skin : 0.5 * rmean;
     m->eng.sort_every = sort_every;
     m->eng.use_bounds = wall_bounds;
+    m->eng.fine_grid = fine_grid;
+    m->eng.rebuild_fraction = rebuild_fraction;
     m->fuse_slots = fuse;
     if (!skin) N.get<Real>("skin", m->eng.skin, gt(0), "");
 

@@ -40,54 +40,58 @@ struct Slab final : Geometry { // half-space y >= 0 plus one at x <= 1
 } // namespace
 
 TEST_CASE("cell grid equals brute force, radius ratio 5, with motion and rebuilds") {
-    std::mt19937_64 rng(42);
-    std::uniform_real_distribution<Real> ux(0.0, 1.0), ur(0.004, 0.02), dv(-1.0, 1.0);
-    ParticleStore P;
-    const std::size_t n = 1500;
-    P.resize(n);
-    for (std::size_t a = 0; a < n; ++a) {
-        // ids deliberately not equal to indices
-        P.id[a] = static_cast<std::int64_t>(3 * (n - a) + 7);
-        P.x[a] = Vec3(ux(rng), ux(rng), 0.3 * ux(rng));
-        P.radius[a] = ur(rng);
-        P.mass[a] = 1;
-    }
-    P.radius[0] = 0.004;
-    P.radius[1] = 0.02; // ratio 5 present
-    ContactEngine eng;
-    eng.skin = 0.003;
-    ContactStore pp, pw;
-    Slab slab;
-    std::vector<Geometry*> G{&slab};
-    int rebuilds = 0;
-    for (int round = 0; round < 25; ++round) {
-        if (eng.needs_rebuild(P, G, 0.0) == 2) {
-            eng.rebuild(P, G, 0.0, pp, pw);
-            ++rebuilds;
-            CHECK(engine_pairs(P, pp) == brute_force_pairs(P, eng.skin));
-            // every pair within contact range is among the candidates right after a rebuild
-            // wall candidates: exactly the particles within radius + skin of each element
-            std::size_t expect = 0;
-            for (std::size_t a = 0; a < n; ++a) {
-                expect += P.x[a].y() < P.radius[a] + eng.skin;
-                expect += 1.0 - P.x[a].x() < P.radius[a] + eng.skin;
+    for (const bool fine : {false, true}) {
+        INFO("grid " << (fine ? "fine" : "plain"));
+        std::mt19937_64 rng(42);
+        std::uniform_real_distribution<Real> ux(0.0, 1.0), ur(0.004, 0.02), dv(-1.0, 1.0);
+        ParticleStore P;
+        const std::size_t n = 1500;
+        P.resize(n);
+        for (std::size_t a = 0; a < n; ++a) {
+            // ids deliberately not equal to indices
+            P.id[a] = static_cast<std::int64_t>(3 * (n - a) + 7);
+            P.x[a] = Vec3(ux(rng), ux(rng), 0.3 * ux(rng));
+            P.radius[a] = ur(rng);
+            P.mass[a] = 1;
+        }
+        P.radius[0] = 0.004;
+        P.radius[1] = 0.02; // ratio 5 present
+        ContactEngine eng;
+        eng.skin = 0.003;
+        eng.fine_grid = fine;
+        ContactStore pp, pw;
+        Slab slab;
+        std::vector<Geometry*> G{&slab};
+        int rebuilds = 0;
+        for (int round = 0; round < 25; ++round) {
+            if (eng.needs_rebuild(P, G, 0.0) == 2) {
+                eng.rebuild(P, G, 0.0, pp, pw);
+                ++rebuilds;
+                CHECK(engine_pairs(P, pp) == brute_force_pairs(P, eng.skin));
+                // every pair within contact range is among the candidates right after a rebuild
+                // wall candidates: exactly the particles within radius + skin of each element
+                std::size_t expect = 0;
+                for (std::size_t a = 0; a < n; ++a) {
+                    expect += P.x[a].y() < P.radius[a] + eng.skin;
+                    expect += 1.0 - P.x[a].x() < P.radius[a] + eng.skin;
+                }
+                CHECK(pw.size() == expect);
+                // keys sorted (history remap relies on it)
+                CHECK(std::is_sorted(pp.key.begin(), pp.key.end()));
+                CHECK(std::is_sorted(pw.key.begin(), pw.key.end()));
             }
-            CHECK(pw.size() == expect);
-            // keys sorted (history remap relies on it)
-            CHECK(std::is_sorted(pp.key.begin(), pp.key.end()));
-            CHECK(std::is_sorted(pw.key.begin(), pw.key.end()));
+            // move everything by up to 0.4 skin per round: rebuilds must trigger when needed
+            for (std::size_t a = 0; a < n; ++a)
+                P.x[a] += 0.4 * eng.skin * Vec3(dv(rng), dv(rng), dv(rng)) / std::sqrt(3.0);
+            // between rebuilds, the candidate list must hold every overlapping pair
+            if (eng.needs_rebuild(P, G, 0.0) == 0) {
+                auto cand = engine_pairs(P, pp);
+                for (const auto& pr : brute_force_pairs(P, 0.0))
+                    CHECK(std::binary_search(cand.begin(), cand.end(), pr));
+            }
         }
-        // move everything by up to 0.4 skin per round: rebuilds must trigger when needed
-        for (std::size_t a = 0; a < n; ++a)
-            P.x[a] += 0.4 * eng.skin * Vec3(dv(rng), dv(rng), dv(rng)) / std::sqrt(3.0);
-        // between rebuilds, the candidate list must hold every overlapping pair
-        if (eng.needs_rebuild(P, G, 0.0) == 0) {
-            auto cand = engine_pairs(P, pp);
-            for (const auto& pr : brute_force_pairs(P, 0.0))
-                CHECK(std::binary_search(cand.begin(), cand.end(), pr));
-        }
+        CHECK(rebuilds >= 5);
     }
-    CHECK(rebuilds >= 5);
 }
 
 TEST_CASE("kinematics: overlap, normal, effective radius and mass of a pp pair") {
