@@ -378,6 +378,17 @@ ContactBatch sub_batch(ContactBatch s, std::size_t k0, std::size_t k1) {
     return s;
 }
 
+/// Called by every thread of a parallel region with its count: returns where its entries start,
+/// the counts summed in thread order (implicit barrier after the single).
+std::size_t chunk_offset(std::vector<std::size_t>& cnt, int tid, int tn, std::size_t m) {
+    cnt[static_cast<std::size_t>(tid) + 1] = m;
+#pragma omp barrier
+#pragma omp single
+    for (int t = 0; t < tn; ++t)
+        cnt[static_cast<std::size_t>(t) + 1] += cnt[static_cast<std::size_t>(t)];
+    return cnt[static_cast<std::size_t>(tid)];
+}
+
 /// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
 void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
             std::vector<Index>& list) {
@@ -438,12 +449,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 flag_[c] = touch;
                 m += touch;
             }
-            cnt_[static_cast<std::size_t>(tid) + 1] = m;
-#pragma omp barrier
-#pragma omp single
-            for (int t = 0; t < tn; ++t)
-                cnt_[static_cast<std::size_t>(t) + 1] += cnt_[static_cast<std::size_t>(t)];
-            std::size_t w = cnt_[static_cast<std::size_t>(tid)];
+            std::size_t w = chunk_offset(cnt_, tid, tn, m);
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pp_[c] = -1;
@@ -535,12 +541,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 flag_[c] = touch;
                 m += touch;
             }
-            cnt_[static_cast<std::size_t>(tid) + 1] = m;
-#pragma omp barrier
-#pragma omp single
-            for (int t = 0; t < tn; ++t)
-                cnt_[static_cast<std::size_t>(t) + 1] += cnt_[static_cast<std::size_t>(t)];
-            std::size_t w = cnt_[static_cast<std::size_t>(tid)];
+            std::size_t w = chunk_offset(cnt_, tid, tn, m);
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pw_[c] = -1;
