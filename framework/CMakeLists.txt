@@ -9,7 +9,8 @@ add_library(gmix SHARED
   src/engine.cpp
   src/insert.cpp
   src/scene.cpp
-  src/psd.cpp)
+  src/psd.cpp
+  src/state.cpp)
 add_library(gmix::gmix ALIAS gmix)
 target_include_directories(gmix PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -27,8 +28,11 @@ const char* kUsage = R"(usage: gmix <command> [options]
 
 commands:
   run CONFIG [--set key.path=value]... [--out DIR] [--threads N]
+           [--restart CHECKPOINT [--restart-force]] [--stop-at STEP]
                       build the scene from CONFIG (YAML) and run it; results go to DIR
-                      (default out/<config name>): results.h5, resolved.yaml
+                      (default out/<config name>): results.h5, resolved.yaml. --restart
+                      continues a run from its checkpoint (bitwise exact); --stop-at writes a
+                      checkpoint after STEP and stops. SIGINT/SIGTERM write one and stop.
   check CONFIG [--set key.path=value]...
                       validate everything (plugins, keys, placement, time step), run nothing
   plugins             list every loaded component: kind, name, version, file, summary
@@ -42,7 +46,8 @@ commands:
   version             print the version and build id
 
 Plugins are searched in GMIX_PLUGIN_PATH and in lib/gmix/plugins next to the gmix library.
-Exit codes: 0 success, 2 bad input (config, plugin, command line), 3 the run became unstable.
+Exit codes: 0 success, 1 I/O error (e.g. disk full), 2 bad input (config, plugin, command line,
+checkpoint), 3 the run became unstable, 128+N stopped by signal N (checkpoint written).
 )";
 
 struct Cli {
@@ -51,7 +56,15 @@ struct Cli {
     std::string out;
     int threads = 0;
     bool markdown = false;
+    std::string restart;
+    bool restart_force = false;
+    std::int64_t stop_at = -1;
 };
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int sig) {
+    g_stop = sig;
+}
 
 Cli parse(int argc, char** argv) {
     Cli c;
@@ -78,6 +91,19 @@ Cli parse(int argc, char** argv) {
             }
             if (c.threads < 1)
                 throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
+        } else if (a == "--restart")
+            c.restart = value("--restart");
+        else if (a == "--restart-force")
+            c.restart_force = true;
+        else if (a == "--stop-at") {
+            const std::string v = value("--stop-at");
+            try {
+                c.stop_at = std::stoll(v);
+            } catch (...) {
+                c.stop_at = -1;
+            }
+            if (c.stop_at < 1)
+                throw ConfigError(fmt::format("--stop-at expects a step number >= 1, got '{}'", v));
         } else if (a == "--markdown")
             c.markdown = true;
         else if (!a.empty() && a[0] == '-')
@@ -163,10 +189,15 @@ int cmd_run(const Cli& cli, bool check_only) {
     if (!check_only)
         opt.out_dir =
             cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
+    opt.stop_flag = &g_stop;
+    opt.stop_at = cli.stop_at;
+    if (cli.restart_force && cli.restart.empty())
+        throw ConfigError("--restart-force needs --restart CHECKPOINT");
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
     auto scene = Scene::build(root, reg, opt);
+    if (!cli.restart.empty()) scene->load_checkpoint(cli.restart, cli.restart_force);
     std::cout << scene->composition_report();
     std::cout.flush();
     if (check_only) {
@@ -174,7 +205,26 @@ int cmd_run(const Cli& cli, bool check_only) {
                    scene->particles().size(), scene->total_steps(), scene->dt());
         return 0;
     }
+    // SIGINT/SIGTERM: finish the step, write a checkpoint, stop (a second signal kills).
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
     const RunSummary s = scene->run();
+    if (s.stopped) {
+        const std::string why = s.stop_signal ? fmt::format("by signal {} ({})", s.stop_signal,
+                                                            strsignal(s.stop_signal))
+                                              : fmt::format("by --stop-at {}", cli.stop_at);
+        fmt::print(stderr, "gmix: run '{}' stopped {} after step {} (t = {:.6g} s)\n",
+                   scene->name(), why, scene->step(), scene->time());
+        if (!s.checkpoint.empty())
+            fmt::print(stderr,
+                       "gmix: checkpoint {}; continue with: gmix run {} --out {} --restart {}\n",
+                       s.checkpoint, cli.config, opt.out_dir, s.checkpoint);
+        return s.stop_signal ? 128 + s.stop_signal : 0;
+    }
     const auto [npp, npw] = scene->active_contacts();
     fmt::print("\nrun '{}' finished\n", scene->name());
     fmt::print("  particles            {}\n", scene->particles().size());
@@ -184,6 +234,8 @@ int cmd_run(const Cli& cli, bool check_only) {
     fmt::print("  particle-steps/s     {:.4g}\n", s.particle_steps_per_second);
     fmt::print("  ns per particle-step {:.1f}\n",
                s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0);
+    if (s.first_step > 0)
+        fmt::print("  continued from       step {} ({})\n", s.first_step, cli.restart);
     fmt::print("  neighbour rebuilds   {}\n", s.rebuilds);
     fmt::print("  max overlap seen     {:.3g} R* (at the run-time checks)\n",
                scene->max_overlap_ratio());
@@ -197,12 +249,15 @@ int cmd_run(const Cli& cli, bool check_only) {
     fmt::print("  time per phase      {}\n", ph);
     fmt::print("  results              {}/results.h5\n", opt.out_dir);
     fmt::print("  resolved config      {}/resolved.yaml\n", opt.out_dir);
+    if (!s.checkpoint.empty()) fmt::print("  checkpoint           {}\n", s.checkpoint);
     return 0;
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
+    // a size-limited file (ulimit -f) then fails a write with EFBIG instead of killing gmix
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
                           !std::strcmp(argv[1], "help"))) {

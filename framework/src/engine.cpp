@@ -415,6 +415,36 @@ void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
     csr_by(pw.i, np, wstart_, wlist_);
 }
 
+void ContactEngine::save(StateWriter& w) const {
+    w.put("x_build", x_build_);
+    w.put("x_walls", x_walls_);
+    w.put_real("t_build", t_build_);
+    w.put_real("t_walls", t_walls_);
+    w.put_int("rebuilds", rebuilds);
+    w.put_int("wall_rebuilds", wall_rebuilds);
+}
+
+void ContactEngine::load(const StateReader& r, const ParticleStore& P, std::size_t n_geometries,
+                         const ContactStore& pp, const ContactStore& pw) {
+    x_build_ = r.vec3s("x_build");
+    x_walls_ = r.vec3s("x_walls");
+    t_build_ = r.real("t_build");
+    t_walls_ = r.real("t_walls");
+    rebuilds = r.integer("rebuilds");
+    wall_rebuilds = r.integer("wall_rebuilds");
+    const std::size_t np = P.size();
+    for (Index a : pp.i)
+        if (a < 0 || static_cast<std::size_t>(a) >= np) r.fail("i", "particle index out of range");
+    for (Index a : pw.i)
+        if (a < 0 || static_cast<std::size_t>(a) >= np) r.fail("i", "particle index out of range");
+    index_pairs(np, pp);
+    index_walls(np, pw);
+    pp_batch.reserve(pp.size(), P.has_rotation());
+    pw_batch.reserve(pw.size(), P.has_rotation());
+    pp_batch.n = pw_batch.n = 0;
+    loads_.assign(n_geometries, WallLoads{});
+}
+
 void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                const std::vector<int>& geom_species, int n_species,
                                ContactStore& pp, ContactStore& pw,

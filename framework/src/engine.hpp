@@ -57,6 +57,12 @@ public:
     BatchData pp_batch, pw_batch;
     const std::vector<WallLoads>& loads() const { return loads_; }
 
+    /// Checkpoint: the positions and times of the last builds and the rebuild counters; load()
+    /// rebuilds the per-particle views of the restored candidate lists.
+    void save(StateWriter& w) const;
+    void load(const StateReader& r, const ParticleStore& P, std::size_t n_geometries,
+              const ContactStore& pp, const ContactStore& pw);
+
 private:
     std::vector<Vec3> x_build_, x_walls_;
     Real t_build_ = 0, t_walls_ = 0;

@@ -601,4 +601,34 @@ std::string Inserter::report(const std::vector<Species>& species) const {
     return r;
 }
 
+void Inserter::save(StateWriter& w) const {
+    w.put_int("groups", static_cast<std::int64_t>(groups_.size()));
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+        const Group& g = groups_[k];
+        StateWriter s = w.sub(fmt::format("group{}", k));
+        s.put_int("next", static_cast<std::int64_t>(g.next));
+        s.put_int("events", static_cast<std::int64_t>(g.events));
+        s.put_real("next_time", g.next_time);
+        s.put_real("inserted_solid", g.inserted_solid);
+        s.put_real("last_time", g.last_time);
+        s.put_int("planned", static_cast<std::int64_t>(g.radii.size()));
+    }
+}
+
+void Inserter::load(const StateReader& r) {
+    if (r.integer("groups") != static_cast<std::int64_t>(groups_.size()))
+        r.fail("groups", "another number of particle groups than the config");
+    for (std::size_t k = 0; k < groups_.size(); ++k) {
+        Group& g = groups_[k];
+        StateReader s = r.sub(fmt::format("group{}", k));
+        if (s.integer("planned") != static_cast<std::int64_t>(g.radii.size()))
+            s.fail("planned", "another number of planned particles than the config");
+        g.next = static_cast<std::size_t>(s.integer("next"));
+        g.events = static_cast<std::size_t>(s.integer("events"));
+        g.next_time = s.real("next_time");
+        g.inserted_solid = s.real("inserted_solid");
+        g.last_time = s.real("last_time");
+    }
+}
+
 } // namespace gmix

@@ -55,6 +55,9 @@ public:
     std::vector<Real> species_r_min(std::size_t n_species) const;
     std::string report(const std::vector<Species>& species) const;
     const std::vector<Group>& groups() const { return groups_; }
+    /// Checkpoint: the progress of every insertion group.
+    void save(StateWriter& w) const;
+    void load(const StateReader& r);
 
 private:
     std::vector<Group> groups_;

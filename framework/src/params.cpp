@@ -701,6 +701,29 @@ std::string Params::resolved_yaml() const {
     return std::string(e.c_str()) + "\n";
 }
 
+std::string Params::resolved_yaml_without(const std::vector<std::string>& dotted_keys) const {
+    YAML::Node root = YAML::Clone(impl_->doc->resolved);
+    for (const auto& k : dotted_keys) {
+        std::vector<std::string> parts;
+        std::stringstream ss(k);
+        for (std::string s; std::getline(ss, s, '.');) parts.push_back(s);
+        if (parts.empty()) continue;
+        YAML::Node n = root;
+        bool found = true;
+        for (std::size_t q = 0; q + 1 < parts.size() && found; ++q) {
+            if (!n.IsMap() || !n[parts[q]]) {
+                found = false;
+                break;
+            }
+            n.reset(n[parts[q]]);
+        }
+        if (found && n.IsMap() && n[parts.back()]) n.remove(parts.back());
+    }
+    YAML::Emitter e;
+    e << root;
+    return std::string(e.c_str()) + "\n";
+}
+
 std::string Params::source_text() const {
     return impl_->doc->text;
 }

@@ -4,6 +4,7 @@
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/scene.hpp>
 
+#include "checkpoint.hpp"
 #include "engine.hpp"
 #include "insert.hpp"
 #include "parallel.hpp"
@@ -20,6 +21,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <sstream>
 
 #ifndef GMIX_GIT_COMMIT
 #define GMIX_GIT_COMMIT "unknown"
@@ -153,6 +155,21 @@ struct Scene::Impl {
     std::vector<int> planned_s;
     std::size_t inserted_total = 0;
     void maybe_insert();
+    // checkpoints
+    std::int64_t ck_every = 0;
+    Real ck_minutes = 0;
+    std::string ck_file = "checkpoint.h5";
+    bool ck_at_signal = true, ck_at_end = false;
+    std::int64_t first_step = 0; // step the run continued from (0: fresh)
+    std::string restarted_from;
+    /// Names of the composed components that do not save their state (empty: checkpointable).
+    std::vector<std::string> not_checkpointable() const;
+    StateMap state_map() const;
+    /// What a restart must match: the resolved config without the keys a continuation may change.
+    std::string restart_digest() const {
+        return root.resolved_yaml_without({"time.end", "time.steps", "checkpoint"});
+    }
+    std::string checkpoint_path() const { return (fs::path(opt.out_dir) / ck_file).string(); }
 
     using PhaseTimes = std::array<double, static_cast<int>(Phase::count)>;
     std::vector<Geometry*> moving; // geometries with prescribed motion
@@ -327,6 +344,22 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                                           "max(v_check, fastest wall speed)");
     }
 
+    {
+        Params C = R.child("checkpoint", "checkpoint/restart (the file goes to the output folder)");
+        m->ck_every =
+            C.get<std::int64_t>("every", 0, ge(0), "write a checkpoint every N steps (0: never)");
+        m->ck_minutes = C.get<Real>("wall_minutes", 0.0, ge(0),
+                                    "write a checkpoint every M minutes of wall-clock time (0: "
+                                    "never)");
+        m->ck_file = C.get<std::string>("file", "checkpoint.h5", any(),
+                                        "checkpoint file name in the output folder (replaced "
+                                        "atomically each time)");
+        m->ck_at_signal = C.get<bool>("at_signal", true, any(),
+                                      "at SIGINT/SIGTERM write a checkpoint before stopping");
+        m->ck_at_end = C.get<bool>("at_end", false, any(),
+                                   "write a checkpoint after the last step (to extend the run "
+                                   "later with a larger time.end)");
+    }
     m->g = R.get<Vec3>("gravity", Vec3(0, -9.81, 0), any(), "gravitational acceleration (m/s^2)");
 
     // species
@@ -603,6 +636,16 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     }
     for (Geometry* g : m->geoms)
         if (g->max_surface_speed() > 0) m->moving.push_back(g);
+    if (m->ck_every > 0 || m->ck_minutes > 0 || m->ck_at_end || opt.stop_at >= 0) {
+        const auto bad = m->not_checkpointable();
+        if (!bad.empty())
+            throw ConfigError(fmt::format(
+                "{}: checkpoint: asks for checkpoints, but {} cannot save its state; remove it or "
+                "the checkpoint: block",
+                R.file(), fmt::join(bad, ", ")));
+        if (opt.out_dir.empty() && !opt.check_only)
+            throw ConfigError(fmt::format("{}: checkpoint: needs an output folder", R.file()));
+    }
     m->build_report();
     for (const auto& w : m->warnings) std::fprintf(stderr, "gmix: warning: %s\n", w.c_str());
     return std::unique_ptr<Scene>(new Scene(std::move(m)));
@@ -872,6 +915,204 @@ Real Scene::max_overlap_ratio() const {
     return impl_->max_overlap_seen;
 }
 
+// ---- checkpoints ------------------------------------------------------------------------------
+
+namespace {
+constexpr const char* kCheckpointFormat = "gmix-checkpoint 1";
+
+std::string first_difference(const std::string& a, const std::string& b) {
+    std::istringstream sa(a), sb(b);
+    std::string la, lb;
+    for (int line = 1;; ++line) {
+        const bool ga = static_cast<bool>(std::getline(sa, la));
+        const bool gb = static_cast<bool>(std::getline(sb, lb));
+        if (!ga && !gb) return "";
+        if (!ga) la = "(end)";
+        if (!gb) lb = "(end)";
+        if (la != lb)
+            return fmt::format("line {} of the resolved config: checkpoint '{}', config '{}'", line,
+                               la, lb);
+    }
+}
+} // namespace
+
+std::vector<std::string> Scene::Impl::not_checkpointable() const {
+    std::vector<std::string> bad;
+    for (std::size_t k = 0; k < geoms.size(); ++k)
+        if (!geoms[k]->checkpointable())
+            bad.push_back(fmt::format("geometry '{}' ({})", geom_names[k], geom_models[k]));
+    for (const auto& [cm, nm] : models)
+        if (!cm->checkpointable()) bad.push_back(fmt::format("contact model '{}'", nm));
+    if (!integ->checkpointable()) bad.push_back(fmt::format("integrator '{}'", integ_name));
+    for (const auto& o : observers)
+        if (!o.obs->checkpointable())
+            bad.push_back(fmt::format("observer '{}' ({})", o.name, o.model));
+    return bad;
+}
+
+StateMap Scene::Impl::state_map() const {
+    StateMap M;
+    StateWriter w(M, "");
+    w.put("meta/format", std::string(kCheckpointFormat));
+    w.put("meta/gmix_version", std::string(GMIX_VERSION_STRING));
+    w.put("meta/build_id", std::string(GMIX_BUILD_ID));
+    w.put("meta/git_commit", std::string(GMIX_GIT_COMMIT));
+    w.put("meta/config_file", root.file());
+    w.put("meta/resolved_config", root.resolved_yaml());
+    w.put("meta/restart_digest", restart_digest());
+    w.put("meta/name", name);
+    {
+        std::time_t now = std::time(nullptr);
+        char buf[64];
+        std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+        w.put("meta/created", std::string(buf));
+    }
+    w.put_int("scene/step", step);
+    w.put_int("scene/total_steps", total);
+    w.put_real("scene/t", t);
+    w.put_real("scene/dt", dt);
+    {
+        std::ostringstream os;
+        os << rng;
+        w.put("scene/rng", os.str());
+    }
+    w.put_int("scene/inserted_total", static_cast<std::int64_t>(inserted_total));
+    w.put_real("scene/max_overlap_seen", max_overlap_seen);
+    w.put_int("scene/overlap_warnings", overlap_warnings);
+    w.put_int("scene/sorts", sorts);
+    {
+        StateWriter s = w.sub("particles");
+        P.save(s);
+    }
+    {
+        StateWriter s = w.sub("contacts/pp");
+        pp.save(s);
+    }
+    {
+        StateWriter s = w.sub("contacts/pw");
+        pw.save(s);
+    }
+    {
+        StateWriter s = w.sub("engine");
+        eng.save(s);
+    }
+    {
+        StateWriter s = w.sub("inserter");
+        ins.save(s);
+    }
+    for (std::size_t k = 0; k < geoms.size(); ++k) {
+        StateWriter s = w.sub(fmt::format("geometry/{}_{}", k, geom_names[k]));
+        geoms[k]->save_state(s);
+    }
+    for (std::size_t k = 0; k < models.size(); ++k) {
+        StateWriter s = w.sub(fmt::format("contact/{}_{}", k, models[k].second));
+        models[k].first->save_state(s);
+    }
+    {
+        StateWriter s = w.sub("integrator/" + integ_name);
+        integ->save_state(s);
+    }
+    for (std::size_t k = 0; k < observers.size(); ++k) {
+        StateWriter s = w.sub(fmt::format("observers/{}_{}", k, observers[k].name));
+        observers[k].obs->save_state(s);
+    }
+    return M;
+}
+
+void Scene::save_checkpoint(const std::string& path) const {
+    const Impl& m = *impl_;
+    const auto bad = m.not_checkpointable();
+    if (!bad.empty())
+        throw Error(fmt::format("cannot checkpoint '{}': {} cannot save its state", m.name,
+                                fmt::join(bad, ", ")));
+    std::error_code ec;
+    const auto dir = fs::path(path).parent_path();
+    if (!dir.empty()) fs::create_directories(dir, ec);
+    write_state_file(path, m.state_map());
+}
+
+void Scene::load_checkpoint(const std::string& path, bool force) {
+    Impl& m = *impl_;
+    const StateMap M = read_state_file(path);
+    const StateReader r(M, "", path);
+    try {
+        if (!r.has("meta/format") || r.string("meta/format") != kCheckpointFormat)
+            throw ConfigError(fmt::format("'{}' is not a gmix checkpoint (no meta/format '{}')",
+                                          path, kCheckpointFormat));
+        const std::string ver = r.string("meta/gmix_version"), bid = r.string("meta/build_id");
+        if ((ver != GMIX_VERSION_STRING || bid != GMIX_BUILD_ID) && !force)
+            throw ConfigError(fmt::format(
+                "checkpoint '{}' was written by gmix {} ({}), this is gmix {} ({}): another build "
+                "does not continue bitwise exactly; use the same gmix, or add --restart-force to "
+                "continue anyway",
+                path, ver, bid, GMIX_VERSION_STRING, GMIX_BUILD_ID));
+        const std::string diff =
+            first_difference(r.string("meta/restart_digest"), m.restart_digest());
+        if (!diff.empty() && !force)
+            throw ConfigError(fmt::format(
+                "checkpoint '{}' was written with another configuration ({}; only time.end, "
+                "time.steps and checkpoint: may change): give the config of that run, or add "
+                "--restart-force to continue anyway",
+                path, diff));
+        const Real dt = r.real("scene/dt");
+        if (dt != m.dt && !force)
+            throw ConfigError(fmt::format("checkpoint '{}' has dt = {:.17g} s, the config gives "
+                                          "{:.17g} s; add --restart-force to continue anyway",
+                                          path, dt, m.dt));
+        const std::int64_t step = r.integer("scene/step");
+        if (step >= m.total)
+            throw ConfigError(fmt::format(
+                "checkpoint '{}' is at step {} (t = {:.6g} s), at or past the end of this run "
+                "({} steps, t_end = {:.6g} s): raise time.end (or time.steps) to continue",
+                path, step, r.real("scene/t"), m.total, m.t_end));
+        m.step = step;
+        m.t = r.real("scene/t");
+        {
+            std::istringstream is(r.string("scene/rng"));
+            is >> m.rng;
+            if (!is) r.fail("scene/rng", "not a random engine state");
+        }
+        m.inserted_total = static_cast<std::size_t>(r.integer("scene/inserted_total"));
+        m.max_overlap_seen = r.real("scene/max_overlap_seen");
+        m.overlap_warnings = r.integer("scene/overlap_warnings");
+        m.sorts = r.integer("scene/sorts");
+        m.P.load(r.sub("particles"));
+        m.pp.load(r.sub("contacts/pp"));
+        m.pw.load(r.sub("contacts/pw"));
+        m.eng.load(r.sub("engine"), m.P, m.geoms.size(), m.pp, m.pw);
+        m.ins.load(r.sub("inserter"));
+        auto comp = [&](Component* c, const std::string& group, const std::string& what) {
+            try {
+                c->load_state(r.sub(group));
+            } catch (const ConfigError&) {
+                throw;
+            } catch (const std::exception& e) {
+                throw ConfigError(fmt::format("restoring {} from '{}': {}", what, path, e.what()));
+            }
+        };
+        for (std::size_t k = 0; k < m.geoms.size(); ++k)
+            comp(m.geoms[k], fmt::format("geometry/{}_{}", k, m.geom_names[k]),
+                 fmt::format("geometry '{}'", m.geom_names[k]));
+        for (std::size_t k = 0; k < m.models.size(); ++k)
+            comp(m.models[k].first, fmt::format("contact/{}_{}", k, m.models[k].second),
+                 fmt::format("contact model '{}'", m.models[k].second));
+        comp(m.integ, "integrator/" + m.integ_name, fmt::format("integrator '{}'", m.integ_name));
+        for (std::size_t k = 0; k < m.observers.size(); ++k)
+            comp(m.observers[k].obs, fmt::format("observers/{}_{}", k, m.observers[k].name),
+                 fmt::format("observer '{}'", m.observers[k].name));
+    } catch (const ConfigError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw ConfigError(e.what());
+    }
+    m.forces_valid = true;
+    m.first_step = m.step;
+    m.restarted_from = path;
+    m.build_report();
+    m.report += fmt::format("  restart: continues from '{}' at step {} (t = {:.6g} s)\n", path,
+                            m.step, m.t);
+}
+
 void Scene::compute_forces() {
     impl_->compute_forces(true);
     impl_->body_forces();
@@ -961,19 +1202,49 @@ RunSummary Scene::run() {
             if (due) o.obs->sample(view, info);
         }
     };
-    sample_due(true, false);
-    const std::int64_t rebuild0 = m.eng.rebuilds;
+    const bool restarted = m.first_step > 0 || !m.restarted_from.empty();
+    if (!restarted) sample_due(true, false);
+    const std::int64_t rebuild0 = m.eng.rebuilds, step0 = m.step;
     std::size_t maxc = 0;
-    for (std::int64_t s = 0; s < m.total; ++s) {
+    auto last_ck = clock::now();
+    auto checkpoint = [&]() {
+        const auto c0 = clock::now();
+        const std::string path = m.checkpoint_path();
+        save_checkpoint(path);
+        S.checkpoint = path;
+        last_ck = clock::now();
+        ph[static_cast<std::size_t>(Phase::output)] += secs(c0, last_ck);
+    };
+    while (m.step < m.total) {
         m.step_once(&ph);
         maxc = std::max(maxc, m.eng.pp_batch.n + m.eng.pw_batch.n);
         const auto c8 = clock::now();
-        const bool last = (s + 1 == m.total);
+        const bool last = (m.step == m.total);
         sample_due(false, last);
         ph[static_cast<std::size_t>(Phase::observe)] += secs(c8, clock::now());
         if (m.step % m.check_every == 0 || last) m.run_checks();
+        const int sig = m.opt.stop_flag ? static_cast<int>(*m.opt.stop_flag) : 0;
+        const bool stop_here = m.opt.stop_at >= 0 && m.step >= m.opt.stop_at && !last;
+        if ((sig != 0 && !last) || stop_here) {
+            if (sig == 0 || m.ck_at_signal) {
+                if (m.not_checkpointable().empty() && !m.opt.out_dir.empty())
+                    checkpoint();
+                else
+                    std::fprintf(stderr, "gmix: no checkpoint written (%s)\n",
+                                 m.opt.out_dir.empty() ? "no output folder"
+                                                       : "a component cannot save its state");
+            }
+            S.stopped = true;
+            S.stop_signal = sig;
+            break;
+        }
+        if ((m.ck_every > 0 && m.step % m.ck_every == 0 && !last) ||
+            (m.ck_minutes > 0 && secs(last_ck, clock::now()) >= 60.0 * m.ck_minutes && !last) ||
+            (last && m.ck_at_end))
+            checkpoint();
     }
-    S.steps = m.total;
+    S.first_step = step0;
+    S.steps = m.step - step0;
     S.t_end = m.t;
     S.wall_seconds = secs(t_start, clock::now());
     S.particle_steps_per_second =
@@ -982,9 +1253,11 @@ RunSummary Scene::run() {
             : 0;
     S.rebuilds = m.eng.rebuilds - rebuild0;
     S.max_contacts = maxc;
+    m.summary = S;
+    if (S.stopped) return S;
     auto o0 = clock::now();
     if (!m.opt.out_dir.empty()) m.write_results(S);
-    ph[9] += secs(o0, clock::now());
+    ph[static_cast<std::size_t>(Phase::output)] += secs(o0, clock::now());
     m.summary = S;
     return S;
 }
@@ -1011,6 +1284,8 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.write_string("/provenance/plugins", plugins);
     sink.write_string("/composition", report);
     sink.attr("/run", "steps", static_cast<Real>(s.steps));
+    sink.attr("/run", "first_step", static_cast<Real>(s.first_step));
+    if (!restarted_from.empty()) sink.attr("/run", "restarted_from", restarted_from);
     sink.attr("/run", "dt", dt);
     sink.attr("/run", "t_end", s.t_end);
     sink.attr("/run", "particles", static_cast<Real>(P.size()));

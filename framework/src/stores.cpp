@@ -117,6 +117,113 @@ std::vector<std::pair<std::string, std::size_t>> ParticleStore::column_bytes() c
     return out;
 }
 
+void ParticleStore::save(StateWriter& w) const {
+    w.put("id", id);
+    w.put("x", x);
+    w.put("v", v);
+    w.put("f", f);
+    w.put("radius", radius);
+    w.put("mass", mass);
+    w.put("inv_mass", inv_mass);
+    w.put("species", species);
+    w.put_int("rotation", rotation_ ? 1 : 0);
+    if (rotation_) {
+        w.put("omega", omega);
+        w.put("torque", torque);
+        w.put("inertia", inertia);
+        w.put("inv_inertia", inv_inertia);
+    }
+    for (const auto& [name, c] : extra_) {
+        if (c.type == ColumnType::real) w.put("columns/" + name, c.real);
+        if (c.type == ColumnType::integer) w.put("columns/" + name, c.integer);
+        if (c.type == ColumnType::vec3) w.put("columns/" + name, c.vec3);
+    }
+}
+
+void ParticleStore::load(const StateReader& r) {
+    if ((r.integer("rotation") != 0) != rotation_)
+        r.fail("rotation", "the checkpoint and the config differ in rotation (compose the same "
+                           "contact models)");
+    id = r.ints("id");
+    const std::size_t n = id.size();
+    auto check = [&](const char* key, std::size_t got) {
+        if (got != n) r.fail(key, fmt::format("{} entries, expected {}", got, n));
+    };
+    x = r.vec3s("x");
+    check("x", x.size());
+    v = r.vec3s("v");
+    check("v", v.size());
+    f = r.vec3s("f");
+    check("f", f.size());
+    radius = r.reals("radius");
+    check("radius", radius.size());
+    mass = r.reals("mass");
+    check("mass", mass.size());
+    inv_mass = r.reals("inv_mass");
+    check("inv_mass", inv_mass.size());
+    species = r.ints_as<std::int32_t>("species");
+    check("species", species.size());
+    if (rotation_) {
+        omega = r.vec3s("omega");
+        check("omega", omega.size());
+        torque = r.vec3s("torque");
+        check("torque", torque.size());
+        inertia = r.reals("inertia");
+        check("inertia", inertia.size());
+        inv_inertia = r.reals("inv_inertia");
+        check("inv_inertia", inv_inertia.size());
+    }
+    for (auto& [name, c] : extra_) {
+        const std::string key = "columns/" + name;
+        if (c.type == ColumnType::real) {
+            c.real = r.reals(key);
+            check(key.c_str(), c.real.size());
+        }
+        if (c.type == ColumnType::integer) {
+            c.integer = r.ints(key);
+            check(key.c_str(), c.integer.size());
+        }
+        if (c.type == ColumnType::vec3) {
+            c.vec3 = r.vec3s(key);
+            check(key.c_str(), c.vec3.size());
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void ContactStore::save(StateWriter& w) const {
+    std::vector<std::int64_t> k(key.size());
+    for (std::size_t c = 0; c < key.size(); ++c) k[c] = static_cast<std::int64_t>(key[c]);
+    w.put("key", k);
+    w.put("i", i);
+    w.put("j", j);
+    w.put("element", element);
+    w.put("touching", touching);
+    for (std::size_t h = 0; h < specs_.size(); ++h) w.put("history/" + specs_[h].name, hist_[h]);
+}
+
+void ContactStore::load(const StateReader& r) {
+    const auto k = r.ints("key");
+    const std::size_t n = k.size();
+    key.resize(n);
+    for (std::size_t c = 0; c < n; ++c) key[c] = static_cast<std::uint64_t>(k[c]);
+    i = r.ints_as<Index>("i");
+    j = r.ints_as<Index>("j");
+    element = r.ints_as<Index>("element");
+    touching = r.ints_as<std::uint8_t>("touching");
+    if (i.size() != n || j.size() != n || touching.size() != n ||
+        (!element.empty() && element.size() != n))
+        r.fail("key", "candidate columns of different lengths");
+    for (std::size_t h = 0; h < specs_.size(); ++h) {
+        const std::string nm = "history/" + specs_[h].name;
+        hist_[h] = r.reals(nm);
+        if (hist_[h].size() != n * static_cast<std::size_t>(specs_[h].width))
+            r.fail(nm, fmt::format("{} values for {} contacts of width {}", hist_[h].size(), n,
+                                   specs_[h].width));
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 
 void ContactStore::set_specs(const std::vector<HistorySpec>& specs) {

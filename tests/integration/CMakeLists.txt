@@ -31,3 +31,7 @@ add_test(NAME bench_scenes_smoke COMMAND bash -c
 add_test(NAME threads_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/threads_bitwise.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/threads_bitwise)
 set_tests_properties(threads_bitwise PROPERTIES RUN_SERIAL TRUE)
+# checkpoint/restart: bitwise exactness (stop, SIGTERM, kill -9), refusal, full disk
+add_test(NAME checkpoint_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/restart_check)
+set_tests_properties(checkpoint_restart PROPERTIES RUN_SERIAL TRUE)

@@ -121,6 +121,8 @@ public:
     static Params describe_mode(const std::string& component);
     /// The configuration with every default that was used filled in, as YAML text.
     std::string resolved_yaml() const;
+    /// The same without some dotted keys (e.g. "time.end"): what must match for a restart.
+    std::string resolved_yaml_without(const std::vector<std::string>& dotted_keys) const;
     /// The original text of the document.
     std::string source_text() const;
     /// Apply "a.b.c=value" (value parsed as YAML) to the document root. Throws ConfigError.

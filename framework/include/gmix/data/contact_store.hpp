@@ -5,6 +5,7 @@
 // with overlap <= 0 and carried over (by key) on every neighbour rebuild.
 #include <gmix/contact/batch.hpp>
 #include <gmix/core/types.hpp>
+#include <gmix/io/state.hpp>
 
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ public:
     void renumber(const std::vector<Index>& new_of_old, bool walls);
     /// Zero the history of contact c (contact ended).
     void clear_history(std::size_t c);
+    /// Checkpoint: candidates, touching flags and every history column (by name).
+    void save(StateWriter& w) const;
+    void load(const StateReader& r);
 
 private:
     std::vector<HistorySpec> specs_;

@@ -3,6 +3,7 @@
 // Always present: id, x, v, f, radius, mass, species. Only when some component declares it:
 // omega, torque, inertia (rotation) and named extra columns (labels, observer state).
 #include <gmix/core/types.hpp>
+#include <gmix/io/state.hpp>
 
 #include <map>
 #include <span>
@@ -40,6 +41,9 @@ public:
     /// Reorder every column: new position k holds the particle that was at order[k] (spatial
     /// sorting for cache locality; ids move with their particles).
     void permute(const std::vector<Index>& order);
+    /// Checkpoint: every column, in storage order.
+    void save(StateWriter& w) const;
+    void load(const StateReader& r);
     /// Bytes per particle of every allocated column (for the composition report).
     std::vector<std::pair<std::string, std::size_t>> column_bytes() const;
 

@@ -4,6 +4,7 @@
 #include <gmix/contact/batch.hpp>
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
+#include <gmix/io/state.hpp>
 
 #include <map>
 #include <string>
@@ -88,6 +89,16 @@ public:
     virtual void bind(const BindContext&) {}
     /// Shown in the composition report (e.g. the mixed pair table).
     virtual std::string report() const { return {}; }
+    /// Checkpoints. save_state writes everything that changes during the run (what bind() and
+    /// the constructor set up is rebuilt from the config), load_state reads it back after
+    /// bind() so that the run continues bitwise exactly. Contact models are stateless by
+    /// contract (history lives in the contact store); geometries and integrators with motion
+    /// or random state override both.
+    virtual void save_state(StateWriter&) const {}
+    virtual void load_state(const StateReader&) {}
+    /// False: this component does not save its state, and the kernel refuses to checkpoint a
+    /// scene that composes it (observers default to false until they implement save_state).
+    virtual bool checkpointable() const { return true; }
 };
 
 class GMIX_API ContactModel : public Component {
@@ -184,6 +195,7 @@ public:
     virtual Schedule schedule() const = 0;
     virtual void sample(const SceneView&, const StepInfo&) = 0;
     virtual void finish(ResultSink&) = 0;
+    bool checkpointable() const override { return false; }
 };
 
 } // namespace gmix

@@ -4,6 +4,7 @@
 #include <gmix/scene/component.hpp>
 
 #include <array>
+#include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,12 +38,20 @@ struct RunSummary {
     std::int64_t rebuilds = 0;
     std::size_t max_contacts = 0;
     std::array<double, static_cast<int>(Phase::count)> phase_seconds{};
+    std::int64_t first_step = 0; // > 0: the run continued from a checkpoint at this step
+    bool stopped = false;        // stopped before the end (signal or stop_at): no results
+    int stop_signal = 0;         // the signal that stopped it (0: stop_at)
+    std::string checkpoint;      // the last checkpoint written ("" = none)
 };
 
 struct BuildOptions {
     std::string out_dir;     // where results go ("" = no output files)
     int threads = 0;         // 0: leave OpenMP's default
     bool check_only = false; // gmix check: build and resolve, do not run
+    /// Set (to the signal number) by the program's SIGINT/SIGTERM handler: the run writes a
+    /// checkpoint at the end of the current step and stops.
+    const volatile std::sig_atomic_t* stop_flag = nullptr;
+    std::int64_t stop_at = -1; // >= 0: write a checkpoint after this step and stop
 };
 
 class GMIX_API Scene {
@@ -61,6 +70,14 @@ public:
     /// Evaluate contact and body forces at the current state (rebuilding neighbours if needed),
     /// without integrating: for tests and reference fixtures.
     void compute_forces();
+    /// Write the complete state (particles, contacts, engine, geometry, RNG, insertion, every
+    /// component's save_state) to path, atomically. Throws Error if a component is not
+    /// checkpointable or the file cannot be written (the old file then stays as it was).
+    void save_checkpoint(const std::string& path) const;
+    /// Continue from a checkpoint (after build, before run). Refuses one written by another
+    /// gmix build or from another configuration (time.end, time.steps and checkpoint: may
+    /// differ) unless force is set.
+    void load_checkpoint(const std::string& path, bool force = false);
     /// Largest overlap / R* seen so far by the run-time checks.
     Real max_overlap_ratio() const;
 

@@ -99,6 +99,8 @@ public:
         return e == 0 ? "shaft" : fmt::format("blade {}", e - 1);
     }
     void advance(Real t, Real dt) override { t_ = t + dt; }
+    void save_state(StateWriter& w) const override { w.put_real("t", t_); }
+    void load_state(const StateReader& r) override { t_ = r.real("t"); }
     Real max_surface_speed() const override { return std::fabs(omega_) * tip_; }
     Vec3 angular_velocity() const override { return Vec3(0, 0, t_ >= start_ ? omega_ : 0.0); }
 

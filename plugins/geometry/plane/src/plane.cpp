@@ -18,6 +18,8 @@ public:
                                 "it, the in-plane part is a surface (belt) velocity");
     }
     void advance(Real t, Real dt) override { t_ = t + dt; }
+    void save_state(StateWriter& w) const override { w.put_real("t", t_); }
+    void load_state(const StateReader& r) override { t_ = r.real("t"); }
     Real max_surface_speed() const override { return velocity_.norm(); }
     Aabb bounds(Real) const override {
         Aabb b;

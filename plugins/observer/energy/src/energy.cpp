@@ -43,6 +43,18 @@ public:
         out.attr("", "units", std::string("t: s, energies: J"));
     }
 
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put("t", t_);
+        for (std::size_t k = 0; k < col_.size(); ++k) w.put("col" + std::to_string(k), col_[k]);
+        w.put_real("e0", e0_);
+    }
+    void load_state(const StateReader& r) override {
+        t_ = r.reals("t");
+        for (std::size_t k = 0; k < col_.size(); ++k) col_[k] = r.reals("col" + std::to_string(k));
+        e0_ = r.real("e0");
+    }
+
 private:
     Schedule sched_;
     std::vector<Real> t_;

@@ -168,7 +168,109 @@ public:
         if (xdmf_) write_xdmf(path_, std::filesystem::path(path_).replace_extension(".xdmf"));
     }
 
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put_int("frames", static_cast<std::int64_t>(times_.size()));
+        w.put("times", times_);
+        w.put("steps", steps_);
+        w.put("row_of", row_of_);
+        w.put_int("next_row", static_cast<std::int64_t>(next_row_));
+        w.put_real("d_large", d_large_);
+    }
+    /// Continue the trajectory: reopen the .part file (or the finished file of a run that is
+    /// being extended) and cut it back to the frames written before the checkpoint.
+    void load_state(const StateReader& r) override {
+        const auto frames = static_cast<std::size_t>(r.integer("frames"));
+        times_ = r.reals("times");
+        steps_ = r.ints("steps");
+        row_of_ = r.ints("row_of");
+        next_row_ = static_cast<std::size_t>(r.integer("next_row"));
+        d_large_ = r.real("d_large");
+        close();
+        layout_.clear();
+        if (frames == 0) return; // the file is created at the first frame
+        namespace fs = std::filesystem;
+        if (!fs::exists(tmp_) && fs::exists(path_)) fs::rename(path_, tmp_);
+        if (!fs::exists(tmp_))
+            throw RuntimeError(fmt::format("{}: the trajectory '{}' of the checkpointed run is "
+                                           "missing; restore it, or restart into a new output "
+                                           "folder without h5md_writer",
+                                           where_, tmp_));
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        std::string why;
+        try {
+            reopen(frames);
+        } catch (const RuntimeError& e) {
+            why = e.what();
+        }
+        if (!why.empty()) {
+            // e.g. a write that failed on a full disk left the file inconsistent: keep it aside
+            // and start a new trajectory at the restart (the frames before it are in the old
+            // file, as far as it can be read)
+            close();
+            layout_.clear();
+            const std::string keep = tmp_ + ".damaged";
+            std::error_code ec;
+            fs::rename(tmp_, keep, ec);
+            std::fprintf(stderr,
+                         "gmix: warning: %s; it is kept as '%s' and a new trajectory starts at "
+                         "the restart\n",
+                         why.c_str(), keep.c_str());
+            times_.clear();
+            steps_.clear();
+            return;
+        }
+        if (H5Fflush(file_id_, H5F_SCOPE_GLOBAL) < 0)
+            throw RuntimeError(fmt::format("{}: cannot write '{}' (disk full?)", where_, tmp_));
+        if (xdmf_) write_xdmf(tmp_, tmp_ + ".xdmf");
+    }
+    void reopen(std::size_t frames) {
+        file_id_ = H5Fopen(tmp_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        if (file_id_ < 0)
+            throw RuntimeError(
+                fmt::format("{}: cannot reopen the trajectory '{}' (damaged?)", where_, tmp_));
+        pgroup_ = H5Gopen2(file_id_, ("/particles/" + group_).c_str(), H5P_DEFAULT);
+        if (pgroup_ < 0)
+            throw RuntimeError(fmt::format("{}: '{}' has no /particles/{}", where_, tmp_, group_));
+        for (const auto& f : fields_) {
+            Series se = describe(f);
+            se.group = H5Gopen2(pgroup_, f.c_str(), H5P_DEFAULT);
+            if (se.group < 0)
+                throw RuntimeError(fmt::format("{}: '{}' has no field '{}'", where_, tmp_, f));
+            se.step = H5Dopen2(se.group, "step", H5P_DEFAULT);
+            se.time = H5Dopen2(se.group, "time", H5P_DEFAULT);
+            se.value = H5Dopen2(se.group, "value", H5P_DEFAULT);
+            hsize_t have = 0;
+            if (se.value >= 0) {
+                hid_t sp = H5Dget_space(se.value);
+                hsize_t dims[3] = {0, 0, 0};
+                H5Sget_simple_extent_dims(sp, dims, nullptr);
+                H5Sclose(sp);
+                have = dims[0];
+            }
+            if (se.step < 0 || se.time < 0 || se.value < 0 || have < frames)
+                throw RuntimeError(fmt::format("{}: '{}' field '{}' holds {} frames, the "
+                                               "checkpoint needs {}",
+                                               where_, tmp_, f, have, frames));
+            hsize_t d1[1] = {frames}, d3[3] = {frames, rows_, 3};
+            if (H5Dset_extent(se.step, d1) < 0 || H5Dset_extent(se.time, d1) < 0 ||
+                H5Dset_extent(se.value, d3) < 0)
+                throw RuntimeError(
+                    fmt::format("{}: cannot cut '{}' back to {} frames", where_, tmp_, frames));
+            se.frames = frames;
+            series_.emplace_back(f, se);
+            layout_.emplace_back(f, se.cols);
+        }
+    }
+
 private:
+    /// Shape and type of a field's H5MD element.
+    static Series describe(const std::string& f) {
+        Series se;
+        se.cols = f == "radius" || f == "species" || f == "id" ? 1 : 3;
+        se.type = f == "species" || f == "id" ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+        return se;
+    }
     void open() {
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         std::error_code ec;
@@ -214,9 +316,7 @@ private:
                  "radius m, time s");
         str_attr(pgroup_, "subset", subset_ == "all" ? "all" : fmt::format("d > {} m", d_large_));
         for (const auto& f : fields_) {
-            Series se;
-            se.cols = f == "radius" || f == "species" || f == "id" ? 1 : 3;
-            se.type = f == "species" || f == "id" ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+            Series se = describe(f);
             se.group = H5Gcreate2(pgroup_, f.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
             se.step = make(se.group, "step", H5T_NATIVE_INT64, 0);
             se.time = make(se.group, "time", H5T_NATIVE_DOUBLE, 0);

@@ -83,6 +83,26 @@ public:
                    rho_b_ / phi);
     }
 
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put("t", t_);
+        w.put("phi", phi_);
+        w.put("vmax", vmax_);
+        w.put("top", top_);
+        w.put("core", core_);
+        w.put_real("rho_used", rho_used_);
+        w.put_real("margin_used", margin_used_);
+    }
+    void load_state(const StateReader& r) override {
+        t_ = r.reals("t");
+        phi_ = r.reals("phi");
+        vmax_ = r.reals("vmax");
+        top_ = r.reals("top");
+        core_ = r.reals("core");
+        rho_used_ = r.real("rho_used");
+        margin_used_ = r.real("margin_used");
+    }
+
 private:
     Schedule sched_;
     Real radius_ = 0, floor_ = 0, margin_ = 0, rho_b_ = 368, v_settled_ = 1e-3, rho_used_ = NAN,

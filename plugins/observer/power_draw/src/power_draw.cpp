@@ -60,6 +60,22 @@ public:
             std::string("t: s, shaft_torque: N m (motor), power: W, force_y: N (on the geometry)"));
     }
 
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put("t", t_);
+        w.put("torque", torque_);
+        w.put("power", power_);
+        w.put("fy", fy_);
+        w.put_int("geometry_index", g_);
+    }
+    void load_state(const StateReader& r) override {
+        t_ = r.reals("t");
+        torque_ = r.reals("torque");
+        power_ = r.reals("power");
+        fy_ = r.reals("fy");
+        g_ = static_cast<int>(r.integer("geometry_index"));
+    }
+
 private:
     Schedule sched_;
     std::string geometry_;

@@ -48,6 +48,9 @@ public:
     }
     void finish(ResultSink&) override {}
 
+    /// Only the terminal line; nothing to carry over a restart.
+    bool checkpointable() const override { return true; }
+
 private:
     Schedule sched_;
     Real tty_interval_ = 0.25, log_interval_ = 5;

@@ -76,7 +76,25 @@ public:
         end_sample(info.t);
     }
 
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put_real("d_large", d_large_);
+        w.put_real("t_select", t_select_);
+        w.put("slot", slot_);
+        w.put("ids", ids_);
+        save_extra(w);
+    }
+    void load_state(const StateReader& r) override {
+        d_large_ = r.real("d_large");
+        t_select_ = r.real("t_select");
+        slot_ = r.ints("slot");
+        ids_ = r.ints("ids");
+        load_extra(r);
+    }
+
 protected:
+    virtual void save_extra(StateWriter&) const {}
+    virtual void load_extra(const StateReader&) {}
     virtual void on_select(Real /*t*/) {}
     virtual void on_particle(std::size_t k, std::int64_t id, Real t, const Vec3& x) = 0;
     virtual void end_sample(Real /*t*/) {}
@@ -179,6 +197,65 @@ protected:
         out.attr("", "flagged_events", static_cast<Real>(det_.flagged));
         out.attr("", "forward_crossings", static_cast<Real>(det_.forward));
         out.attr("", "backward_crossings", static_cast<Real>(det_.backward));
+    }
+    void save_extra(StateWriter& w) const override {
+        w.put_int("sign", det_.sign);
+        w.put_real("t_start", det_.t_start);
+        w.put_real("r_min", det_.r_min);
+        w.put("counters", std::vector<std::int64_t>{static_cast<std::int64_t>(det_.flagged),
+                                                    static_cast<std::int64_t>(det_.forward),
+                                                    static_cast<std::int64_t>(det_.backward)});
+        std::vector<std::int64_t> si;
+        std::vector<Real> sr;
+        for (const CycleState& c : state_) {
+            si.insert(si.end(), {c.has ? 1 : 0, c.started ? 1 : 0, c.q, c.count, c.next});
+            sr.insert(sr.end(), {c.t, c.x, c.y, c.z, c.t_mark, c.z_mark});
+        }
+        w.put("state_int", si);
+        w.put("state_real", sr);
+        std::vector<std::int64_t> cid;
+        std::vector<Real> cr;
+        for (const Cycle& c : cycles_) {
+            cid.push_back(c.id);
+            cr.insert(cr.end(), {c.t_start, c.t_end, c.dz});
+        }
+        w.put("cycle_id", cid);
+        w.put("cycle_real", cr);
+    }
+    void load_extra(const StateReader& r) override {
+        det_.sign = static_cast<int>(r.integer("sign"));
+        det_.t_start = r.real("t_start");
+        det_.r_min = r.real("r_min");
+        const auto cnt = r.ints("counters");
+        if (cnt.size() != 3) r.fail("counters", "expected 3 values");
+        det_.flagged = static_cast<std::uint64_t>(cnt[0]);
+        det_.forward = static_cast<std::uint64_t>(cnt[1]);
+        det_.backward = static_cast<std::uint64_t>(cnt[2]);
+        const auto si = r.ints("state_int");
+        const auto sr = r.reals("state_real");
+        if (si.size() % 5 || sr.size() != si.size() / 5 * 6)
+            r.fail("state_int", "inconsistent quadrant state");
+        state_.assign(si.size() / 5, CycleState{});
+        for (std::size_t k = 0; k < state_.size(); ++k) {
+            CycleState& c = state_[k];
+            c.has = si[5 * k] != 0;
+            c.started = si[5 * k + 1] != 0;
+            c.q = static_cast<int>(si[5 * k + 2]);
+            c.count = si[5 * k + 3];
+            c.next = si[5 * k + 4];
+            c.t = sr[6 * k];
+            c.x = sr[6 * k + 1];
+            c.y = sr[6 * k + 2];
+            c.z = sr[6 * k + 3];
+            c.t_mark = sr[6 * k + 4];
+            c.z_mark = sr[6 * k + 5];
+        }
+        const auto cid = r.ints("cycle_id");
+        const auto cr = r.reals("cycle_real");
+        if (cr.size() != 3 * cid.size()) r.fail("cycle_real", "inconsistent cycle list");
+        cycles_.resize(cid.size());
+        for (std::size_t k = 0; k < cid.size(); ++k)
+            cycles_[k] = Cycle{cid[k], cr[3 * k], cr[3 * k + 1], cr[3 * k + 2]};
     }
     CycleKeys keys_;
     CycleDetector det_;
@@ -283,6 +360,16 @@ public:
     }
     void on_select(Real) override {
         cur_.assign(ids_.size(), std::numeric_limits<float>::quiet_NaN());
+    }
+    void save_extra(StateWriter& w) const override {
+        w.put("cur", cur_);
+        w.put("z", z_);
+        w.put("times", times_);
+    }
+    void load_extra(const StateReader& r) override {
+        cur_ = r.floats("cur");
+        z_ = r.floats("z");
+        times_ = r.reals("times");
     }
     void finish(ResultSink& out) override {
         write_common(out);
@@ -398,6 +485,29 @@ public:
     }
     Schedule schedule() const override { return sched_; }
     void bind(const BindContext& ctx) override { geoms_ = ctx.geometries; }
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put("scalars", std::vector<Real>{width_, d_large_, mass_sum_, t_first_, t_last_, all_.num,
+                                           all_.mass, large_.num, large_.mass});
+        w.put_int("sign", sign_);
+        StateWriter g = w.sub("grid");
+        grid_.save(g);
+    }
+    void load_state(const StateReader& r) override {
+        const auto s = r.reals("scalars");
+        if (s.size() != 9) r.fail("scalars", "expected 9 values");
+        width_ = s[0];
+        d_large_ = s[1];
+        mass_sum_ = s[2];
+        t_first_ = s[3];
+        t_last_ = s[4];
+        all_.num = s[5];
+        all_.mass = s[6];
+        large_.num = s[7];
+        large_.mass = s[8];
+        sign_ = static_cast<int>(r.integer("sign"));
+        grid_.load(r.sub("grid"));
+    }
     std::string report() const override {
         return fmt::format("  {}: {} x {} coarse-graining grid (4 fields, {} bytes)", where_,
                            cells_, cells_, 4 * 8 * cells_ * cells_);
@@ -543,6 +653,8 @@ public:
         return s;
     }
     void sample(const SceneView&, const StepInfo&) override {}
+    /// Works on the other observers' results in finish(): no state of its own.
+    bool checkpointable() const override { return true; }
     void finish(ResultSink& out) override {
         const std::string lg = "/observers/" + lacey_;
         if (!out.has(lg + "/t"))

@@ -3,6 +3,7 @@
 // and small state machines over samples, so that the tests can feed synthetic trajectories and
 // the observers in transport.cpp only gather samples from the scene.
 #include <gmix/core/types.hpp>
+#include <gmix/io/state.hpp>
 
 #include <algorithm>
 #include <array>
@@ -244,6 +245,31 @@ public:
         Real s = 0;
         for (std::size_t c = 0; c < rho_.size(); ++c) s += rho(c);
         return s * h_ * h_ * L_;
+    }
+
+    void save(StateWriter& w) const {
+        w.put_int("n", n_);
+        w.put("params", std::vector<Real>{R_, w_, L_, h_, norm_});
+        w.put_int("snapshots", static_cast<std::int64_t>(K_));
+        w.put("rho", rho_);
+        w.put("phi", phi_);
+        w.put("px", px_);
+        w.put("py", py_);
+    }
+    void load(const StateReader& r) {
+        n_ = static_cast<int>(r.integer("n"));
+        const auto p = r.reals("params");
+        if (p.size() != 5) r.fail("params", "expected 5 values");
+        R_ = p[0];
+        w_ = p[1];
+        L_ = p[2];
+        h_ = p[3];
+        norm_ = p[4];
+        K_ = static_cast<std::size_t>(r.integer("snapshots"));
+        rho_ = r.reals("rho");
+        phi_ = r.reals("phi");
+        px_ = r.reals("px");
+        py_ = r.reals("py");
     }
 
 private:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <sstream>
 
 namespace {
 using namespace gmix;
@@ -35,6 +36,15 @@ public:
         }
     }
     void post(ParticleStore&, Real) override {}
+    void save_state(StateWriter& w) const override {
+        std::ostringstream os;
+        os << rng_;
+        w.put("rng", os.str());
+    }
+    void load_state(const StateReader& r) override {
+        std::istringstream is(r.string("rng"));
+        is >> rng_;
+    }
 
 private:
     Real T_ = 1.5, D_ = 1e-4, L_ = 0.15;
