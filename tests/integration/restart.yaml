@@ -31,6 +31,6 @@ observers:
   - {model: cg_angular_velocity, name: cg, t_label: 0.15, interval: 0.01, window: [0, 1], radius: 0.067, length: 0.15, r_exclude: 0.01}
   - {model: power_draw, interval: 0.002}
   - {model: energy, interval: 0.01}
-  - {model: h5md_writer, interval: 0.01, fields: [position, velocity, angular_velocity, radius, species, id]}
+  - {model: h5md_writer, interval: 0.01, fields: [position, velocity, angular_velocity, radius, species, id, labels], label_time: 0.15}
 checkpoint: {at_end: true}
 checks: {warn_overlap: 1.0, abort_overlap: 3.0}

@@ -63,6 +63,9 @@ if [ $rc -eq 143 ] && [ -f "$d/C/checkpoint.h5" ]; then
   run --out "$d/C" --restart "$d/C/checkpoint.h5" >"$d/C2.log" 2>&1 || bad "restart after SIGTERM"
   if same_run "$d/A" "$d/C"; then ok "SIGTERM at step $at + restart == one run (bitwise)"
   else bad "restart after SIGTERM is not bitwise exact"; fi
+  $py "$src/apps/tools/check_trajectory.py" "$d/C/trajectory.h5" "$d/C/trajectory.xdmf" \
+    "$d/C/results.h5" >/dev/null && ok "the continued trajectory and its XDMF (labels, agitator surfaces) check out" ||
+    bad "check_trajectory on the continued trajectory"
 elif [ $rc -eq 0 ]; then
   bad "the run ended before SIGTERM arrived (machine too fast for the test?)"
 else bad "SIGTERM: exit $rc"; cat "$d/C1.log"; fi

@@ -2,6 +2,7 @@
 // The four plugin kinds and what they declare. One virtual call per batch, never per contact.
 #include <gmix/config/params.hpp>
 #include <gmix/contact/batch.hpp>
+#include <gmix/core/mesh.hpp>
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
 #include <gmix/io/state.hpp>
@@ -159,6 +160,12 @@ public:
     virtual Real max_surface_speed() const { return 0; }
     /// Angular velocity of the wall material (rad/s), for rolling resistance against walls.
     virtual Vec3 angular_velocity() const { return Vec3::Zero(); }
+    /// Optional triangles of the surfaces at the current time (for pictures and trajectory
+    /// files; the triangle list must not change during a run, only the vertices move).
+    virtual bool surface_mesh(Mesh& m) const {
+        (void)m;
+        return false;
+    }
 };
 
 class GMIX_API Integrator : public Component {

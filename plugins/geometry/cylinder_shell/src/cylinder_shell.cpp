@@ -47,6 +47,11 @@ public:
             }
         }
     }
+    bool surface_mesh(Mesh& m) const override {
+        m.clear();
+        m.add_cylinder(radius_, z0_, z1_, 48, plates_);
+        return true;
+    }
     std::string report() const override {
         return fmt::format(
             "  cylinder_shell: R = {} m, z = [{}, {}] m, volume {:.5g} m^3, end plates {}", radius_,

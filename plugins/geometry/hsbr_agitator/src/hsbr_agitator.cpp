@@ -117,6 +117,23 @@ public:
                 for (Real z : {b.z0, b.z1}) box.expand(Vec3(c * u - sn * v, sn * u + c * v, z));
         return true;
     }
+    bool surface_mesh(Mesh& m) const override {
+        m.clear();
+        m.add_cylinder(shaft_r_, 0, length_, 16, true); // symmetric: it need not turn
+        const Real phi = angle(t_);
+        for (const Blade& b : blades_) {
+            const Real a = b.angle + phi, c = std::cos(a), sn = std::sin(a);
+            std::array<Vec3, 8> k;
+            for (int q = 0; q < 8; ++q) {
+                const Real u = q & 1 ? b.r_out : b.r_in;
+                const Real v = (q & 2 ? 0.5 : -0.5) * b.thickness;
+                k[static_cast<std::size_t>(q)] =
+                    Vec3(c * u - sn * v, sn * u + c * v, q & 4 ? b.z1 : b.z0);
+            }
+            m.add_box(k);
+        }
+        return true;
+    }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         const Real phi = angle(t_);
         const Real w = t_ >= start_ ? omega_ : 0.0;

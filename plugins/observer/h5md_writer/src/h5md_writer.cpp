@@ -2,6 +2,8 @@
 // flushed after every frame, with an XDMF sidecar so that ParaView opens them as a time series.
 // Rows are particles in order of id (a particle keeps its row), so a frame can be read without
 // the id column; rows of particles not yet inserted hold NaN (and id -1).
+#include "../../common/split_labels.hpp"
+
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
 
@@ -14,12 +16,20 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 namespace {
 using namespace gmix;
 
 const std::vector<std::string> kFields{
-    "position", "velocity", "angular_velocity", "force", "radius", "species", "id"};
+    "position", "velocity", "angular_velocity", "force", "radius", "species", "id", "labels"};
+
+bool is_int_field(const std::string& f) {
+    return f == "species" || f == "id" || f == "label_axial" || f == "label_radial";
+}
+bool is_scalar_field(const std::string& f) {
+    return f == "radius" || is_int_field(f);
+}
 
 /// One time-dependent H5MD element: step, time and value datasets that grow by one frame.
 struct Series {
@@ -37,7 +47,8 @@ public:
         fields_ = p.get<std::vector<std::string>>(
             "fields", {"position", "velocity", "radius", "species", "id"}, any(),
             "per-particle fields: position, velocity, angular_velocity, force, radius, species, "
-            "id (m, m/s, rad/s, N, m, index, -)");
+            "id, labels (m, m/s, rad/s, N, m, index, -, -); labels writes label_axial and "
+            "label_radial: 1 red, 0 blue from label_time on, -1 before (hsbr.md section 7)");
         subset_ = p.choice("subset", "all", {"all", "large"},
                            "all particles, or only those with d > d_large (e.g. high-rate "
                            "tracking of the large class)");
@@ -48,6 +59,17 @@ public:
         level_ = p.get<int>("compression", 4, in_range(0, 9), "gzip level (0: none)");
         group_ = p.get<std::string>("group", "all", any(), "H5MD particle group name");
         xdmf_ = p.get<bool>("xdmf", true, any(), "write the XDMF sidecar for ParaView");
+        geometry_ = p.get<bool>("geometry", true, any(),
+                                "write the geometries' surface triangles at every frame "
+                                "(/geometry/<name>; the agitator turns in ParaView)");
+        label_time_ = p.get<Real>("label_time", 0.0, ge(0),
+                                  "labels: the labelling time t_L (s), as lacey's t_label");
+        label_axis_ = p.choice("label_axis", "z", {"x", "y", "z"}, "labels: the vessel axis");
+        label_split_ = p.get<std::string>("label_split", "midplane", any(),
+                                          "labels: axial split 'midplane' (of "
+                                          "label_split_range), 'mass_median' or a coordinate (m)");
+        label_range_ = p.get<std::vector<Real>>("label_split_range", {0.0, 0.15}, any(),
+                                                "labels: [z_min, z_max] of the vessel (m)");
         if (p.describing()) return;
         for (const auto& f : fields_)
             if (std::find(kFields.begin(), kFields.end(), f) == kFields.end())
@@ -56,6 +78,19 @@ public:
                                                  f));
         if (std::find(fields_.begin(), fields_.end(), "position") == fields_.end())
             fields_.insert(fields_.begin(), "position");
+        if (auto it = std::find(fields_.begin(), fields_.end(), "labels"); it != fields_.end()) {
+            *it = "label_axial";
+            fields_.insert(it + 1, "label_radial");
+            if (label_split_ != "midplane" && label_split_ != "mass_median") {
+                try {
+                    label_value_ = std::stod(label_split_);
+                } catch (...) {
+                    p.fail_key("label_split", "expected midplane, mass_median or a coordinate (m)");
+                }
+                label_split_ = "value";
+            }
+            if (label_range_.size() != 2) p.fail_key("label_split_range", "expected [min, max]");
+        }
         where_ = p.where();
     }
     ~H5mdWriter() override { close(); }
@@ -95,13 +130,12 @@ public:
     }
     std::string report() const override {
         std::size_t per = 0;
-        for (const auto& f : fields_)
-            per += f == "radius" ? 8 : f == "species" ? 4 : f == "id" ? 8 : 24;
+        for (const auto& f : fields_) per += is_scalar_field(f) ? 8 : 24;
         return fmt::format("  {}: {} rows x {} B per frame ({:.1f} MB before compression) to {}",
                            where_, rows_, per, 1e-6 * static_cast<double>(rows_ * per), path_);
     }
     void sample(const SceneView& s, const StepInfo& info) override {
-        if (file_id_ < 0) open();
+        if (file_id_ < 0) open(s);
         const ParticleStore& P = s.particles();
         // rows for particles seen for the first time, in order of id
         fresh_.clear();
@@ -119,6 +153,18 @@ public:
                     fmt::format("{}: more particles than planned ({})", where_, rows_));
             row_of_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(next_row_++);
         }
+        if (!labelled_ && labels_on() && info.t + 1e-12 >= label_time_) {
+            const int ax = label_axis_ == "x" ? 0 : label_axis_ == "y" ? 1 : 2;
+            axial_ = labels::split(P, true, ax, label_split_, label_value_, label_range_[0],
+                                   label_range_[1])
+                         .by_id;
+            radial_ = labels::split(P, false, ax, "mass_median", 0, 0, 0).by_id;
+            labelled_ = true;
+        }
+        auto label = [&](const std::vector<std::int8_t>& by, std::int64_t id) -> std::int64_t {
+            if (!labelled_ || id < 0 || static_cast<std::size_t>(id) >= by.size()) return -1;
+            return by[static_cast<std::size_t>(id)];
+        };
         for (auto& [name, se] : series_) {
             buf_.assign(rows_ * static_cast<std::size_t>(se.cols), NAN);
             ibuf_.assign(rows_, -1);
@@ -145,10 +191,26 @@ public:
                     ibuf_[k] = P.species[i];
                 else if (name == "id")
                     ibuf_[k] = P.id[i];
+                else if (name == "label_axial")
+                    ibuf_[k] = label(axial_, P.id[i]);
+                else if (name == "label_radial")
+                    ibuf_[k] = label(radial_, P.id[i]);
             }
             append(se, info.step, info.t,
-                   name == "species" || name == "id" ? static_cast<const void*>(ibuf_.data())
-                                                     : static_cast<const void*>(buf_.data()));
+                   is_int_field(name) ? static_cast<const void*>(ibuf_.data())
+                                      : static_cast<const void*>(buf_.data()));
+        }
+        for (auto& gs : geo_) {
+            mesh_.clear();
+            s.geometries()[gs.index]->surface_mesh(mesh_);
+            if (mesh_.vertices.size() != gs.vertices)
+                throw RuntimeError(
+                    fmt::format("{}: geometry '{}' changed its mesh size", where_, gs.name));
+            buf_.resize(3 * gs.vertices);
+            for (std::size_t v = 0; v < gs.vertices; ++v)
+                for (int c = 0; c < 3; ++c)
+                    buf_[3 * v + static_cast<std::size_t>(c)] = mesh_.vertices[v][c];
+            append(gs.se, info.step, info.t, buf_.data(), gs.vertices);
         }
         times_.push_back(info.t);
         steps_.push_back(info.step);
@@ -176,6 +238,21 @@ public:
         w.put("row_of", row_of_);
         w.put_int("next_row", static_cast<std::int64_t>(next_row_));
         w.put_real("d_large", d_large_);
+        w.put_int("labelled", labelled_ ? 1 : 0);
+        w.put("label_axial", axial_);
+        w.put("label_radial", radial_);
+        std::vector<std::int64_t> gi, gv, gt;
+        std::string names;
+        for (const auto& gs : geo_) {
+            gi.push_back(static_cast<std::int64_t>(gs.index));
+            gv.push_back(static_cast<std::int64_t>(gs.vertices));
+            gt.push_back(static_cast<std::int64_t>(gs.triangles));
+            names += gs.name + "\n";
+        }
+        w.put("geometry_index", gi);
+        w.put("geometry_vertices", gv);
+        w.put("geometry_triangles", gt);
+        w.put("geometry_names", names);
     }
     /// Continue the trajectory: reopen the .part file (or the finished file of a run that is
     /// being extended) and cut it back to the frames written before the checkpoint.
@@ -186,8 +263,27 @@ public:
         row_of_ = r.ints("row_of");
         next_row_ = static_cast<std::size_t>(r.integer("next_row"));
         d_large_ = r.real("d_large");
+        labelled_ = r.integer("labelled") != 0;
+        axial_ = r.ints_as<std::int8_t>("label_axial");
+        radial_ = r.ints_as<std::int8_t>("label_radial");
         close();
         layout_.clear();
+        geo_.clear();
+        {
+            const auto gi = r.ints("geometry_index"), gv = r.ints("geometry_vertices"),
+                       gt = r.ints("geometry_triangles");
+            std::istringstream names(r.string("geometry_names"));
+            for (std::size_t k = 0; k < gi.size(); ++k) {
+                GeoSeries gs;
+                gs.index = static_cast<std::size_t>(gi[k]);
+                gs.vertices = static_cast<std::size_t>(gv.at(k));
+                gs.triangles = static_cast<std::size_t>(gt.at(k));
+                std::getline(names, gs.name);
+                gs.se.cols = 3;
+                gs.se.type = H5T_NATIVE_DOUBLE;
+                geo_.push_back(gs);
+            }
+        }
         if (frames == 0) return; // the file is created at the first frame
         namespace fs = std::filesystem;
         if (!fs::exists(tmp_) && fs::exists(path_)) fs::rename(path_, tmp_);
@@ -209,6 +305,7 @@ public:
             // file, as far as it can be read)
             close();
             layout_.clear();
+            geo_.clear();
             const std::string keep = tmp_ + ".damaged";
             std::error_code ec;
             fs::rename(tmp_, keep, ec);
@@ -261,17 +358,36 @@ public:
             series_.emplace_back(f, se);
             layout_.emplace_back(f, se.cols);
         }
+        for (auto& gs : geo_) {
+            const std::string gp = "/geometry/" + gs.name + "/vertices";
+            gs.se.group = H5Gopen2(file_id_, gp.c_str(), H5P_DEFAULT);
+            if (gs.se.group < 0)
+                throw RuntimeError(fmt::format("{}: '{}' has no {}", where_, tmp_, gp));
+            gs.se.step = H5Dopen2(gs.se.group, "step", H5P_DEFAULT);
+            gs.se.time = H5Dopen2(gs.se.group, "time", H5P_DEFAULT);
+            gs.se.value = H5Dopen2(gs.se.group, "value", H5P_DEFAULT);
+            hsize_t d1[1] = {frames}, d3[3] = {frames, gs.vertices, 3};
+            if (gs.se.step < 0 || gs.se.time < 0 || gs.se.value < 0 ||
+                H5Dset_extent(gs.se.step, d1) < 0 || H5Dset_extent(gs.se.time, d1) < 0 ||
+                H5Dset_extent(gs.se.value, d3) < 0)
+                throw RuntimeError(
+                    fmt::format("{}: cannot cut '{}' back to {} frames", where_, gp, frames));
+            gs.se.frames = frames;
+        }
     }
 
 private:
     /// Shape and type of a field's H5MD element.
     static Series describe(const std::string& f) {
         Series se;
-        se.cols = f == "radius" || f == "species" || f == "id" ? 1 : 3;
-        se.type = f == "species" || f == "id" ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+        se.cols = is_scalar_field(f) ? 1 : 3;
+        se.type = is_int_field(f) ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
         return se;
     }
-    void open() {
+    bool labels_on() const {
+        return std::find(fields_.begin(), fields_.end(), "label_axial") != fields_.end();
+    }
+    void open(const SceneView& view) {
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         std::error_code ec;
         std::filesystem::create_directories(std::filesystem::path(tmp_).parent_path(), ec);
@@ -321,6 +437,14 @@ private:
             se.step = make(se.group, "step", H5T_NATIVE_INT64, 0);
             se.time = make(se.group, "time", H5T_NATIVE_DOUBLE, 0);
             se.value = make(se.group, "value", se.type, se.cols);
+            if (f == "label_axial" || f == "label_radial")
+                str_attr(se.value, "meaning",
+                         fmt::format("1 red, 0 blue, -1 not labelled (before t = {} s or inserted "
+                                     "later); {}",
+                                     label_time_,
+                                     f == "label_axial"
+                                         ? "red below the axial split (" + label_split_ + ")"
+                                         : std::string("red outside the mass-median radius")));
             const char* unit = f == "position" || f == "radius" ? "m"
                                : f == "velocity"                ? "m s-1"
                                : f == "angular_velocity"        ? "rad s-1"
@@ -331,12 +455,50 @@ private:
             series_.emplace_back(f, se);
             layout_.emplace_back(f, se.cols);
         }
+        geo_.clear();
+        if (!geometry_) return;
+        const auto& G = view.geometries();
+        for (std::size_t k = 0; k < G.size(); ++k) {
+            mesh_.clear();
+            if (!G[k]->surface_mesh(mesh_) || mesh_.vertices.empty()) continue;
+            GeoSeries gs;
+            gs.index = k;
+            gs.name = view.geometry_names()[k];
+            gs.vertices = mesh_.vertices.size();
+            gs.triangles = mesh_.triangles.size();
+            if (H5Lexists(file_id_, "/geometry", H5P_DEFAULT) <= 0)
+                H5Gclose(H5Gcreate2(file_id_, "/geometry", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+            const std::string gp = "/geometry/" + gs.name;
+            hid_t g = H5Gcreate2(file_id_, gp.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            {
+                hsize_t d[2] = {gs.triangles, 3};
+                hid_t sp = H5Screate_simple(2, d, nullptr);
+                hid_t ds = H5Dcreate2(g, "triangles", H5T_NATIVE_INT32, sp, H5P_DEFAULT,
+                                      H5P_DEFAULT, H5P_DEFAULT);
+                H5Dwrite(ds, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                         mesh_.triangles.data());
+                str_attr(ds, "meaning", "vertex indices (0-based) of each surface triangle");
+                H5Dclose(ds);
+                H5Sclose(sp);
+            }
+            str_attr(g, "model", "surface triangles for pictures (contacts use the exact shape)");
+            gs.se.cols = 3;
+            gs.se.type = H5T_NATIVE_DOUBLE;
+            gs.se.group = H5Gcreate2(g, "vertices", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            H5Gclose(g);
+            gs.se.step = make(gs.se.group, "step", H5T_NATIVE_INT64, 0);
+            gs.se.time = make(gs.se.group, "time", H5T_NATIVE_DOUBLE, 0);
+            gs.se.value = make(gs.se.group, "value", H5T_NATIVE_DOUBLE, 3, gs.vertices);
+            str_attr(gs.se.value, "unit", "m");
+            geo_.push_back(gs);
+        }
     }
     /// Extendible dataset: [frames] for step/time, [frames, rows(, 3)] for value.
-    hid_t make(hid_t g, const char* name, hid_t type, int cols) {
+    hid_t make(hid_t g, const char* name, hid_t type, int cols, std::size_t rows = 0) {
+        if (rows == 0) rows = rows_;
         const int rank = cols == 0 ? 1 : cols == 1 ? 2 : 3;
-        hsize_t dims[3] = {0, rows_, 3}, maxd[3] = {H5S_UNLIMITED, rows_, 3},
-                chunk[3] = {cols == 0 ? 256u : 1u, std::max<hsize_t>(rows_, 1), 3};
+        hsize_t dims[3] = {0, rows, 3}, maxd[3] = {H5S_UNLIMITED, rows, 3},
+                chunk[3] = {cols == 0 ? 256u : 1u, std::max<hsize_t>(rows, 1), 3};
         hid_t sp = H5Screate_simple(rank, dims, maxd);
         hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
         H5Pset_chunk(pl, rank, chunk);
@@ -351,10 +513,11 @@ private:
             throw RuntimeError(fmt::format("{}: cannot create '{}' in '{}'", where_, name, tmp_));
         return ds;
     }
-    void append(Series& se, std::int64_t step, Real t, const void* data) {
+    void append(Series& se, std::int64_t step, Real t, const void* data, std::size_t rows = 0) {
+        if (rows == 0) rows = rows_;
         const hsize_t k = se.frames;
         auto grow = [&](hid_t ds, int rank, const void* src, hid_t type) {
-            hsize_t dims[3] = {k + 1, rows_, 3}, start[3] = {k, 0, 0}, count[3] = {1, rows_, 3};
+            hsize_t dims[3] = {k + 1, rows, 3}, start[3] = {k, 0, 0}, count[3] = {1, rows, 3};
             if (H5Dset_extent(ds, dims) < 0) return false;
             hid_t fs = H5Dget_space(ds);
             H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, nullptr, count, nullptr);
@@ -390,6 +553,14 @@ private:
             H5Gclose(se.group);
         }
         series_.clear();
+        for (auto& gs : geo_) { // the list stays: the XDMF of a finished file needs it
+            if (gs.se.group < 0) continue;
+            H5Dclose(gs.se.step);
+            H5Dclose(gs.se.time);
+            H5Dclose(gs.se.value);
+            H5Gclose(gs.se.group);
+            gs.se.group = gs.se.step = gs.se.time = gs.se.value = -1;
+        }
         if (pgroup_ >= 0) H5Gclose(pgroup_);
         pgroup_ = -1;
         if (file_id_ >= 0) H5Fclose(file_id_);
@@ -403,33 +574,55 @@ private:
                         "ParaView with the XDMF3 reader -->\n<Xdmf Version=\"3.0\">\n<Domain>\n"
                         "<Grid Name=\"particles\" GridType=\"Collection\" "
                         "CollectionType=\"Temporal\">\n";
-        auto slab = [&](std::size_t k, const std::string& name, int cols, const char* nt,
-                        int prec) {
-            const std::string d = cols == 3 ? fmt::format("{} 3", rows_) : fmt::format("{}", rows_);
+        auto slab = [&](std::size_t k, const std::string& path, std::size_t rows, int cols,
+                        const char* nt, int prec) {
+            const std::string d = cols == 3 ? fmt::format("{} 3", rows) : fmt::format("{}", rows);
             const std::string full =
-                cols == 3 ? fmt::format("{} {} 3", F, rows_) : fmt::format("{} {}", F, rows_);
+                cols == 3 ? fmt::format("{} {} 3", F, rows) : fmt::format("{} {}", F, rows);
             const int rank = cols == 3 ? 3 : 2;
-            std::string sel = rank == 3 ? fmt::format("{} 0 0 1 1 1 1 {} 3", k, rows_)
-                                        : fmt::format("{} 0 1 1 1 {}", k, rows_);
+            std::string sel = rank == 3 ? fmt::format("{} 0 0 1 1 1 1 {} 3", k, rows)
+                                        : fmt::format("{} 0 1 1 1 {}", k, rows);
             return fmt::format("<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\">\n"
                                "<DataItem Dimensions=\"3 {}\" Format=\"XML\">{}</DataItem>\n"
                                "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" "
-                               "Format=\"HDF\">{}:/particles/{}/{}/value</DataItem>\n</DataItem>\n",
-                               d, rank, sel, full, nt, prec, h5name, group_, name);
+                               "Format=\"HDF\">{}:{}</DataItem>\n</DataItem>\n",
+                               d, rank, sel, full, nt, prec, h5name, path);
         };
+        auto field = [&](const std::string& name) {
+            return fmt::format("/particles/{}/{}/value", group_, name);
+        };
+        const bool multi = !geo_.empty(); // particles and surfaces: one spatial collection
         for (std::size_t k = 0; k < F; ++k) {
-            x += fmt::format(
-                "<Grid Name=\"frame{}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n"
-                "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n"
-                "<Geometry GeometryType=\"XYZ\">\n{}</Geometry>\n",
-                k, times_[k], rows_, slab(k, "position", 3, "Float", 8));
+            const std::string time = fmt::format("<Time Value=\"{:.9g}\"/>\n", times_[k]);
+            if (multi)
+                x += fmt::format("<Grid Name=\"frame{}\" GridType=\"Collection\" "
+                                 "CollectionType=\"Spatial\">\n{}"
+                                 "<Grid Name=\"particles\" GridType=\"Uniform\">\n",
+                                 k, time);
+            else
+                x += fmt::format("<Grid Name=\"frame{}\" GridType=\"Uniform\">\n{}", k, time);
+            x += fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n"
+                             "<Geometry GeometryType=\"XYZ\">\n{}</Geometry>\n",
+                             rows_, slab(k, field("position"), rows_, 3, "Float", 8));
             for (const auto& [name, cols] : layout_) {
                 if (name == "position") continue;
-                const bool vec = cols == 3, integer = name == "species" || name == "id";
+                const bool vec = cols == 3, integer = is_int_field(name);
                 x += fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">\n{}"
                                  "</Attribute>\n",
                                  name, vec ? "Vector" : "Scalar",
-                                 slab(k, name, cols, integer ? "Int" : "Float", 8));
+                                 slab(k, field(name), rows_, cols, integer ? "Int" : "Float", 8));
+            }
+            x += "</Grid>\n";
+            if (!multi) continue;
+            for (const auto& gs : geo_) {
+                const std::string gp = "/geometry/" + gs.name;
+                x += fmt::format("<Grid Name=\"{}\" GridType=\"Uniform\">\n"
+                                 "<Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">\n"
+                                 "<DataItem Dimensions=\"{} 3\" NumberType=\"Int\" Precision=\"4\" "
+                                 "Format=\"HDF\">{}:{}/triangles</DataItem>\n</Topology>\n"
+                                 "<Geometry GeometryType=\"XYZ\">\n{}</Geometry>\n</Grid>\n",
+                                 gs.name, gs.triangles, gs.triangles, h5name, gp,
+                                 slab(k, gp + "/vertices/value", gs.vertices, 3, "Float", 8));
             }
             x += "</Grid>\n";
         }
@@ -456,6 +649,21 @@ private:
     std::vector<std::int64_t> row_of_;                // id -> row; -1 not in the subset, -2 unseen
     std::vector<std::int64_t> fresh_, ibuf_, steps_;
     std::vector<Real> buf_, times_;
+    // labels
+    Real label_time_ = 0, label_value_ = NAN;
+    std::string label_axis_ = "z", label_split_ = "midplane";
+    std::vector<Real> label_range_;
+    bool labelled_ = false;
+    std::vector<std::int8_t> axial_, radial_;
+    // geometry surfaces
+    struct GeoSeries {
+        std::size_t index = 0, vertices = 0, triangles = 0;
+        std::string name;
+        Series se;
+    };
+    bool geometry_ = true;
+    std::vector<GeoSeries> geo_;
+    Mesh mesh_;
 };
 } // namespace
 

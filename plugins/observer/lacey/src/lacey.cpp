@@ -1,6 +1,7 @@
 // lacey: the Lacey mixing index M(t') with equal-mass bins, axial or cross-sectional
 // (shared/spec/analysis.md section 1), and in finish() the Ceres fit of
 // M = 1 - exp(-(t' - t0)/tm) with one-sigma errors (section 2).
+#include "../../common/split_labels.hpp"
 #include "lacey_index.hpp"
 
 #include <gmix/fit/fit.hpp>
@@ -223,44 +224,13 @@ public:
 private:
     /// Labels at the first sample at or after t_label, kept per particle id (hsbr.md section 7).
     void make_labels(const ParticleStore& P) {
-        const std::size_t n = P.size();
-        std::int64_t maxid = 0;
-        for (auto id : P.id) maxid = std::max(maxid, id);
-        by_id_.assign(static_cast<std::size_t>(maxid + 1), 0);
-        std::vector<Real> c(n);
-        for (std::size_t i = 0; i < n; ++i)
-            c[i] = source_ == "axial_split"
-                       ? P.x[i][axis_]
-                       : std::hypot(P.x[i][axis_ == 0 ? 1 : 0], P.x[i][axis_ == 2 ? 1 : 2]);
-        Real mt = 0;
-        for (Real m : P.mass) mt += m;
-        Real split = split_value_;
-        if (source_ == "radial_split" || split_ == "mass_median") {
-            std::vector<std::size_t> idx(n);
-            std::iota(idx.begin(), idx.end(), 0);
-            std::sort(idx.begin(), idx.end(),
-                      [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
-            Real acc = 0;
-            split = n ? c[idx.back()] : 0;
-            for (std::size_t i : idx) {
-                acc += P.mass[i];
-                if (acc >= 0.5 * mt) {
-                    split = c[i];
-                    break;
-                }
-            }
-        } else if (split_ == "midplane") {
-            split = 0.5 * (split_range_.at(0) + split_range_.at(1));
-        }
-        Real mr = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            // axial: red below the split; radial: red outside (blue inner, r <= r_split)
-            const bool red = source_ == "axial_split" ? c[i] < split : c[i] > split;
-            by_id_[static_cast<std::size_t>(P.id[i])] = red;
-            if (red) mr += P.mass[i];
-        }
-        label_split_ = split;
-        label_f_ = mt > 0 ? mr / mt : NAN;
+        const labels::SplitLabels L =
+            labels::split(P, source_ == "axial_split", axis_,
+                          split_ == "midplane" || split_ == "mass_median" ? split_ : "value",
+                          split_value_, split_range_.at(0), split_range_.at(1));
+        by_id_ = L.by_id;
+        label_split_ = L.split;
+        label_f_ = L.red_fraction;
         label_time_ = t_label_;
     }
 
