@@ -10,7 +10,8 @@ add_library(gmix SHARED
   src/insert.cpp
   src/scene.cpp
   src/psd.cpp
-  src/state.cpp)
+  src/state.cpp
+  src/trajectory.cpp)
 add_library(gmix::gmix ALIAS gmix)
 target_include_directories(gmix PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -2,6 +2,7 @@
 #include "../bench/bench.hpp"
 
 #include <gmix/core/version.hpp>
+#include <gmix/io/trajectory.hpp>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/scene.hpp>
 
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #ifdef GMIX_HAVE_OPENMP
@@ -33,6 +35,13 @@ commands:
                       (default out/<config name>): results.h5, resolved.yaml. --restart
                       continues a run from its checkpoint (bitwise exact); --stop-at writes a
                       checkpoint after STEP and stops. SIGINT/SIGTERM write one and stop.
+  analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR] [--set key.path=value]...
+                      run the observers of ANALYSIS.yaml (species:, geometry:, observers:) on
+                      the frames of a trajectory written by h5md_writer; results.h5 in DIR
+                      (default out/<analysis name>) as a run would write them
+  plot RESULTS.h5 [--trajectory TRAJECTORY.h5] [--out DIR] [--times t1,t2,...]
+                      pictures: bed snapshots coloured by the axial and radial labels and a
+                      one-page report with every observer's plot (Python + matplotlib)
   check CONFIG [--set key.path=value]...
                       validate everything (plugins, keys, placement, time step), run nothing
   plugins             list every loaded component: kind, name, version, file, summary
@@ -56,7 +65,7 @@ struct Cli {
     std::string out;
     int threads = 0;
     bool markdown = false;
-    std::string restart;
+    std::string restart, analysis;
     bool restart_force = false;
     std::int64_t stop_at = -1;
 };
@@ -91,7 +100,9 @@ Cli parse(int argc, char** argv) {
             }
             if (c.threads < 1)
                 throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
-        } else if (a == "--restart")
+        } else if (a == "--config")
+            c.analysis = value("--config");
+        else if (a == "--restart")
             c.restart = value("--restart");
         else if (a == "--restart-force")
             c.restart_force = true;
@@ -253,6 +264,58 @@ int cmd_run(const Cli& cli, bool check_only) {
     return 0;
 }
 
+int cmd_analyze(const Cli& cli) {
+    if (cli.config.empty() || cli.analysis.empty())
+        throw ConfigError("usage: gmix analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR]");
+    TrajectoryReader traj(cli.config);
+    Params root = Params::from_file(cli.analysis);
+    for (const auto& s : cli.sets) root.set_override(s);
+    PluginRegistry reg;
+    load_plugins(reg);
+    BuildOptions opt;
+    opt.threads = cli.threads;
+    opt.offline = &traj;
+    opt.out_dir =
+        cli.out.empty() ? (fs::path("out") / fs::path(cli.analysis).stem()).string() : cli.out;
+#ifdef GMIX_HAVE_OPENMP
+    if (cli.threads > 0) omp_set_num_threads(cli.threads);
+#endif
+    auto scene = Scene::build(root, reg, opt);
+    std::cout << scene->composition_report();
+    const RunSummary s = scene->analyze();
+    fmt::print("\nanalysis '{}' of {} finished\n", scene->name(), cli.config);
+    fmt::print("  frames               {} (t = {:.6g} .. {:.6g} s, dt = {:.4g} s)\n", s.steps,
+               traj.times().front(), traj.times().back(), traj.dt());
+    fmt::print("  wall time            {:.3f} s\n", s.wall_seconds);
+    fmt::print("  results              {}/results.h5\n", opt.out_dir);
+    return 0;
+}
+
+int cmd_plot(int argc, char** argv) {
+    // the pictures are a Python script next to the program (build tree) or in share/gmix
+    const fs::path exe = fs::canonical("/proc/self/exe").parent_path();
+    std::string script;
+    for (const fs::path& c :
+         {exe / "../share/gmix/plots/gmix_plot.py", exe / "../../apps/plots/gmix_plot.py",
+          fs::path(GMIX_SOURCE_DIR) / "apps/plots/gmix_plot.py"})
+        if (fs::exists(c)) {
+            script = fs::canonical(c).string();
+            break;
+        }
+    if (script.empty())
+        throw ConfigError("gmix plot: cannot find gmix_plot.py (install share/gmix/plots)");
+    std::vector<std::string> args{"/usr/bin/python3", script};
+    for (int k = 2; k < argc; ++k) args.emplace_back(argv[k]);
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    std::fflush(stdout);
+    execv(cargs[0], cargs.data());
+    throw ConfigError(fmt::format("gmix plot: cannot run {}: {} (install python3-matplotlib and "
+                                  "python3-h5py)",
+                                  cargs[0], std::strerror(errno)));
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -272,7 +335,9 @@ int main(int argc, char** argv) {
             throw ConfigError(
                 fmt::format("unknown benchmark '{}'; available: accuracy, scenes", what));
         }
+        if (argc >= 2 && !std::strcmp(argv[1], "plot")) return cmd_plot(argc, argv);
         const Cli cli = parse(argc, argv);
+        if (cli.command == "analyze" || cli.command == "analyse") return cmd_analyze(cli);
         if (cli.command == "run") return cmd_run(cli, false);
         if (cli.command == "check") return cmd_run(cli, true);
         if (cli.command == "plugins") return cmd_plugins();
@@ -281,8 +346,8 @@ int main(int argc, char** argv) {
             fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
             return 0;
         }
-        const std::string n =
-            nearest(cli.command, {"run", "check", "plugins", "describe", "version"});
+        const std::string n = nearest(
+            cli.command, {"run", "check", "analyze", "plot", "plugins", "describe", "version"});
         throw ConfigError(fmt::format("unknown command '{}'{}; try 'gmix --help'", cli.command,
                                       n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
     } catch (const ConfigError& e) {

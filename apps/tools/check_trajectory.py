@@ -38,8 +38,10 @@ def main(h5, xdmf, results=None):
         g = f["particles"][groups[0]]
         t = np.asarray(g["position/time"])
         rows = g["position/value"].shape[1]
+        if "mass" in g:
+            ok(g["mass"].shape == (rows,), "mass: one value per row")
         for name, el in g.items():
-            if name == "box":
+            if name == "box" or not isinstance(el, h5py.Group):
                 continue
             for k in ("step", "time", "value"):
                 ok(k in el, f"{name}/{k} exists")

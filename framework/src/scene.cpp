@@ -5,9 +5,11 @@
 #include <gmix/scene/scene.hpp>
 
 #include "checkpoint.hpp"
+
 #include "engine.hpp"
 #include "insert.hpp"
 #include "parallel.hpp"
+#include <gmix/io/trajectory.hpp>
 
 #include <fmt/format.h>
 
@@ -19,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -307,22 +310,32 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         R.get<std::int64_t>("seed", 1, ge(0), "random seed (placement and any sampling)"));
     m->rng.seed(m->seed);
 
+    const TrajectoryReader* off = opt.offline;
+    if (off && R.has("time"))
+        R.fail_key("time", "offline analysis takes the times of the trajectory's frames; remove "
+                           "'time:'");
     Params T = R.child("time", "time stepping");
-    if (!R.has("time"))
+    if (!R.has("time") && !off)
         R.fail("missing required block 'time:' (give time.dt in s and time.end in s)");
     Params D = T.child("dt", "time step: a value (s) or {rayleigh_fraction: f}");
-    if (D.is_map()) {
+    if (off) {
+        m->dt = off->dt();
+        m->steps_request = off->frames() ? off->steps().back() : 0;
+    } else if (D.is_map()) {
         m->rayleigh_fraction =
             D.get<Real>("rayleigh_fraction", 0.2, in_range_open_lo(0, 1),
                         "dt as a fraction of the Rayleigh time of the smallest particle");
     } else {
         m->dt = T.get<Real>("dt", gt(0), "time step (s), or {rayleigh_fraction: f}");
     }
-    m->t_end_request = T.maybe<Real>("end", gt(0), "simulated time to run (s)");
-    m->steps_request = T.maybe<std::int64_t>("steps", ge(0), "number of steps (instead of end)");
-    if (m->t_end_request && m->steps_request)
-        T.fail("give either time.end or time.steps, not both");
-    if (!m->t_end_request && !m->steps_request) T.fail("missing time.end (s) or time.steps");
+    if (!off) {
+        m->t_end_request = T.maybe<Real>("end", gt(0), "simulated time to run (s)");
+        m->steps_request =
+            T.maybe<std::int64_t>("steps", ge(0), "number of steps (instead of end)");
+        if (m->t_end_request && m->steps_request)
+            T.fail("give either time.end or time.steps, not both");
+        if (!m->t_end_request && !m->steps_request) T.fail("missing time.end (s) or time.steps");
+    }
     m->dt_check = T.choice("dt_check", "error", {"error", "warn"},
                            "too few steps per collision: stop (error) or only warn");
     m->min_steps = T.get<Real>("min_steps_per_collision", 8.0, gt(0),
@@ -373,6 +386,11 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                 s.fail_key("name", fmt::format("species '{}' defined twice", sp.name));
         m->species.push_back(sp);
     }
+    if (m->species.empty() && off)
+        for (std::size_t k = 0; k < off->species_names().size(); ++k)
+            m->species.push_back({off->species_names()[k], k < off->species_density().size()
+                                                               ? off->species_density()[k]
+                                                               : 0.0});
     if (m->species.empty()) R.fail("missing 'species:' (a list of {name, density})");
     std::vector<std::string> species_names;
     for (const auto& s : m->species) species_names.push_back(s.name);
@@ -421,6 +439,9 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     }
     if (m->geoms.size() > 255) R.fail("more than 255 geometries");
 
+    if (off && R.has("contact"))
+        R.fail_key("contact", "offline analysis has no contacts (the trajectory holds only "
+                              "particles); remove 'contact:'");
     // contact models (a map, or a list of maps, one per slot)
     if (R.has("contact")) {
         Params C = R.child("contact", "contact model(s)");
@@ -473,7 +494,11 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     }
 
     // particles
-    {
+    if (off) {
+        if (R.has("particles"))
+            R.fail_key("particles", "offline analysis reads the particles from the trajectory; "
+                                    "remove 'particles:'");
+    } else {
         std::vector<Params> groups = R.list("particles", "particle groups to place or insert");
         if (groups.empty()) R.fail("missing 'particles:' (a list of particle groups)");
         m->ins.parse(groups, m->species, m->rng);
@@ -509,7 +534,13 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         }
     }
     Real rsum = 0;
-    const auto planned = m->ins.planned_radius();
+    std::vector<Real> planned = m->ins.planned_radius();
+    if (off && off->frames()) {
+        TrajectoryFrame last;
+        off->read(off->frames() - 1, last);
+        planned = last.radius;
+        m->planned_s.assign(last.species.begin(), last.species.end());
+    }
     for (Real r : planned) rsum += r;
     const Real rmean = planned.empty() ? 1e-3 : rsum / static_cast<Real>(planned.size());
     m->eng.skin = skin ? *skin : 0.5 * rmean;
@@ -538,9 +569,17 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     ctx.gravity = m->g;
     ctx.out_dir = opt.out_dir;
     ctx.pair_tables = &m->pair_tables;
-    m->planned_r = m->ins.planned_radius();
-    m->planned_s = m->ins.planned_species();
+    m->planned_r = planned;
+    if (!off) m->planned_s = m->ins.planned_species();
     m->species_rmin = m->ins.species_r_min(m->species.size());
+    if (off) {
+        m->species_rmin.assign(m->species.size(), kInf);
+        for (std::size_t k = 0; k < planned.size(); ++k) {
+            const auto sp = static_cast<std::size_t>(m->planned_s[k]);
+            if (sp < m->species_rmin.size())
+                m->species_rmin[sp] = std::min(m->species_rmin[sp], planned[k]);
+        }
+    }
     ctx.planned_radius = &m->planned_r;
     ctx.planned_species = &m->planned_s;
     ctx.species_r_min = &m->species_rmin;
@@ -915,6 +954,94 @@ Real Scene::max_overlap_ratio() const {
     return impl_->max_overlap_seen;
 }
 
+// ---- offline analysis ------------------------------------------------------------------------
+
+RunSummary Scene::analyze() {
+    using clock = std::chrono::steady_clock;
+    Impl& m = *impl_;
+    const TrajectoryReader* tr = m.opt.offline;
+    if (!tr) throw Error("Scene::analyze needs BuildOptions::offline");
+    const auto t0 = clock::now();
+    const std::size_t F = tr->frames();
+    if (F == 0) throw ConfigError(fmt::format("trajectory '{}' has no frames", tr->path()));
+    // every observer must find a frame at each of its sample steps
+    std::int64_t cadence = 0;
+    for (std::size_t k = 1; k < F; ++k)
+        cadence = std::gcd(cadence, tr->steps()[k] - tr->steps()[k - 1]);
+    const std::int64_t first = tr->steps().front();
+    for (const auto& o : m.observers) {
+        if (F > 1 && (o.every % cadence != 0 || first % cadence != 0))
+            throw ConfigError(fmt::format(
+                "{}: observer '{}' samples every {} steps ({:.6g} s) but the trajectory '{}' has "
+                "frames every {} steps ({:.6g} s): give it an interval that is a multiple of the "
+                "frame interval",
+                m.root.file(), o.name, o.every, static_cast<Real>(o.every) * m.dt, tr->path(),
+                cadence, static_cast<Real>(cadence) * m.dt));
+    }
+    const bool rot = m.P.has_rotation();
+    if (rot && !tr->has("angular_velocity"))
+        throw ConfigError(fmt::format("{}: an observer needs angular velocities, and '{}' has no "
+                                      "angular_velocity field",
+                                      m.root.file(), tr->path()));
+    StepInfo info;
+    info.total_steps = m.total;
+    info.dt = m.dt;
+    info.t_end = m.t_end;
+    const SceneView view(*this);
+    TrajectoryFrame fr;
+    for (std::size_t k = 0; k < F; ++k) {
+        tr->read(k, fr);
+        const std::size_t n = fr.id.size();
+        m.P.resize(n);
+        for (std::size_t a = 0; a < n; ++a) {
+            m.P.id[a] = fr.id[a];
+            m.P.x[a] = fr.x[a];
+            m.P.v[a] = fr.v.empty() ? Vec3(NAN, NAN, NAN) : fr.v[a];
+            m.P.f[a].setZero();
+            m.P.radius[a] = fr.radius[a];
+            m.P.species[a] = fr.species[a];
+            const auto sp = static_cast<std::size_t>(fr.species[a]);
+            if (sp >= m.species.size())
+                throw ConfigError(fmt::format("'{}' frame {}: species index {} but the analysis "
+                                              "has {} species",
+                                              tr->path(), k, sp, m.species.size()));
+            const Real r = fr.radius[a];
+            m.P.mass[a] = std::isfinite(fr.mass[a])
+                              ? fr.mass[a]
+                              : 4.0 / 3.0 * std::numbers::pi * m.species[sp].density * r * r * r;
+            m.P.inv_mass[a] = 1.0 / m.P.mass[a];
+            if (rot) {
+                m.P.omega[a] = fr.omega[a];
+                m.P.inertia[a] = 0.4 * m.P.mass[a] * r * r;
+                m.P.inv_inertia[a] = 1.0 / m.P.inertia[a];
+            }
+        }
+        // geometries to the frame's time (their motion is prescribed)
+        const std::int64_t prev = m.step;
+        m.step = fr.step;
+        m.t = fr.t;
+        for (Geometry* g : m.moving)
+            if (fr.step > 0) g->advance(static_cast<Real>(fr.step - 1) * m.dt, m.dt);
+        info.step = m.step;
+        info.t = m.t;
+        info.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+        (void)prev;
+        for (auto& o : m.observers) {
+            bool due = (m.step % o.every) == 0;
+            if (m.step == 0) due = o.sched.at_start;
+            if (k + 1 == F && o.sched.at_end) due = true;
+            if (due) o.obs->sample(view, info);
+        }
+    }
+    RunSummary S;
+    S.steps = static_cast<std::int64_t>(F);
+    S.t_end = m.t;
+    S.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    m.restarted_from = tr->path();
+    if (!m.opt.out_dir.empty()) m.write_results(S);
+    return S;
+}
+
 // ---- checkpoints ------------------------------------------------------------------------------
 
 namespace {
@@ -1285,7 +1412,8 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.write_string("/composition", report);
     sink.attr("/run", "steps", static_cast<Real>(s.steps));
     sink.attr("/run", "first_step", static_cast<Real>(s.first_step));
-    if (!restarted_from.empty()) sink.attr("/run", "restarted_from", restarted_from);
+    if (!restarted_from.empty())
+        sink.attr("/run", opt.offline ? "analysed_trajectory" : "restarted_from", restarted_from);
     sink.attr("/run", "dt", dt);
     sink.attr("/run", "t_end", s.t_end);
     sink.attr("/run", "particles", static_cast<Real>(P.size()));

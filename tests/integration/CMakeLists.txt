@@ -35,3 +35,6 @@ set_tests_properties(threads_bitwise PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME checkpoint_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_check.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/restart_check)
 set_tests_properties(checkpoint_restart PROPERTIES RUN_SERIAL TRUE)
+# offline analysis of a saved trajectory equals the in-situ results bit for bit
+add_test(NAME analyze_offline COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyze_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/analyze_check)

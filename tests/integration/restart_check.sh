@@ -109,7 +109,7 @@ import h5py, sys, numpy as np
 with h5py.File(sys.argv[1], 'r') as f:
     g = f['particles/all']
     n = g['position/value'].shape[0]
-    assert all(g[k + '/value'].shape[0] == n and g[k + '/time'].shape[0] == n for k in g if k != 'box')
+    assert all(g[k + '/value'].shape[0] == n and g[k + '/time'].shape[0] == n for k in g if k not in ('box', 'mass'))
     assert np.isfinite(g['position/value'][n - 1][g['id/value'][n - 1] >= 0]).all()
     print(n)
 " "$d/K/trajectory.h5.part") && ok "after kill -9 the trajectory reads: $frames frames" ||

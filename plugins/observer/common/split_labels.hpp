@@ -18,6 +18,17 @@ struct SplitLabels {
     Real red_fraction = NAN;        // red mass fraction
 };
 
+/// Storage indices of the particles in order of id (ids are unique).
+inline void id_order(const ParticleStore& P, std::vector<std::size_t>& order) {
+    order.resize(P.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    bool sorted = true;
+    for (std::size_t i = 1; i < P.size() && sorted; ++i) sorted = P.id[i - 1] < P.id[i];
+    if (!sorted)
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
+}
+
 /// axial: red below the split along the axis; radial: red outside (blue inner, r <= r_split).
 /// split: "midplane" (of [lo, hi]), "mass_median", or "value" (then value is the coordinate);
 /// radial always splits at the mass median of the distance from the axis.
@@ -28,22 +39,29 @@ inline SplitLabels split(const ParticleStore& P, bool axial, int axis, const std
     std::int64_t maxid = 0;
     for (auto id : P.id) maxid = std::max(maxid, id);
     L.by_id.assign(static_cast<std::size_t>(maxid + 1), 0);
-    std::vector<Real> c(n);
-    for (std::size_t i = 0; i < n; ++i)
-        c[i] =
-            axial ? P.x[i][axis] : std::hypot(P.x[i][axis == 0 ? 1 : 0], P.x[i][axis == 2 ? 1 : 2]);
+    // work in order of id, so that the labels do not depend on the storage order
+    std::vector<std::size_t> o;
+    id_order(P, o);
+    std::vector<Real> c(n), mass(n);
+    std::vector<std::int64_t> ids(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec3& x = P.x[o[k]];
+        c[k] = axial ? x[axis] : std::hypot(x[axis == 0 ? 1 : 0], x[axis == 2 ? 1 : 2]);
+        mass[k] = P.mass[o[k]];
+        ids[k] = P.id[o[k]];
+    }
     Real mt = 0;
-    for (Real m : P.mass) mt += m;
+    for (Real m : mass) mt += m;
     Real s = value;
     if (!axial || split == "mass_median") {
         std::vector<std::size_t> idx(n);
         std::iota(idx.begin(), idx.end(), 0);
-        std::sort(idx.begin(), idx.end(),
-                  [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
+        std::stable_sort(idx.begin(), idx.end(),
+                         [&](std::size_t a, std::size_t b) { return c[a] < c[b]; });
         Real acc = 0;
         s = n ? c[idx.back()] : 0;
         for (std::size_t i : idx) {
-            acc += P.mass[i];
+            acc += mass[i];
             if (acc >= 0.5 * mt) {
                 s = c[i];
                 break;
@@ -55,8 +73,8 @@ inline SplitLabels split(const ParticleStore& P, bool axial, int axis, const std
     Real mr = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const bool red = axial ? c[i] < s : c[i] > s;
-        L.by_id[static_cast<std::size_t>(P.id[i])] = red;
-        if (red) mr += P.mass[i];
+        L.by_id[static_cast<std::size_t>(ids[i])] = red;
+        if (red) mr += mass[i];
     }
     L.split = s;
     L.red_fraction = mt > 0 ? mr / mt : NAN;

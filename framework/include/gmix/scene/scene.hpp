@@ -13,6 +13,7 @@ namespace gmix {
 
 class ContactEngine;
 class SceneView;
+class TrajectoryReader;
 
 /// Phases of a step, in order.
 enum class Phase {
@@ -52,6 +53,9 @@ struct BuildOptions {
     /// checkpoint at the end of the current step and stops.
     const volatile std::sig_atomic_t* stop_flag = nullptr;
     std::int64_t stop_at = -1; // >= 0: write a checkpoint after this step and stop
+    /// Offline analysis (gmix analyze): the scene has no time:, particles: or contact: block;
+    /// its particles, times and time step come from this trajectory, see Scene::analyze.
+    const TrajectoryReader* offline = nullptr;
 };
 
 class GMIX_API Scene {
@@ -70,6 +74,10 @@ public:
     /// Evaluate contact and body forces at the current state (rebuilding neighbours if needed),
     /// without integrating: for tests and reference fixtures.
     void compute_forces();
+    /// Offline analysis: feed every frame of the trajectory given in BuildOptions::offline to
+    /// the observers on their schedule (as in the run that wrote it), then write results.h5.
+    /// Throws ConfigError when an observer samples at steps the trajectory has no frame for.
+    RunSummary analyze();
     /// Write the complete state (particles, contacts, engine, geometry, RNG, insertion, every
     /// component's save_state) to path, atomically. Throws Error if a component is not
     /// checkpointable or the file cannot be written (the old file then stays as it was).

@@ -122,6 +122,11 @@ public:
         for (Real r : planned)
             if (subset_ == "all" || 2 * r > d_large_) ++rows_;
         rotation_ = ctx.particles->has_rotation();
+        dt_ = ctx.dt;
+        for (const auto& sp : *ctx.species) {
+            species_names_ += sp.name + "\n";
+            species_density_.push_back(sp.density);
+        }
         if (!rotation_ &&
             std::find(fields_.begin(), fields_.end(), "angular_velocity") != fields_.end())
             throw ConfigError(fmt::format("{}: field angular_velocity needs a composition with "
@@ -152,6 +157,17 @@ public:
                 throw RuntimeError(
                     fmt::format("{}: more particles than planned ({})", where_, rows_));
             row_of_[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(next_row_++);
+        }
+        if (!fresh_.empty()) { // the time-independent mass of the new rows
+            mass_rows_.resize(rows_, NAN);
+            for (std::size_t i = 0; i < P.size(); ++i) {
+                const std::int64_t r = row_of_[static_cast<std::size_t>(P.id[i])];
+                if (r >= 0 && std::isnan(mass_rows_[static_cast<std::size_t>(r)]))
+                    mass_rows_[static_cast<std::size_t>(r)] = P.mass[i];
+            }
+            if (H5Dwrite(mass_ds_, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                         mass_rows_.data()) < 0)
+                throw RuntimeError(fmt::format("{}: cannot write '{}' (disk full?)", where_, tmp_));
         }
         if (!labelled_ && labels_on() && info.t + 1e-12 >= label_time_) {
             const int ax = label_axis_ == "x" ? 0 : label_axis_ == "y" ? 1 : 2;
@@ -329,6 +345,11 @@ public:
         pgroup_ = H5Gopen2(file_id_, ("/particles/" + group_).c_str(), H5P_DEFAULT);
         if (pgroup_ < 0)
             throw RuntimeError(fmt::format("{}: '{}' has no /particles/{}", where_, tmp_, group_));
+        mass_ds_ = H5Dopen2(pgroup_, "mass", H5P_DEFAULT);
+        mass_rows_.assign(rows_, NAN);
+        if (mass_ds_ < 0 || H5Dread(mass_ds_, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                    mass_rows_.data()) < 0)
+            throw RuntimeError(fmt::format("{}: '{}' has no readable mass", where_, tmp_));
         for (const auto& f : fields_) {
             Series se = describe(f);
             se.group = H5Gopen2(pgroup_, f.c_str(), H5P_DEFAULT);
@@ -431,6 +452,34 @@ private:
                  "position m, velocity m/s, angular_velocity rad/s, force N, "
                  "radius m, time s");
         str_attr(pgroup_, "subset", subset_ == "all" ? "all" : fmt::format("d > {} m", d_large_));
+        {
+            // time-independent: the mass of each row (NaN until the particle exists)
+            hsize_t d[1] = {rows_};
+            hid_t sp = H5Screate_simple(1, d, nullptr);
+            mass_ds_ = H5Dcreate2(pgroup_, "mass", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT,
+                                  H5P_DEFAULT);
+            H5Sclose(sp);
+            mass_rows_.assign(rows_, NAN);
+            H5Dwrite(mass_ds_, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, mass_rows_.data());
+            str_attr(mass_ds_, "unit", "kg");
+            // run parameters for offline analysis (gmix analyze)
+            hid_t par = H5Gcreate2(file_id_, "/parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            hid_t ss = H5Screate(H5S_SCALAR);
+            hid_t a = H5Acreate2(par, "dt", H5T_NATIVE_DOUBLE, ss, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, H5T_NATIVE_DOUBLE, &dt_);
+            H5Aclose(a);
+            H5Sclose(ss);
+            str_attr(par, "species_names", species_names_);
+            hsize_t ns = species_density_.size();
+            hid_t sd = H5Screate_simple(1, &ns, nullptr);
+            hid_t dd = H5Dcreate2(par, "species_density", H5T_NATIVE_DOUBLE, sd, H5P_DEFAULT,
+                                  H5P_DEFAULT, H5P_DEFAULT);
+            H5Dwrite(dd, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, species_density_.data());
+            str_attr(dd, "unit", "kg m-3");
+            H5Dclose(dd);
+            H5Sclose(sd);
+            H5Gclose(par);
+        }
         for (const auto& f : fields_) {
             Series se = describe(f);
             se.group = H5Gcreate2(pgroup_, f.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -561,6 +610,8 @@ private:
             H5Gclose(gs.se.group);
             gs.se.group = gs.se.step = gs.se.time = gs.se.value = -1;
         }
+        if (mass_ds_ >= 0) H5Dclose(mass_ds_);
+        mass_ds_ = -1;
         if (pgroup_ >= 0) H5Gclose(pgroup_);
         pgroup_ = -1;
         if (file_id_ >= 0) H5Fclose(file_id_);
@@ -664,6 +715,11 @@ private:
     bool geometry_ = true;
     std::vector<GeoSeries> geo_;
     Mesh mesh_;
+    // time-independent data and run parameters
+    hid_t mass_ds_ = -1;
+    std::vector<Real> mass_rows_, species_density_;
+    std::string species_names_;
+    Real dt_ = 0;
 };
 } // namespace
 

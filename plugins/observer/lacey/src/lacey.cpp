@@ -93,24 +93,28 @@ public:
         if (info.t + 1e-12 < t_label_) return;
         const ParticleStore& P = s.particles();
         const std::size_t n = P.size();
-        mass_.assign(P.mass.begin(), P.mass.end());
+        // particles in order of id: the result does not depend on the storage order (spatial
+        // sorting) and an offline analysis of the trajectory gives the same bits
+        labels::id_order(P, order_);
+        mass_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) mass_[k] = P.mass[order_[k]];
         red_.resize(n);
         if (source_ == "axial_split" || source_ == "radial_split") {
             if (by_id_.empty()) make_labels(P);
-            for (std::size_t i = 0; i < n; ++i) {
-                const auto id = static_cast<std::size_t>(P.id[i]);
-                red_[i] = id < by_id_.size() ? by_id_[id] : 0;
+            for (std::size_t k = 0; k < n; ++k) {
+                const auto id = static_cast<std::size_t>(P.id[order_[k]]);
+                red_[k] = id < by_id_.size() ? by_id_[id] : 0;
             }
         } else if (source_ == "species")
-            for (std::size_t i = 0; i < n; ++i) red_[i] = P.species[i] == red_id_;
+            for (std::size_t k = 0; k < n; ++k) red_[k] = P.species[order_[k]] == red_id_;
         else {
             const ExtraColumn* c = P.column(column_);
-            for (std::size_t i = 0; i < n; ++i) red_[i] = c->integer[i] != 0;
+            for (std::size_t k = 0; k < n; ++k) red_[k] = c->integer[order_[k]] != 0;
         }
         lacey::Result r;
         if (mode_ == "axial") {
             a_.resize(n);
-            for (std::size_t i = 0; i < n; ++i) a_[i] = P.x[i][axis_];
+            for (std::size_t k = 0; k < n; ++k) a_[k] = P.x[order_[k]][axis_];
             if (frozen_)
                 r = frozen_axial();
             else
@@ -119,9 +123,9 @@ public:
             const int u = axis_ == 0 ? 1 : 0, v = axis_ == 2 ? 1 : 2;
             a_.resize(n);
             b_.resize(n);
-            for (std::size_t i = 0; i < n; ++i) {
-                a_[i] = P.x[i][u];
-                b_[i] = P.x[i][v];
+            for (std::size_t k = 0; k < n; ++k) {
+                a_[k] = P.x[order_[k]][u];
+                b_[k] = P.x[order_[k]][v];
             }
             if (frozen_)
                 r = frozen_cross();
@@ -297,6 +301,7 @@ private:
     std::vector<Real> split_range_;
     Real split_value_ = NAN, label_split_ = NAN, label_f_ = NAN, label_time_ = NAN;
     std::vector<std::int8_t> by_id_;
+    std::vector<std::size_t> order_;
 };
 } // namespace
 

@@ -3,6 +3,8 @@
 // itself lives in transport.hpp and gmix/fit/diffusion.hpp; these classes only gather samples.
 #include "transport.hpp"
 
+#include "../../common/split_labels.hpp"
+
 #include <gmix/fit/diffusion.hpp>
 #include <gmix/fit/fit.hpp>
 #include <gmix/io/result_sink.hpp>
@@ -516,10 +518,11 @@ public:
         const Real tp = info.t - t_label_;
         if (tp + 1e-12 < window_[0] || tp > window_[1] + 1e-12) return;
         const ParticleStore& P = s.particles();
+        labels::id_order(P, order_); // sums in order of id: independent of the storage order
         if (grid_.cells() == 0) {
             Real rs = 0;
             std::vector<Real> r(P.radius.begin(), P.radius.end());
-            for (Real v : r) rs += v;
+            for (std::size_t i : order_) rs += P.radius[i];
             if (!std::isfinite(width_)) width_ = r.empty() ? 1e-3 : rs / r.size();
             if (!std::isfinite(d_large_)) d_large_ = volume_quantile_diameter(r, 0.75);
             grid_ = CgGrid(cells_, R_, width_, L_);
@@ -527,7 +530,7 @@ public:
         }
         grid_.begin_snapshot();
         Real mass = 0;
-        for (std::size_t i = 0; i < P.size(); ++i) {
+        for (std::size_t i : order_) {
             const Real m = P.mass[i], V = 4.0 / 3.0 * std::numbers::pi * std::pow(P.radius[i], 3);
             grid_.add(P.x[i].x(), P.x[i].y(), m, V, P.v[i].x(), P.v[i].y());
             all_.add(P.x[i].x(), P.x[i].y(), m, P.v[i].x(), P.v[i].y());
@@ -620,6 +623,7 @@ private:
     std::string direction_, where_;
     CgGrid grid_;
     ParticleOmega all_, large_;
+    std::vector<std::size_t> order_;
     const std::vector<Geometry*>* geoms_ = nullptr;
 };
 

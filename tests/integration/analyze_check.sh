@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Offline analysis end to end (ctest analyze_offline): gmix analyze on the trajectory of
+# tests/integration/restart.yaml gives the in-situ Lacey (axial and cross-sectional) and
+# coarse-grained results bit for bit; bad analysis inputs give one-line errors with exit 2.
+# Usage: analyze_check.sh GMIX SOURCE_DIR WORK_DIR
+set -uo pipefail
+gmix=$1 src=$2 d=$3
+py=/usr/bin/python3
+cfg="$src/tests/integration/analyze_restart.yaml"
+rm -rf "$d" && mkdir -p "$d"
+pass=0 fail=0
+ok() { echo "ok: $1"; pass=$((pass + 1)); }
+bad() { echo "FAILED: $1"; fail=$((fail + 1)); }
+"$gmix" run "$src/tests/integration/restart.yaml" --out "$d/run" --threads 2 >"$d/run.log" 2>&1 ||
+  { echo "the run failed"; tail -3 "$d/run.log"; exit 1; }
+if "$gmix" analyze "$d/run/trajectory.h5" --config "$cfg" --out "$d/off" >"$d/off.log" 2>&1; then
+  ok "gmix analyze ran ($(grep -o 'frames .*' "$d/off.log"))"
+else bad "gmix analyze"; tail -3 "$d/off.log"; fi
+if $py "$src/tests/integration/compare_h5.py" "$d/run/results.h5" "$d/off/results.h5" \
+  --only /observers/lacey_axial --only /observers/lacey_radial --only /observers/cg; then
+  ok "offline lacey_axial, lacey_radial and cg == in situ (bitwise)"
+else bad "offline results differ from the in-situ ones"; fi
+n=$($py -c "import h5py,sys; print(len(h5py.File(sys.argv[1],'r')['observers/lacey_axial/M']))" "$d/off/results.h5")
+[ "$n" -ge 10 ] && ok "offline Lacey has $n samples" || bad "offline Lacey has $n samples"
+# errors
+expect() { # expect WHAT PATTERN ARGS...
+  local what=$1 pat=$2
+  shift 2
+  "$gmix" "$@" >"$d/e.log" 2>&1
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -q "$pat" "$d/e.log" && [ "$(grep -c 'gmix: error' "$d/e.log")" -eq 1 ]; then
+    ok "$what: $(grep 'gmix: error' "$d/e.log" | cut -c1-150)"
+  else bad "$what (exit $rc)"; cat "$d/e.log"; fi
+}
+expect "finer sampling than the frames" "frames every 200 steps" analyze "$d/run/trajectory.h5" \
+  --config "$cfg" --out "$d/e1" --set 'observers=[{model: lacey, label_source: axial_split, interval: 0.005}]'
+expect "particles: in an analysis" "particles from the trajectory" analyze "$d/run/trajectory.h5" \
+  --config "$cfg" --out "$d/e2" --set 'particles=[{species: pp, count: 3, radius: 0.001}]'
+expect "missing trajectory" "does not exist" analyze "$d/none.h5" --config "$cfg" --out "$d/e3"
+expect "not a trajectory" "not an H5MD trajectory" analyze "$d/run/results.h5" --config "$cfg" \
+  --out "$d/e4"
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
