@@ -8,3 +8,5 @@ if(OpenMP_CXX_FOUND)
   target_compile_definitions(gmix_cli PRIVATE GMIX_HAVE_OPENMP=1)
 endif()
 install(TARGETS gmix_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ../plots/gmix_plot.py ../plots/plot_transport.py ../plots/plot_lacey.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/plots)

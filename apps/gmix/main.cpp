@@ -197,9 +197,10 @@ int cmd_run(const Cli& cli, bool check_only) {
     BuildOptions opt;
     opt.check_only = check_only;
     opt.threads = cli.threads;
-    if (!check_only)
-        opt.out_dir =
-            cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
+    // gmix check builds with the output folder a run would use (components check it), and
+    // writes nothing
+    opt.out_dir =
+        cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
     opt.stop_flag = &g_stop;
     opt.stop_at = cli.stop_at;
     if (cli.restart_force && cli.restart.empty())

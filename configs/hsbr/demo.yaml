@@ -41,5 +41,7 @@ observers:
   - {model: diffusion_model, name: diffusion_model, lacey: lacey_axial, dispersion: [einstein, cycle_dispersion]}
   - {model: power_draw, interval: 0.005, average_from: 1.3}
   - {model: energy, interval: 0.1}
+  - {model: h5md_writer, interval: 0.1, fields: [position, velocity, radius, species, id, labels], label_time: 1.3}   # trajectory.h5 + .xdmf (ParaView), gmix analyze / gmix plot
   - {model: progress}
+checkpoint: {wall_minutes: 1, at_end: true}   # and at SIGINT/SIGTERM; continue with --restart out/.../checkpoint.h5
 checks: {abort_overlap: 3.0}

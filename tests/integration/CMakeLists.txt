@@ -38,3 +38,13 @@ set_tests_properties(checkpoint_restart PROPERTIES RUN_SERIAL TRUE)
 # offline analysis of a saved trajectory equals the in-situ results bit for bit
 add_test(NAME analyze_offline COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyze_check.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/analyze_check)
+# gmix plot: report and label snapshots from the checkpoint_restart run's output
+add_test(NAME plot_report_smoke COMMAND bash -c
+  "rm -rf ${PROJECT_BINARY_DIR}/plot_report && $<TARGET_FILE:gmix_cli> plot ${PROJECT_BINARY_DIR}/restart_check/A/results.h5 --out ${PROJECT_BINARY_DIR}/plot_report --times 0.15,0.3 && test -s ${PROJECT_BINARY_DIR}/plot_report/report.png && test -s ${PROJECT_BINARY_DIR}/plot_report/report.html && test -s ${PROJECT_BINARY_DIR}/plot_report/snapshot_axial_0.300.png && test -s ${PROJECT_BINARY_DIR}/plot_report/snapshot_radial_0.150.png && grep -q lacey_axial ${PROJECT_BINARY_DIR}/plot_report/report.html && echo '1 passed, 0 failed'")
+set_tests_properties(checkpoint_restart PROPERTIES FIXTURES_SETUP restart_results)
+set_tests_properties(plot_report_smoke PROPERTIES FIXTURES_REQUIRED restart_results)
+# ParaView (pvbatch, Debian paraview + python3-paraview; scripts/setup --tests) opens the XDMF
+# trajectories: time steps, particle and surface blocks, fields, points == the HDF5 frame
+add_test(NAME trajectory_paraview COMMAND bash -c
+  "set -o pipefail; command -v pvbatch >/dev/null || { echo 'pvbatch not found: install paraview python3-paraview (scripts/setup --tests)'; exit 1; }; rm -rf ${PROJECT_BINARY_DIR}/pv_check && $<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/trajectory_box.yaml --out ${PROJECT_BINARY_DIR}/pv_check >/dev/null 2>&1 && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/pv_check/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/restart_check/A/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' | tail -2 && echo '2 passed, 0 failed'")
+set_tests_properties(trajectory_paraview PROPERTIES FIXTURES_REQUIRED restart_results)

@@ -41,5 +41,7 @@ observers:
   - {model: diffusion_model, name: diffusion_model, lacey: lacey_axial, dispersion: [einstein, cycle_dispersion]}
   - {model: power_draw, interval: 0.01, average_from: 3.0}
   - {model: energy, interval: 0.1}
+  - {model: h5md_writer, interval: 1.0, fields: [position, velocity, radius, species, id, labels], label_time: 3.0}   # trajectory.h5 + .xdmf (ParaView), gmix analyze / gmix plot
   - {model: progress}
+checkpoint: {wall_minutes: 30, at_end: true}   # and at SIGINT/SIGTERM; continue with --restart out/.../checkpoint.h5
 checks: {abort_overlap: 0.5}

@@ -26,6 +26,17 @@ public:
         out.write_table("", {"t", "mean_height"}, {t_, h_});
         out.attr("", "units", std::string("t: s, mean_height: m"));
     }
+    // Checkpoints: save what sample() accumulated, read it back on --restart. Without these
+    // three the kernel refuses checkpoint: for a scene that composes this observer.
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        w.put("t", t_);
+        w.put("mean_height", h_);
+    }
+    void load_state(const StateReader& r) override {
+        t_ = r.reals("t");
+        h_ = r.reals("mean_height");
+    }
 
 private:
     Schedule sched_;
