@@ -1,6 +1,6 @@
 # A settling box that writes its trajectory (H5MD + XDMF for ParaView): 300 spheres of two sizes,
 # frames every 2 ms. Run: build/bin/gmix run configs/examples/trajectory_box.yaml --out out/traj
-# then open out/traj/trajectory.xdmf in ParaView (XDMF3 reader; Glyph filter, scale by radius).
+# then open out/traj/trajectory.xdmf in ParaView ("XDMF Reader", not Xdmf3; Glyph filter, scale by radius).
 name: trajectory_box
 time: {dt: 1.0e-5, end: 0.02}
 species: [{name: glass, density: 2500}]

@@ -70,6 +70,13 @@ elif [ $rc -eq 0 ]; then
   bad "the run ended before SIGTERM arrived (machine too fast for the test?)"
 else bad "SIGTERM: exit $rc"; cat "$d/C1.log"; fi
 
+# 1c. wall-clock checkpoints: every 0.1 s of wall time (no checkpoint at the end)
+run --out "$d/W" --set checkpoint.at_end=false --set checkpoint.wall_minutes=0.0017 >"$d/W.log" 2>&1
+wstep=$($py -c "import h5py,sys; print(h5py.File(sys.argv[1],'r')['state/scene/step'][0])" "$d/W/checkpoint.h5" 2>/dev/null)
+if [ -n "$wstep" ] && [ "$wstep" -gt 0 ] && [ "$wstep" -lt "$steps" ]; then
+  ok "checkpoint.wall_minutes wrote checkpoints during the run (last at step $wstep)"
+else bad "wall-clock checkpoint (step '$wstep')"; fi
+
 # 2. refusal of another config / another version
 run --out "$d/R" --stop-at 500 >/dev/null 2>&1
 run --out "$d/R" --set seed=8 --restart "$d/R/checkpoint.h5" >"$d/R1.log" 2>&1

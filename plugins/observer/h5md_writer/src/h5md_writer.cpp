@@ -621,10 +621,11 @@ private:
     void write_xdmf(const std::string& h5, const std::filesystem::path& out) const {
         const std::string h5name = std::filesystem::path(h5).filename().string();
         const std::size_t F = times_.size();
-        std::string x = "<?xml version=\"1.0\" ?>\n<!-- written by gmix h5md_writer; open in "
-                        "ParaView with the XDMF3 reader -->\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-                        "<Grid Name=\"particles\" GridType=\"Collection\" "
-                        "CollectionType=\"Temporal\">\n";
+        std::string x =
+            "<?xml version=\"1.0\" ?>\n<!-- written by gmix h5md_writer; open in "
+            "ParaView with the \"XDMF Reader\" (not Xdmf3) -->\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+            "<Grid Name=\"particles\" GridType=\"Collection\" "
+            "CollectionType=\"Temporal\">\n";
         auto slab = [&](std::size_t k, const std::string& path, std::size_t rows, int cols,
                         const char* nt, int prec) {
             const std::string d = cols == 3 ? fmt::format("{} 3", rows) : fmt::format("{}", rows);
