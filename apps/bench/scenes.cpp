@@ -25,10 +25,20 @@ namespace gmix::bench {
 namespace fs = std::filesystem;
 namespace {
 
-double rss_mb() {
-    std::ifstream f("/proc/self/statm");
+/// Reset the peak resident set size of this process (Linux: clear_refs 5 resets VmHWM), so that
+/// each benchmark run reports its own peak.
+void reset_peak_rss() {
+    std::ofstream f("/proc/self/clear_refs");
+    f << "5";
+}
+/// Peak resident set size since the last reset (MB); the current RSS if VmHWM is unavailable.
+double peak_rss_mb() {
+    std::ifstream f("/proc/self/status");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024.0 / 1e6;
+    std::ifstream g("/proc/self/statm");
     long pages = 0, rss = 0;
-    f >> pages >> rss;
+    g >> pages >> rss;
     return static_cast<double>(rss) * 4096.0 / 1e6;
 }
 
@@ -70,6 +80,7 @@ Measure run_once(const std::string& config, const std::vector<std::string>& sets
 #else
     (void)threads;
 #endif
+    reset_peak_rss();
     PluginRegistry reg;
     reg.scan(PluginRegistry::default_dirs());
     Params root = Params::from_file(config);
@@ -83,7 +94,7 @@ Measure run_once(const std::string& config, const std::vector<std::string>& sets
     m.s = scene->advance_timed(steps);
     m.pss = m.s.particle_steps_per_second;
     m.wall = m.s.wall_seconds;
-    m.rss = rss_mb();
+    m.rss = peak_rss_mb();
     m.n = scene->particles().size();
     m.contacts = scene->pp_contacts().size() + scene->pw_contacts().size();
     std::size_t bp = 0;
@@ -265,7 +276,7 @@ int scenes(const std::vector<std::string>& args) {
         }
     fmt::print("\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
                "median [min-max] | ns/particle-step | ratio | neighbor % | kinematics % | "
-               "slots % | assemble % | other % | rebuilds | RSS MB | B/particle | B/contact |\n"
+               "slots % | assemble % | other % | rebuilds | peak RSS MB | B/particle | B/contact |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& name : names)
         for (const auto& [vn, vs] : variants)

@@ -268,7 +268,7 @@ def snapshot(f, k, res, out, kind, radius_hint):
     la, lr = frame_labels(p, k, res)
     ok = np.isfinite(x[:, 0])
     R = radius_hint or np.nanmax(np.hypot(x[ok, 0], x[ok, 1]) + r[ok])
-    fig, ax = plt.subplots(figsize=(7.5, 4.2) if kind == "axial" else (5.2, 5.2))
+    fig, ax = plt.subplots(figsize=(6.4, 5.4) if kind == "axial" else (5.2, 5.2))
     if kind == "axial":
         sel = ok & (np.abs(x[:, 0]) < 0.25 * R)
         order = np.argsort(x[sel, 0])  # back to front
