@@ -274,10 +274,11 @@ int scenes(const std::vector<std::string>& args) {
                     }
                 }
         }
-    fmt::print("\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
-               "median [min-max] | ns/particle-step | ratio | neighbor % | kinematics % | "
-               "slots % | assemble % | other % | rebuilds | peak RSS MB | B/particle | B/contact |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    fmt::print(
+        "\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
+        "median [min-max] | ns/particle-step | ratio | neighbor % | kinematics % | "
+        "slots % | assemble % | other % | rebuilds | peak RSS MB | B/particle | B/contact |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& name : names)
         for (const auto& [vn, vs] : variants)
             for (int t : threads) {
