@@ -1330,6 +1330,7 @@ RunSummary Scene::run() {
         }
     };
     const bool restarted = m.first_step > 0 || !m.restarted_from.empty();
+    info.first_step = m.step;
     if (!restarted) sample_due(true, false);
     const std::int64_t rebuild0 = m.eng.rebuilds, step0 = m.step;
     std::size_t maxc = 0;

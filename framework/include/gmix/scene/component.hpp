@@ -190,7 +190,8 @@ struct StepInfo {
     Real t = 0;
     Real dt = 0;
     Real t_end = 0;
-    double wall_seconds = 0; // since the time loop started
+    double wall_seconds = 0;     // since the time loop started
+    std::int64_t first_step = 0; // the step the time loop started at (> 0 after a restart)
 };
 
 /// Reads the common schedule keys of an observer: every (steps) or interval (s).

@@ -27,7 +27,9 @@ public:
         last_ = i.wall_seconds;
         const double frac =
             i.total_steps ? static_cast<double>(i.step) / static_cast<double>(i.total_steps) : 1.0;
-        const double rate = i.wall_seconds > 0 ? static_cast<double>(i.step) / i.wall_seconds : 0;
+        // steps per wall second of this process (a restarted run counts from its first step)
+        const double rate =
+            i.wall_seconds > 0 ? static_cast<double>(i.step - i.first_step) / i.wall_seconds : 0;
         const double eta = rate > 0 ? static_cast<double>(i.total_steps - i.step) / rate : 0;
         if (tty_) {
             const int w = 30;
