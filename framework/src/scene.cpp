@@ -1017,7 +1017,6 @@ RunSummary Scene::analyze() {
             }
         }
         // geometries to the frame's time (their motion is prescribed)
-        const std::int64_t prev = m.step;
         m.step = fr.step;
         m.t = fr.t;
         for (Geometry* g : m.moving)
@@ -1025,7 +1024,6 @@ RunSummary Scene::analyze() {
         info.step = m.step;
         info.t = m.t;
         info.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
-        (void)prev;
         for (auto& o : m.observers) {
             bool due = (m.step % o.every) == 0;
             if (m.step == 0) due = o.sched.at_start;

@@ -112,6 +112,9 @@ TrajectoryReader::TrajectoryReader(const std::string& path, const std::string& g
     }
     H5Gclose(par);
     impl_->read("/parameters/species_density", H5T_NATIVE_DOUBLE, species_density_);
+    // time-independent: read once (the writer fills a row when its particle first appears)
+    if (impl_->exists(g + "/mass") && !impl_->read(g + "/mass", H5T_NATIVE_DOUBLE, mass_))
+        mass_.clear();
 }
 
 TrajectoryReader::~TrajectoryReader() = default;
@@ -125,7 +128,7 @@ void TrajectoryReader::read(std::size_t k, TrajectoryFrame& f) const {
     const std::string g = "/particles/" + group_ + "/";
     const long fr = static_cast<long>(k);
     std::vector<std::int64_t> id, sp;
-    std::vector<Real> x, v, w, r, m;
+    std::vector<Real> x, v, w, r;
     bool ok = impl_->read(g + "id/value", H5T_NATIVE_INT64, id, fr, rows_) &&
               impl_->read(g + "position/value", H5T_NATIVE_DOUBLE, x, fr, 3 * rows_) &&
               impl_->read(g + "radius/value", H5T_NATIVE_DOUBLE, r, fr, rows_);
@@ -134,7 +137,7 @@ void TrajectoryReader::read(std::size_t k, TrajectoryFrame& f) const {
     if (ok && hw)
         ok = impl_->read(g + "angular_velocity/value", H5T_NATIVE_DOUBLE, w, fr, 3 * rows_);
     if (ok && hs) ok = impl_->read(g + "species/value", H5T_NATIVE_INT64, sp, fr, rows_);
-    const bool hm = impl_->exists(g + "mass") && impl_->read(g + "mass", H5T_NATIVE_DOUBLE, m);
+    const bool hm = mass_.size() == rows_;
     if (!ok) throw Error(fmt::format("'{}': cannot read frame {}", path_, k));
     f.step = steps_[k];
     f.t = times_[k];
@@ -153,7 +156,7 @@ void TrajectoryReader::read(std::size_t k, TrajectoryFrame& f) const {
         if (hw) f.omega.emplace_back(w[3 * q], w[3 * q + 1], w[3 * q + 2]);
         f.radius.push_back(r[q]);
         f.species.push_back(hs ? static_cast<std::int32_t>(sp[q]) : 0);
-        f.mass.push_back(hm ? m[q] : NAN);
+        f.mass.push_back(hm ? mass_[q] : NAN);
     }
 }
 

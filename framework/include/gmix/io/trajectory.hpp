@@ -45,7 +45,7 @@ private:
     std::string path_, group_;
     std::size_t rows_ = 0;
     std::vector<std::int64_t> steps_;
-    std::vector<Real> times_, species_density_;
+    std::vector<Real> times_, species_density_, mass_; // mass_: per row (empty: not stored)
     std::vector<std::string> species_names_;
     Real dt_ = 0;
 };
