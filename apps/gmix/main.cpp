@@ -249,8 +249,23 @@ int cmd_run(const Cli& cli, bool check_only) {
     if (s.first_step > 0)
         fmt::print("  continued from       step {} ({})\n", s.first_step, cli.restart);
     fmt::print("  neighbour rebuilds   {}\n", s.rebuilds);
-    fmt::print("  max overlap seen     {:.3g} R* (at the run-time checks)\n",
-               scene->max_overlap_ratio());
+    fmt::print("  max overlap seen     {:.3g} R* (every step)\n", scene->max_overlap_ratio());
+    for (const auto& q : scene->overlap_phases()) {
+        if (q.steps == 0) continue;
+        std::int64_t dw = 0;
+        std::string where;
+        for (std::size_t g = 0; g < q.deep_pw.size(); ++g) {
+            dw += q.deep_pw[g];
+            if (q.deep_pw[g] > 0)
+                where += fmt::format("{}{} {}", where.empty() ? "" : ", ",
+                                     scene->geometry_names()[g], q.deep_pw[g]);
+        }
+        fmt::print("    {:<18} max {:.3g} R* (pairs {:.3g}, walls {:.3g}); contacts over {} R*: "
+                   "{} pairs, {} walls{}\n",
+                   q.name, std::max(q.max_pp, q.max_pw), q.max_pp, q.max_pw,
+                   scene->overlap_count_above(), q.deep_pp, dw,
+                   where.empty() ? "" : " (" + where + ")");
+    }
     fmt::print("  contacts at end      {} particle-particle, {} particle-wall (max {})\n", npp, npw,
                s.max_contacts);
     std::string ph;

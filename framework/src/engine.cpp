@@ -452,6 +452,12 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
     const bool rot = P.has_rotation();
     const int T = par::max_threads();
     cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
+    tstats_.resize(static_cast<std::size_t>(T));
+    for (auto& q : tstats_) {
+        q.max_pp = q.max_pw = 0;
+        q.deep_pp = 0;
+        q.deep_pw.assign(G.size(), 0);
+    }
     // ---- particle-particle: pass 1 marks the overlapping candidates and ends contacts, pass 2
     // writes each overlapping one at its position in candidate order (independent of threads)
     {
@@ -480,6 +486,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 m += touch;
             }
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
+            OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
+            Real mx = 0; // kept local: no shared cache line written per contact
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pp_[c] = -1;
@@ -489,10 +497,18 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const std::size_t b = static_cast<std::size_t>(pp.j[c]);
                 const Vec3 d = P.x[a] - P.x[b];
                 const Real rs = P.radius[a] + P.radius[b];
-                pp.touching[c] = 1;
                 const Real dist = std::sqrt(d.squaredNorm());
                 const Vec3 nrm = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
                 const Real delta = rs - dist;
+                const Real rstar = P.radius[a] * P.radius[b] / rs;
+                const Real ratio = delta / rstar;
+                mx = std::max(mx, ratio);
+                std::uint8_t tf = pp.touching[c] | 1;
+                if (ratio > deep_ratio && !(tf & 2)) {
+                    tf |= 2;
+                    ++st.deep_pp;
+                }
+                pp.touching[c] = tf;
                 m_pp_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
                 B.j[w] = static_cast<Index>(b);
@@ -500,7 +516,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 B.pair[w] = P.species[a] * n_species + P.species[b];
                 B.normal[w] = nrm;
                 B.overlap[w] = delta;
-                B.rstar[w] = P.radius[a] * P.radius[b] / rs;
+                B.rstar[w] = rstar;
                 B.mstar[w] = P.mass[a] * P.mass[b] / (P.mass[a] + P.mass[b]);
                 Vec3 vc = P.v[a] - P.v[b];
                 if (rot) {
@@ -513,6 +529,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 split_velocity(B, w, vc, nrm);
                 ++w;
             }
+            st.max_pp = mx;
             if (fuse)
                 run_models(*fuse, B, false, dt, pp, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
@@ -572,6 +589,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 m += touch;
             }
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
+            OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
+            Real mx = 0; // kept local: no shared cache line written per contact
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pw_[c] = -1;
@@ -580,7 +599,14 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const std::size_t a = static_cast<std::size_t>(pw.i[c]);
                 const Index g = pw.j[c];
                 const Real delta = P.radius[a] - qd_[c];
-                pw.touching[c] = 1;
+                const Real ratio = delta / P.radius[a];
+                mx = std::max(mx, ratio);
+                std::uint8_t tf = pw.touching[c] | 1;
+                if (ratio > deep_ratio && !(tf & 2)) {
+                    tf |= 2;
+                    ++st.deep_pw[static_cast<std::size_t>(g)];
+                }
+                pw.touching[c] = tf;
                 const Vec3 nrm = qn_[c];
                 m_pw_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
@@ -600,10 +626,20 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 split_velocity(B, w, vc, nrm);
                 ++w;
             }
+            st.max_pw = mx;
             if (fuse)
                 run_models(*fuse, B, true, dt, pw, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
         B.n = cnt_[static_cast<std::size_t>(used)];
+    }
+    ostats_.max_pp = ostats_.max_pw = 0;
+    ostats_.deep_pp = 0;
+    ostats_.deep_pw.assign(G.size(), 0);
+    for (const auto& q : tstats_) {
+        ostats_.max_pp = std::max(ostats_.max_pp, q.max_pp);
+        ostats_.max_pw = std::max(ostats_.max_pw, q.max_pw);
+        ostats_.deep_pp += q.deep_pp;
+        for (std::size_t g = 0; g < G.size(); ++g) ostats_.deep_pw[g] += q.deep_pw[g];
     }
 }
 

@@ -57,6 +57,18 @@ public:
     BatchData pp_batch, pw_batch;
     const std::vector<WallLoads>& loads() const { return loads_; }
 
+    /// Overlaps of the last kinematics pass (every step): the largest delta / R* of each
+    /// family, and the contacts that became deeper than deep_ratio during it (each contact is
+    /// counted once in its lifetime: bit 2 of its touching flag remembers it), walls per
+    /// geometry. Independent of the thread count (a max and integer sums).
+    struct OverlapStats {
+        Real max_pp = 0, max_pw = 0;
+        std::int64_t deep_pp = 0;
+        std::vector<std::int64_t> deep_pw; // per geometry
+    };
+    Real deep_ratio = 0.3;
+    const OverlapStats& overlap_stats() const { return ostats_; }
+
     /// Checkpoint: the positions and times of the last builds and the rebuild counters; load()
     /// rebuilds the per-particle views of the restored candidate lists.
     void save(StateWriter& w) const;
@@ -97,6 +109,8 @@ private:
     std::vector<Real> qr_, qd_;
     std::vector<Index> qe_;
     std::vector<WallLoads> loads_;
+    OverlapStats ostats_;
+    std::vector<OverlapStats> tstats_; // per thread
 };
 
 /// Brute-force candidate pairs (tests): all (a, b), id_a < id_b, with gap < skin.

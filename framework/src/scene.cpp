@@ -134,7 +134,7 @@ struct Scene::Impl {
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
     std::string dt_check = "error";
-    Real min_steps = 8, warn_steps = 10;
+    Real min_steps = 8, warn_steps = 10, max_coupled_wdt = 1.0;
     Real rayleigh_fraction = 0; // > 0: dt from the Rayleigh time
     std::optional<Real> t_end_request;
     std::optional<std::int64_t> steps_request;
@@ -146,6 +146,9 @@ struct Scene::Impl {
     Real warn_overlap = 0.1, abort_overlap = 0.5, max_speed_factor = 20;
     Real max_overlap_seen = 0;
     std::int64_t overlap_warnings = 0;
+    std::vector<PhaseOverlap> phases;
+    std::size_t phase_now = 0;
+    void record_overlaps();
     void run_checks();
     void dump_state(const std::string& why) const;
     std::string report;
@@ -342,6 +345,9 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                                "fewest time steps that must resolve the shortest collision");
     m->warn_steps = T.get<Real>("warn_steps_per_collision", 10.0, gt(0),
                                 "warn when the shortest collision has fewer time steps");
+    m->max_coupled_wdt = T.get<Real>(
+        "max_coupled_omega_dt", 1.0, Bound{Bound::Kind::range, 1e-3, 2.0},
+        "largest omega dt of the coupled tangential/rolling/rotation mode (stability limit 2)");
     m->v_check = T.get<Real>("v_check", 1.0, gt(0),
                              "reference impact speed for the collision check (m/s); the fastest "
                              "wall speed is used when larger");
@@ -355,6 +361,38 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         m->max_speed_factor = K.get<Real>("max_speed_factor", 20.0, gt(1),
                                           "stop when a particle is faster than this multiple of "
                                           "max(v_check, fastest wall speed)");
+        m->eng.deep_ratio = K.get<Real>(
+            "count_above", 0.3, gt(0),
+            "count the contacts (once each) whose overlap / R* ever exceeds this, per phase");
+        Real from = 0;
+        for (Params q : K.list("phases", "named phases of the run for the overlap record, e.g. "
+                                         "[{name: filling, until: 1.0}, {name: production}]")) {
+            PhaseOverlap ph;
+            ph.name = q.get<std::string>("name", any(), "phase name");
+            const Real until = q.get<Real>("until", kInf, gt(0),
+                                           "the phase ends at this time (s); the last: the end");
+            if (q.describing()) continue;
+            if (ph.name.empty()) q.fail_key("name", "a phase needs a non-empty name");
+            for (const auto& o : m->phases)
+                if (o.name == ph.name) q.fail_key("name", "phase '" + ph.name + "' is named twice");
+            if (!m->phases.empty() && !std::isfinite(m->phases.back().t_to))
+                q.fail_key("until", "only the last phase may leave out 'until'");
+            if (until <= from)
+                q.fail_key("until", fmt::format("phases must follow each other in time: {} s is "
+                                                "not after the previous phase's end {} s",
+                                                until, from));
+            ph.t_from = from;
+            ph.t_to = until;
+            from = until;
+            m->phases.push_back(ph);
+        }
+        if (m->phases.empty() || std::isfinite(m->phases.back().t_to)) {
+            PhaseOverlap ph;
+            ph.name = m->phases.empty() ? "run" : "after";
+            ph.t_from = from;
+            ph.t_to = kInf;
+            m->phases.push_back(ph);
+        }
     }
 
     {
@@ -592,6 +630,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     for (const auto& [cm, nm] : m->models) {
         const TimeScales t = cm->time_scales(m->v_ref);
         ts.rayleigh = std::min(ts.rayleigh, t.rayleigh);
+        ts.coupled_omega = std::max(ts.coupled_omega, t.coupled_omega);
         if (t.collision < ts.collision) {
             ts.collision = t.collision;
             ts.overlap_ratio = t.overlap_ratio;
@@ -624,6 +663,11 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                             "overlap {:.3g} R*\n",
                             m->v_ref, m->v_check, m->fastest_wall(), ts.collision,
                             ts.collision / m->dt, m->min_steps, ts.overlap_ratio);
+        if (ts.coupled_omega > 0)
+            r += fmt::format("  coupled tangential/rolling/rotation mode at v_ref: omega dt = "
+                             "{:.3g} (stable below 2; error above time.max_coupled_omega_dt = "
+                             "{}, warning above 0.8 x that)\n",
+                             ts.coupled_omega * m->dt, m->max_coupled_wdt);
         const Real step_disp = m->v_ref * m->dt;
         if (!m->models.empty())
             r += fmt::format("  skin check: skin {:.4g} m, v_ref dt = {:.4g} m per step: a rebuild "
@@ -647,6 +691,26 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
                 "steps (< time.warn_steps_per_collision = {}): restitution and overlaps are a few "
                 "per cent off",
                 ts.collision, m->v_ref, spc, m->warn_steps));
+        }
+    }
+    if (ts.coupled_omega > 0) {
+        const Real wdt = ts.coupled_omega * m->dt;
+        if (wdt > m->max_coupled_wdt) {
+            const std::string msg = fmt::format(
+                "time.dt = {:.4g} s is too long for the coupled tangential/rolling/rotation mode "
+                "of the contacts (omega = {:.4g} rad/s at the peak overlap at {:.3g} m/s, faster "
+                "than the normal mode): omega dt = {:.3g} > time.max_coupled_omega_dt = {} "
+                "(velocity Verlet is unstable at 2): use time.dt <= {:.4g} s or set "
+                "time.dt_check: warn",
+                m->dt, ts.coupled_omega, m->v_ref, wdt, m->max_coupled_wdt,
+                m->max_coupled_wdt / ts.coupled_omega);
+            if (m->dt_check == "error") throw ConfigError(fmt::format("{}: {}", R.file(), msg));
+            m->warnings.push_back(msg);
+        } else if (wdt > 0.8 * m->max_coupled_wdt) {
+            m->warnings.push_back(fmt::format(
+                "the coupled tangential/rolling/rotation mode has omega dt = {:.3g} (> 0.8 x "
+                "time.max_coupled_omega_dt = {}): tangential forces are resolved coarsely",
+                wdt, m->max_coupled_wdt));
         }
     }
     if (ts.overlap_ratio > m->warn_overlap)
@@ -852,6 +916,7 @@ void Scene::Impl::step_once(PhaseTimes* ph) {
     t = static_cast<Real>(step) * dt;
     lap(Phase::move_geometry);
     compute_forces(true, ph); // times neighbor .. assemble itself
+    if (!models.empty()) record_overlaps();
     if (ph) last = clock::now();
     body_forces();
     lap(Phase::body_forces);
@@ -875,6 +940,21 @@ void Scene::Impl::check_finite() const {
                 P.id[a], what, step, t, dt));
         }
     }
+}
+
+void Scene::Impl::record_overlaps() {
+    const auto& o = eng.overlap_stats();
+    while (phase_now + 1 < phases.size() && t > phases[phase_now].t_to + 1e-12 * dt) ++phase_now;
+    PhaseOverlap& ph = phases[phase_now];
+    ++ph.steps;
+    ph.max_pp = std::max(ph.max_pp, o.max_pp);
+    ph.max_pw = std::max(ph.max_pw, o.max_pw);
+    ph.deep_pp += o.deep_pp;
+    ph.deep_pw.resize(o.deep_pw.size(), 0);
+    for (std::size_t g = 0; g < o.deep_pw.size(); ++g) ph.deep_pw[g] += o.deep_pw[g];
+    const Real mx = std::max(o.max_pp, o.max_pw);
+    max_overlap_seen = std::max(max_overlap_seen, mx);
+    if (mx > abort_overlap) run_checks(); // names the contact and stops
 }
 
 void Scene::Impl::run_checks() {
@@ -952,6 +1032,14 @@ void Scene::Impl::dump_state(const std::string& why) const {
 
 Real Scene::max_overlap_ratio() const {
     return impl_->max_overlap_seen;
+}
+
+const std::vector<PhaseOverlap>& Scene::overlap_phases() const {
+    return impl_->phases;
+}
+
+Real Scene::overlap_count_above() const {
+    return impl_->eng.deep_ratio;
 }
 
 // ---- offline analysis ------------------------------------------------------------------------
@@ -1104,6 +1192,16 @@ StateMap Scene::Impl::state_map() const {
     w.put_int("scene/inserted_total", static_cast<std::int64_t>(inserted_total));
     w.put_real("scene/max_overlap_seen", max_overlap_seen);
     w.put_int("scene/overlap_warnings", overlap_warnings);
+    {
+        std::vector<Real> ph;
+        for (const auto& q : phases) {
+            ph.insert(ph.end(), {static_cast<Real>(q.steps), q.max_pp, q.max_pw,
+                                 static_cast<Real>(q.deep_pp)});
+            for (std::size_t g = 0; g < geoms.size(); ++g)
+                ph.push_back(g < q.deep_pw.size() ? static_cast<Real>(q.deep_pw[g]) : 0);
+        }
+        w.put("scene/phase_overlaps", ph);
+    }
     w.put_int("scene/sorts", sorts);
     {
         StateWriter s = w.sub("particles");
@@ -1200,6 +1298,24 @@ void Scene::load_checkpoint(const std::string& path, bool force) {
         m.inserted_total = static_cast<std::size_t>(r.integer("scene/inserted_total"));
         m.max_overlap_seen = r.real("scene/max_overlap_seen");
         m.overlap_warnings = r.integer("scene/overlap_warnings");
+        {
+            const std::vector<Real> ph = r.reals("scene/phase_overlaps");
+            const std::size_t w = 4 + m.geoms.size();
+            if (ph.size() != w * m.phases.size())
+                r.fail("scene/phase_overlaps", "does not match the configuration's phases");
+            for (std::size_t k = 0; k < m.phases.size(); ++k) {
+                auto& q = m.phases[k];
+                const Real* v = ph.data() + k * w;
+                q.steps = static_cast<std::int64_t>(v[0]);
+                q.max_pp = v[1];
+                q.max_pw = v[2];
+                q.deep_pp = static_cast<std::int64_t>(v[3]);
+                q.deep_pw.assign(m.geoms.size(), 0);
+                for (std::size_t g = 0; g < m.geoms.size(); ++g)
+                    q.deep_pw[g] = static_cast<std::int64_t>(v[4 + g]);
+                if (q.steps > 0) m.phase_now = k;
+            }
+        }
         m.sorts = r.integer("scene/sorts");
         m.P.load(r.sub("particles"));
         m.pp.load(r.sub("contacts/pp"));
@@ -1419,6 +1535,27 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.attr("/run", "wall_seconds", s.wall_seconds);
     sink.attr("/run", "particle_steps_per_second", s.particle_steps_per_second);
     sink.attr("/run", "neighbor_rebuilds", static_cast<Real>(s.rebuilds));
+    sink.attr("/run", "max_overlap", max_overlap_seen);
+    sink.attr("/run/overlap", "count_above", eng.deep_ratio);
+    sink.attr("/run/overlap", "units",
+              std::string("max_*: overlap / R*; deep_*: contacts whose overlap ever exceeded "
+                          "count_above R* (each counted once); t_from, t_to: s"));
+    for (const auto& q : phases) {
+        const std::string g = "/run/overlap/" + q.name;
+        sink.attr(g, "t_from", q.t_from);
+        sink.attr(g, "t_to", std::isfinite(q.t_to) ? q.t_to : t_end);
+        sink.attr(g, "steps", static_cast<Real>(q.steps));
+        sink.attr(g, "max_pp", q.max_pp);
+        sink.attr(g, "max_pw", q.max_pw);
+        sink.attr(g, "max", std::max(q.max_pp, q.max_pw));
+        sink.attr(g, "deep_pp", static_cast<Real>(q.deep_pp));
+        Real dw = 0;
+        for (std::size_t k = 0; k < q.deep_pw.size(); ++k) {
+            sink.attr(g, "deep_pw_" + geom_names[k], static_cast<Real>(q.deep_pw[k]));
+            dw += static_cast<Real>(q.deep_pw[k]);
+        }
+        sink.attr(g, "deep_pw", dw);
+    }
     for (int p = 0; p < static_cast<int>(Phase::count); ++p)
         sink.attr("/run/phase_seconds", phase_name(static_cast<Phase>(p)),
                   s.phase_seconds[static_cast<std::size_t>(p)]);

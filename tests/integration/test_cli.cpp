@@ -2,6 +2,7 @@
 // a run writes results.h5 and resolved.yaml; an existing results file is never corrupted.
 #include <doctest/doctest.h>
 
+#include <gmix/core/version.hpp>
 #include <gmix/io/result_sink.hpp>
 
 #include <cstdio>
@@ -94,7 +95,7 @@ TEST_CASE("a good config runs and writes results and the resolved config") {
     CHECK(t.size() == 31); // steps 0, 10, ..., 300
     CHECK(gmix::read_string(out + "/results.h5", "/provenance/config")
               .find("linear_spring_dashpot") != std::string::npos);
-    CHECK(gmix::read_attr_string(out + "/results.h5", "/", "gmix_version") == "0.2.0");
+    CHECK(gmix::read_attr_string(out + "/results.h5", "/", "gmix_version") == GMIX_VERSION_STRING);
     CHECK(gmix::read_string(out + "/results.h5", "/composition").find("lsd_tangential_spring") !=
           std::string::npos);
     // the resolved config runs again to the same end

@@ -183,21 +183,129 @@ TEST_CASE("Chung & Ooi 3: restitution in = out for the damped Hertz law, pp and 
     CHECK(std::fabs(r.e_eff - 0.551) < 0.005);
 }
 
-TEST_CASE("Chung & Ooi 4 and gross sliding: oblique impact on a plane, rebound tangential velocity "
-          "and spin") {
-    // tan(theta) > 7 mu (1 + e) / 2: sliding throughout, v't = vt - mu (1 + e) vn, w' = 5 mu (1 +
-    // e) vn / (2 R)
+namespace {
+/// An oblique impact on the plane y = 0 with the friction impulses the code delivers: the
+/// tangential and compressive-normal impulses per unit mass, and the overlap weighted by the
+/// tangential force (the contact point, hence the lever R - delta/2, the code uses).
+struct Oblique {
+    Real vt_out = 0, w_out = 0, e_eff = 0, jn_plus = 0, jt = 0, delta_ft = 0, ke_ratio = 0;
+};
+Oblique oblique(const std::string& yaml, Real R, Real vn, Real w0 = 0) {
+    testing::Harness h(yaml);
+    auto& P = h.particles();
+    P.omega[0] = Vec3(0, 0, w0);
+    const Real m = P.mass[0], dt = h.scene->dt();
+    const Real ke0 = 0.5 * m * P.v[0].squaredNorm() + 0.5 * P.inertia[0] * P.omega[0].squaredNorm();
+    Oblique o;
+    bool touched = false;
+    Real wsum = 0;
+    for (int s = 0; s < 2000000; ++s) {
+        h.scene->advance(1);
+        const Real gap = P.x[0].y() - R;
+        if (gap < 0) {
+            touched = true;
+            o.jn_plus += std::max<Real>(P.f[0].y(), 0) * dt / m;
+            o.jt += -P.f[0].x() * dt / m;
+            o.delta_ft += std::fabs(P.f[0].x()) * (-gap);
+            wsum += std::fabs(P.f[0].x());
+        } else if (touched) {
+            break;
+        }
+    }
+    REQUIRE(touched);
+    o.delta_ft = wsum > 0 ? o.delta_ft / wsum : 0;
+    o.vt_out = P.v[0].x();
+    o.w_out = P.omega[0].z();
+    o.e_eff = P.v[0].y() / vn;
+    o.ke_ratio =
+        (0.5 * m * P.v[0].squaredNorm() + 0.5 * P.inertia[0] * P.omega[0].squaredNorm()) / ke0;
+    return o;
+}
+} // namespace
+
+TEST_CASE("gross sliding with the default friction: the whole Coulomb impulse, at several angles "
+          "and mu") {
+    // A sphere (R = 1.35 mm, rho = 640) hits a plane; unclamped Hertz (E = 1.325e6 Pa, kappa = 1,
+    // e = 0.5) and mindlin with every key at its default except mu_s. Sliding throughout
+    // (tan theta > 7 mu (1 + e) / 2), so Coulomb's law gives dv_t = mu J_n / m and dw = 5 mu J_n
+    // / (2 m R) for a lever R. J_n is the compressive normal impulse: the cap is mu max(F_n, 0),
+    // and the unclamped damped Hertz law ends with a short tensile tail (F_n < 0), so J_n exceeds
+    // the net (1 + e) m v_n of rigid-body theory by a few per cent (measured and printed). The
+    // code's lever is R - delta/2 (the contact point in the middle of the overlap), so the spin
+    // is compared with the value for that lever at the tangential-force-weighted overlap.
+    const Real R = 1.35e-3, rho = 640, E = 1.325e6;
+    const Real es = E / (2 * (1 - 0.25 * 0.25));
+    const std::string hz =
+        fmt::format("  - {{model: hertz, E: {}, stiffness_scale: 1, restitution: 0.5}}", E);
+    struct Case {
+        Real mu, vn, vt;
+    };
+    std::vector<Case> cases{{0.3, 0.5, 2.0}}; // the case of the bug report: tan theta = 4
+    for (Real mu : {0.1, 0.3, 0.8})
+        for (Real k : {1.5, 3.0, 8.0}) {
+            const Real tan_theta = k * 3.5 * mu * 1.5, v = 1.0;
+            cases.push_back({mu, v / std::sqrt(1 + tan_theta * tan_theta),
+                             v * tan_theta / std::sqrt(1 + tan_theta * tan_theta)});
+        }
+    for (const auto& c : cases) {
+        const Real vmax = std::hypot(c.vn, c.vt);
+        const Real dt = t_hertz(mass(R, rho), R, es, c.vn) / 400;
+        const std::string contact = hz + fmt::format("\n  - {{model: mindlin, mu_s: {}}}", c.mu);
+        const auto o = oblique(scene(dt, {{Vec3(0, R + 1e-7, 0), Vec3(c.vt, -c.vn, 0), R}}, contact,
+                                     kPlane, Vec3::Zero(), rho, std::max(c.vn, vmax / 15)),
+                               R, c.vn);
+        const Real dvt_rigid = c.mu * (1 + o.e_eff) * c.vn; // net normal impulse
+        const Real dvt_coulomb = c.mu * o.jn_plus;          // compressive normal impulse
+        const Real dvt = c.vt - o.vt_out;
+        const Real w_lever = -5 * dvt_coulomb * (R - 0.5 * o.delta_ft) / (2 * R * R);
+        INFO("mu " << c.mu << ", vn " << c.vn << ", vt " << c.vt);
+        MESSAGE(fmt::format("gross sliding mu = {}, tan theta = {:.3f}: dv_t / (mu J_n+ / m) = "
+                            "{:.5f}, dv_t / (mu (1 + e) v_n) = {:.5f} (tensile tail {:.2f} % of "
+                            "the net normal impulse), e = {:.4f}, w' / (lever R - delta/2 at "
+                            "delta = {:.3g} R) = {:.5f}",
+                            c.mu, c.vt / c.vn, dvt / dvt_coulomb, dvt / dvt_rigid,
+                            100 * (o.jn_plus / ((1 + o.e_eff) * c.vn) - 1), o.e_eff, o.delta_ft / R,
+                            o.w_out / w_lever));
+        CHECK(o.e_eff == doctest::Approx(0.5).epsilon(0.005));
+        CHECK(dvt == doctest::Approx(dvt_coulomb).epsilon(0.005));
+        CHECK(o.w_out == doctest::Approx(w_lever).epsilon(0.005));
+        CHECK(o.jn_plus >= (1 + o.e_eff) * c.vn); // the tail only adds compressive impulse
+        CHECK(o.jn_plus <= 1.05 * (1 + o.e_eff) * c.vn);
+    }
+}
+
+TEST_CASE("the previous scheme (coulomb_test: total) delivers less than the Coulomb impulse") {
+    // Kept selectable for comparison: the reset stores the dashpot force in the spring. Clamped
+    // normal law (no tensile tail), R = 1 mm, kappa = 1e-3, 0.1 m/s at tan theta = 3.
+    const Real R = 1e-3, v = 0.1, mu = 0.3, tan_theta = 3.0;
+    const Real vn = v / std::sqrt(1 + tan_theta * tan_theta), vt = vn * tan_theta;
+    const Real dt = t_hertz(mass(R), R, estar_default(1e-3), v) / 400;
+    for (const char* test : {"spring", "total"}) {
+        const std::string contact =
+            hertz(0.5, 1e-3, true) +
+            fmt::format("\n  - {{model: mindlin, mu_s: {}, coulomb_test: {}}}", mu, test);
+        const auto o = oblique(
+            scene(dt, {{Vec3(0, R + 1e-6, 0), Vec3(vt, -vn, 0), R}}, contact, kPlane), R, vn);
+        const Real ratio = (vt - o.vt_out) / (mu * o.jn_plus);
+        MESSAGE(fmt::format("coulomb_test {}, tan theta = 3: tangential impulse = {:.4f} x mu J_n",
+                            test, ratio));
+        CHECK(ratio <= 1.0 + 1e-9); // never more than Coulomb allows
+        if (std::string(test) == "total")
+            CHECK(ratio < 0.9);
+        else
+            CHECK(ratio > 0.995);
+    }
+}
+
+TEST_CASE(
+    "Chung & Ooi 4 variants: clamped normal law, spring test and total test without dashpot") {
     const Real R = 1e-3, v = 0.1, mu = 0.3;
     const Real dt = t_hertz(mass(R), R, estar_default(1e-3), v) / 400;
-    // The analytic limit holds for the spring Coulomb test, and for the total test without the
-    // tangential dashpot. With the default (total test + dashpot) the spring reset stores the
-    // dashpot force, which the growing Mindlin stiffness then amplifies: see docs/validation.md.
     for (const char* variant :
          {"coulomb_test: spring", "coulomb_test: total, tangential_damping: false"}) {
         const std::string c = hertz(0.5, 1e-3, true) +
                               fmt::format("\n  - {{model: mindlin, mu_s: 0.3, {}}}", variant);
-        for (Real tan_theta :
-             {4.0, 6.0, 10.0}) { // well inside gross sliding (> 3.5 mu (1 + e) = 1.6)
+        for (Real tan_theta : {4.0, 6.0, 10.0}) {
             const Real vn = v / std::sqrt(1 + tan_theta * tan_theta), vt = vn * tan_theta;
             const auto r = run_impact(
                 scene(dt, {{Vec3(0, R + 1e-6, 0), Vec3(vt, -vn, 0), R}}, c, kPlane), true, R, vn);
@@ -212,28 +320,121 @@ TEST_CASE("Chung & Ooi 4 and gross sliding: oblique impact on a plane, rebound t
             CHECK(r.w_out == doctest::Approx(w_exp).epsilon(0.01));
         }
     }
-    const std::string c = hertz(0.5, 1e-3, true) + "\n  - {model: mindlin, mu_s: 0.3}";
-    {
-        // the default: report the tangential impulse relative to the gross-sliding value
-        const Real tan_theta = 3.0, vn = v / std::sqrt(1 + tan_theta * tan_theta),
-                   vt = vn * tan_theta;
-        const auto r = run_impact(
-            scene(dt, {{Vec3(0, R + 1e-6, 0), Vec3(vt, -vn, 0), R}}, c, kPlane), true, R, vn);
-        const Real ratio = (vt - r.vt_out) / (mu * (1 + r.e_eff) * vn);
-        MESSAGE(fmt::format("oblique (default: total test + tangential dashpot) tan(theta) = 3: "
-                            "tangential impulse = {:.3f} x mu x normal impulse",
-                            ratio));
-        CHECK(ratio <= 1.0 + 1e-9); // never more than Coulomb allows
-    }
     // small angles stick at least part of the time: less tangential impulse than gross sliding
-    {
-        const Real tan_theta = 0.3, vn = v / std::sqrt(1 + tan_theta * tan_theta),
-                   vt = vn * tan_theta;
-        const auto r = run_impact(
-            scene(dt, {{Vec3(0, R + 1e-6, 0), Vec3(vt, -vn, 0), R}}, c, kPlane), true, R, vn);
-        CHECK(vt - r.vt_out < mu * (1 + r.e_eff) * vn);
-        CHECK(r.ke_ratio < 1);
+    const std::string c = hertz(0.5, 1e-3, true) + "\n  - {model: mindlin, mu_s: 0.3}";
+    const Real tan_theta = 0.3, vn = v / std::sqrt(1 + tan_theta * tan_theta), vt = vn * tan_theta;
+    const auto r = run_impact(scene(dt, {{Vec3(0, R + 1e-6, 0), Vec3(vt, -vn, 0), R}}, c, kPlane),
+                              true, R, vn);
+    CHECK(vt - r.vt_out < mu * (1 + r.e_eff) * vn);
+    CHECK(r.ke_ratio < 1);
+}
+
+TEST_CASE("a rolling impact reaches the rolling cap mu_r R* integral(F_n) dt") {
+    // A spinning sphere (spin axis in the plane) drops onto the plane with no sliding friction
+    // (no mindlin), so only the rolling torque changes its spin: with the default spring test
+    // the torque sits at the cap mu_r R* max(F_n, 0) throughout, R* = R on a wall.
+    const Real R = 1.35e-3, rho = 640, E = 1.325e6, es = E / (2 * (1 - 0.25 * 0.25));
+    const Real vn = 0.5, w0 = 1000;
+    const Real dt = t_hertz(mass(R, rho), R, es, vn) / 400;
+    for (Real mur : {0.05, 0.1, 0.4}) {
+        const std::string contact = fmt::format(
+            "  - {{model: hertz, E: {}, stiffness_scale: 1, restitution: 0.5}}\n  - {{model: "
+            "rolling, mu_r: {}}}",
+            E, mur);
+        testing::Harness h(scene(dt, {{Vec3(0, R + 1e-7, 0), Vec3(0, -vn, 0), R}}, contact, kPlane,
+                                 Vec3::Zero(), rho, 2.0));
+        auto& P = h.particles();
+        P.omega[0] = Vec3(0, 0, w0);
+        Real jn = 0;
+        bool touched = false;
+        for (int s = 0; s < 2000000; ++s) {
+            h.scene->advance(1);
+            if (P.x[0].y() < R) {
+                touched = true;
+                jn += std::max<Real>(P.f[0].y(), 0) * h.scene->dt();
+            } else if (touched) {
+                break;
+            }
+        }
+        REQUIRE(touched);
+        const Real dw_cap = mur * R * jn / P.inertia[0];
+        const Real dw = w0 - P.omega[0].z();
+        MESSAGE(
+            fmt::format("rolling impact mu_r = {}: dw = {:.5g} rad/s, cap {:.5g} (ratio {:.5f})",
+                        mur, dw, dw_cap, dw / dw_cap));
+        CHECK(dw == doctest::Approx(dw_cap).epsilon(0.01));
+        CHECK(P.v[0].x() == doctest::Approx(0.0)); // no sliding friction: no tangential force
     }
+}
+
+TEST_CASE("time-step advisor: the coupled tangential/rolling/rotation mode is checked, and its "
+          "frequency matches the closed form") {
+    // material_E_nu: G = E / (2 (1 + nu)), so 8 G* / k_n = 4 G* / E* = 2 (1 - nu) / (2 - nu);
+    // a stiff tangential spring (c_t = 2.5) makes the coupled mode the binding one. A sphere on a
+    // wall couples translation, spin and the rolling spring: omega^2 = lambda_max(M^-1 K) with
+    // M = diag(m, 2m/5) in (x, R theta), K = [[k_t, k_t], [k_t, k_t + k_r]], k_r = 8 G* sqrt(R
+    // delta), k_t = c_t k_r, at the peak overlap of the reference collision on the wall.
+    const Real R = 1e-3, v = 1.0, kappa = 1e-3, nu = 0.25, E = 1.325e9;
+    const Real es = kappa * E / (2 * (1 - nu * nu));
+    const Real g = E / (2 * (1 + nu)), gs = kappa * g / (2 * (2 - nu));
+    const Real m = mass(R);
+    const Real th_wall = t_hertz(m, R, es, v), dm = d_max(m, R, es, v);
+    const Real ct = 2.5;
+    const Real kn = 2 * es * std::sqrt(R * dm), kr = 8 * gs * std::sqrt(R * dm), kt = ct * kr;
+    const Real a = kt / m, b = kt / m, c = 2.5 * kt / m, d = 2.5 * (kt + kr) / m;
+    const Real w_wall =
+        std::sqrt(0.5 * (a + d + std::sqrt((a + d) * (a + d) - 4 * (a * d - b * c))));
+    // two equal spheres (m* = m/2, R* = R/2): the slip mode, relative sliding with both spins,
+    // has omega^2 = k_t (1/m* + 2 R^2 / I) = 7 k_t / m
+    const Real dm_p = d_max(0.5 * m, 0.5 * R, es, v);
+    const Real kt_p = ct * 8 * gs * std::sqrt(0.5 * R * dm_p);
+    const Real kn_p = 2 * es * std::sqrt(0.5 * R * dm_p);
+    const Real w_pair = std::sqrt(7 * kt_p / m);
+    const Real w_exp = std::max(w_wall, w_pair);
+    MESSAGE(fmt::format("coupled mode: on a wall omega = {:.5g} rad/s = {:.3f} x the normal omega "
+                        "at peak overlap; pair slip mode {:.5g} rad/s = {:.3f} x",
+                        w_wall, w_wall / std::sqrt(kn / m), w_pair,
+                        w_pair / std::sqrt(kn_p / (0.5 * m))));
+    const std::string contact = fmt::format(
+        "  - {{model: hertz, moduli_mode: material_E_nu, stiffness_scale: {}}}\n  - {{model: "
+        "mindlin, tangential_stiffness_factor: {}}}\n  - {{model: rolling}}",
+        kappa, ct);
+    const std::string fused = fmt::format(
+        "  - {{model: hertz_mindlin_rolling, moduli_mode: material_E_nu, stiffness_scale: {}, "
+        "tangential_stiffness_factor: {}}}",
+        kappa, ct);
+    // the pair collision is the shorter one; 8.5 steps on it pass the normal check (>= 8)
+    const Real th_pair = t_hertz(0.5 * m, 0.5 * R, es, v);
+    const Real dt_ok_normal = th_pair / 8.5;
+    for (const auto& c_yaml : {contact, fused}) {
+        auto yaml = [&](Real dt, const std::string& extra) {
+            return scene(dt, {{Vec3(0, 0.01, 0), Vec3::Zero(), R}}, c_yaml,
+                         std::string(kPlane) + extra);
+        };
+        // omega dt above the limit: an error naming the mode, although the normal mode passes
+        const Real wdt = w_exp * dt_ok_normal;
+        INFO("omega dt at 8.5 steps per collision: " << wdt);
+        CHECK(wdt > 1.0);
+        bool threw = false;
+        try {
+            testing::Harness h(yaml(dt_ok_normal, ""));
+        } catch (const ConfigError& e) {
+            threw = std::string(e.what()).find("coupled tangential/rolling/rotation") !=
+                    std::string::npos;
+        }
+        CHECK(threw);
+        // the advisor's omega equals the closed form: the limit moves the boundary exactly
+        testing::Harness ok(yaml(0.99 / w_exp, ""));
+        CHECK(ok.scene->dt() == doctest::Approx(0.99 / w_exp));
+        bool threw2 = false;
+        try {
+            testing::Harness h(yaml(1.01 / w_exp, ""));
+        } catch (const ConfigError&) {
+            threw2 = true;
+        }
+        CHECK(threw2);
+    }
+    (void)th_wall;
 }
 
 namespace {

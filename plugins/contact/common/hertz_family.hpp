@@ -187,10 +187,16 @@ inline Real beta_of(Real e) {
 struct MindlinConfig {
     Real mu = 0.8, ct = 1.0;
     bool damping = true;
-    bool total_test = true;
+    bool total_test = false;
     bool rescale = true;
     std::vector<PairOverride> pairs;
 };
+
+inline const char* kCoulombDoc =
+    "spring: the spring force alone is compared with mu max(F_n, 0), the dashpot is dropped "
+    "while sliding and the spring keeps the elastic part xi = -F/k (LIGGGHTS, MercuryDPM); "
+    "total: the trial spring + dashpot force is compared with mu |F_n| and the spring is reset "
+    "to -(F + gamma v)/k (stores the dashpot force; delivers less than the Coulomb impulse)";
 
 inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
     MindlinConfig c;
@@ -198,9 +204,7 @@ inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
     c.ct = p.get<Real>("tangential_stiffness_factor", 1.0, gt(0),
                        "c_t on the spring 8 G* sqrt(R* delta) (MercuryDPM Mindlin: 2/3)");
     c.damping = p.get<bool>("tangential_damping", true, any(), "tangential dashpot");
-    c.total_test =
-        p.choice("coulomb_test", "total", {"total", "spring"},
-                 "Coulomb test on the total trial force, or on the spring only") == "total";
+    c.total_test = p.choice("coulomb_test", "spring", {"spring", "total"}, kCoulombDoc) == "total";
     c.rescale = p.choice("history_rotation", "project_rescale", {"project_rescale", "project"},
                          "spring update into the current tangent plane") == "project_rescale";
     if (with_pairs) c.pairs = parse_pairs(p, {kMuKey});
@@ -210,15 +214,22 @@ inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
 struct RollingConfig {
     Real mu_r = 0.4, fr = 1.0;
     bool two_rstar = false;
+    bool total_test = false;
     std::vector<PairOverride> pairs;
 };
 
-inline RollingConfig parse_rolling(Params& p, bool with_pairs = true) {
+/// The rolling law's keys. prefix is "" in the rolling plugin and "rolling_" where the keys
+/// share a block with mindlin's (the fused law), so that both Coulomb tests can be chosen.
+inline RollingConfig parse_rolling(Params& p, bool with_pairs = true, bool fused = false) {
     RollingConfig c;
     c.mu_r = p.get<Real>("mu_r", 0.4, ge(0), "rolling friction coefficient");
     c.fr = p.get<Real>("rolling_damping_factor", 1.0, ge(0), "f_r on the rolling dashpot (0: off)");
     c.two_rstar = p.choice("rolling_lever", "Rstar", {"Rstar", "2Rstar"},
                            "rolling lever: R* (MercuryDPM since 2021) or 2 R*") == "2Rstar";
+    c.total_test =
+        p.choice(fused ? "rolling_coulomb_test" : "coulomb_test", "spring", {"spring", "total"},
+                 "the rolling cap mu_r max(F_n, 0) on the spring alone (spring) or "
+                 "on spring + dashpot with the reset storing the dashpot (total)") == "total";
     if (with_pairs) c.pairs = parse_pairs(p, {kMuRKey});
     return c;
 }
@@ -250,41 +261,49 @@ inline void rotate_into_plane(Vec3& xi, const Vec3& n, bool rescale) {
     }
 }
 
-/// Tangential force (section 4) on i; updates the spring xi.
+/// A history spring k xi with a dashpot gamma v under the Coulomb bound mu F_n; the force on i.
+/// spring test (default): cap mu max(F_n, 0) on the spring force alone; while sliding the
+/// dashpot is dropped and xi = -F/k; while sticking the total is clipped to the cap with the
+/// spring untouched. total test: cap mu |F_n| on spring + dashpot, reset xi = -(F + gamma v)/k.
+inline Vec3 coulomb_spring(bool total, Real k, Real gamma, Real mu, Real fn, Vec3& xi,
+                           const Vec3& v) {
+    if (total) {
+        const Real cap = mu * std::fabs(fn);
+        Vec3 f = -k * xi - gamma * v;
+        const Real fl = f.norm();
+        if (fl > cap) {
+            f *= cap / fl;
+            xi = -(f + gamma * v) / k;
+        }
+        return f;
+    }
+    const Real cap = mu * std::max<Real>(fn, 0);
+    const Real fs = k * xi.norm();
+    if (fs > cap) {
+        xi *= cap / fs;
+        return -k * xi;
+    }
+    Vec3 f = -k * xi - gamma * v;
+    const Real fl = f.norm();
+    if (fl > cap) f *= cap / fl;
+    return f;
+}
+
+/// Tangential force on i; updates the spring xi.
 inline Vec3 mindlin_force(const MindlinConfig& c, Real mu, Real Gstar, Real beta, Vec3& xi,
                           const Vec3& n, const Vec3& vt, Real s, Real mstar, Real fn, Real dt) {
     const Real st = 8 * Gstar * s;
     rotate_into_plane(xi, n, c.rescale);
     xi += vt * dt;
-    const Real cap = mu * std::fabs(fn);
     if (st <= 0 || fn == 0) {
         xi.setZero();
         return Vec3::Zero();
     }
     const Real gt = c.damping ? -kDampPrefactor * beta * std::sqrt(st * mstar) : 0.0;
-    const Real k = c.ct * st;
-    if (c.total_test) {
-        Vec3 f = -k * xi - gt * vt;
-        const Real fl = f.norm();
-        if (fl > cap) {
-            f *= cap / fl;
-            xi = -(f + gt * vt) / k;
-        }
-        return f;
-    }
-    // spring test (LIGGGHTS / MercuryDPM Mindlin): compare the spring force only
-    const Real fs = k * xi.norm();
-    if (fs > cap) {
-        xi *= cap / fs;
-        return -k * xi; // dashpot dropped while sliding
-    }
-    Vec3 f = -k * xi - gt * vt;
-    const Real fl = f.norm();
-    if (fl > cap) f *= cap / fl; // clip the sticking total, spring untouched
-    return f;
+    return coulomb_spring(c.total_test, c.ct * st, gt, mu, fn, xi, vt);
 }
 
-/// Rolling resistance (section 5): the torque on i (-torque on j); updates xi_r.
+/// Rolling resistance: the torque on i (-torque on j); updates xi_r.
 inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real beta, Vec3& xr,
                            const Vec3& n, const Vec3& wrel, Real rstar, Real s, Real mstar, Real fn,
                            Real dt) {
@@ -298,14 +317,28 @@ inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real b
         return Vec3::Zero();
     }
     const Real gr = c.fr * (-kDampPrefactor * beta) * std::sqrt(kr * mstar);
-    Vec3 f = -kr * xr - gr * vr;
-    const Real cap = mu_r * std::fabs(fn);
-    const Real fl = f.norm();
-    if (fl > cap) {
-        f *= cap / fl;
-        xr = -(f + gr * vr) / kr;
-    }
+    const Vec3 f = coulomb_spring(c.total_test, kr, gr, mu_r, fn, xr, vr);
     return lever * n.cross(f);
+}
+
+// ---------------------------------------------------------------------------- coupled modes
+
+/// Frequency of the fastest coupled tangential-rolling-rotation mode over that of the normal
+/// mode, for stiffnesses k_t = kt k_n and k_r = kr k_n (all three scale with sqrt(R* delta), so
+/// the ratio does not depend on the overlap); lever2 = (rolling lever / R*)^2. Solid spheres
+/// (I = 2/5 m R^2). Wall: translation x and rolling y = R theta, M = diag(m, 2m/5), K = [[k_t,
+/// k_t], [k_t, k_t + lever2 k_r]] against k_n / m. Equal pair (R* = R/2, m* = m/2): the slip
+/// mode (relative translation and both spins) has omega^2 = 7 k_t / m, the counter-rotation
+/// mode 5/4 lever2 k_r / m, against the normal 2 k_n / m.
+inline Real coupled_ratio(Real kt, Real kr, Real lever2, bool wall) {
+    if (wall) {
+        const Real a = kt, b = kt, c = 2.5 * kt, d = 2.5 * (kt + lever2 * kr); // M^-1 K / k_n m
+        const Real tr = a + d, det = a * d - b * c;
+        const Real lmax = 0.5 * (tr + std::sqrt(std::max<Real>(0, tr * tr - 4 * det)));
+        return std::sqrt(lmax);
+    }
+    const Real slip = 7 * kt, roll = 1.25 * lever2 * kr; // times k_n / m
+    return std::sqrt(std::max(slip, roll) / 2);
 }
 
 // ---------------------------------------------------------------------------- bound data
@@ -316,8 +349,12 @@ struct HertzBound {
     std::vector<Material> mats;
     /// Rayleigh time of the smallest particle each species can have, and the Hertz collision of
     /// the lightest possible pair (and lightest particle on each wall) at speed v.
+    /// kt, kr: tangential and rolling stiffness factors per pair (k_t = kt 8 G* sqrt(R* delta),
+    /// k_r = kr 8 G* sqrt(R* delta); empty: no such spring), lever2 = (rolling lever / R*)^2.
     TimeScales scales(const std::vector<Real>& r_min, const std::vector<Species>& sp,
-                      const std::string& mode, const std::vector<int>& wall_species, Real v) const {
+                      const std::string& mode, const std::vector<int>& wall_species, Real v,
+                      const std::vector<Real>& kt = {}, const std::vector<Real>& kr = {},
+                      Real lever2 = 1) const {
         TimeScales t;
         const std::size_t ns = sp.size();
         std::size_t lightest = ns;
@@ -336,9 +373,23 @@ struct HertzBound {
         }
         if (lightest == ns) return t;
         const Real R = r_min[lightest];
-        auto hertz = [&](Real ms, Real rs, Real es, const char* what) {
+        std::string coupled_what;
+        Real coupled_ratio_seen = 0;
+        auto hertz = [&](Real ms, Real rs, Real es, const char* what, std::size_t q, bool wall) {
             const Real th = 2.868 * std::pow(ms * ms / (rs * es * es * v), 0.2);
             const Real dm = std::pow(15 * ms * v * v / (16 * es * std::sqrt(rs)), 0.4);
+            if (!kt.empty() || !kr.empty()) {
+                // k_n = 2 E* sqrt(R* delta) (the tangent normal stiffness), k = 8 G* sqrt(..)
+                const Real g = 4 * Gstar[q] / Estar[q];
+                const Real ratio = coupled_ratio(kt.empty() ? 0 : kt[q] * g,
+                                                 kr.empty() ? 0 : kr[q] * g, lever2, wall);
+                const Real wn = std::sqrt(2 * es * std::sqrt(rs * dm) / ms); // at peak overlap
+                if (ratio * wn > t.coupled_omega) {
+                    t.coupled_omega = ratio * wn;
+                    coupled_ratio_seen = ratio;
+                    coupled_what = what;
+                }
+            }
             if (th < t.collision) {
                 t.collision = th;
                 t.overlap_ratio = dm / rs;
@@ -348,10 +399,16 @@ struct HertzBound {
                     t.rayleigh, R, what, th, dm / rs, v);
             }
         };
-        hertz(0.5 * mmin, 0.5 * R, Estar[lightest * ns + lightest], "two smallest particles");
+        hertz(0.5 * mmin, 0.5 * R, Estar[lightest * ns + lightest], "two smallest particles",
+              lightest * ns + lightest, false);
         for (int ws : wall_species)
             hertz(mmin, R, Estar[lightest * ns + static_cast<std::size_t>(ws)],
-                  "smallest particle on a wall");
+                  "smallest particle on a wall", lightest * ns + static_cast<std::size_t>(ws),
+                  true);
+        if (t.coupled_omega > 0)
+            t.detail += fmt::format("; coupled tangential/rolling/rotation mode ({}): {:.3g} x "
+                                    "the normal frequency at peak overlap, omega = {:.4g} rad/s",
+                                    coupled_what, coupled_ratio_seen, t.coupled_omega);
         return t;
     }
     Real kappa = 1e-3;

@@ -80,7 +80,11 @@ struct TimeScales {
     Real rayleigh = kInf;   // Rayleigh time of the smallest particle (s); inf: not defined
     Real collision = kInf;  // shortest collision duration at the reference speed (s)
     Real overlap_ratio = 0; // peak overlap / R* of that collision at the reference speed
-    std::string detail;     // one line for the start-up report
+    /// Angular frequency of the fastest coupled tangential-rolling-rotation mode at the peak
+    /// overlap of that collision (rad/s; 0: none). The advisor checks omega dt against the
+    /// stability limit 2 of the velocity-Verlet scheme.
+    Real coupled_omega = 0;
+    std::string detail; // one line for the start-up report
 };
 
 class GMIX_API Component {

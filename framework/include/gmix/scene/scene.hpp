@@ -45,6 +45,16 @@ struct RunSummary {
     std::string checkpoint;      // the last checkpoint written ("" = none)
 };
 
+/// Overlaps of one named phase of a run (checks.phases), measured at every step.
+struct PhaseOverlap {
+    std::string name;
+    Real t_from = 0, t_to = 0;         // the phase's time span (s)
+    std::int64_t steps = 0;            // steps of this phase that were run
+    Real max_pp = 0, max_pw = 0;       // largest overlap / R*, particle pairs and walls
+    std::int64_t deep_pp = 0;          // particle contacts deeper than checks.count_above
+    std::vector<std::int64_t> deep_pw; // wall contacts deeper than that, per geometry
+};
+
 struct BuildOptions {
     std::string out_dir;     // where results go ("" = no output files)
     int threads = 0;         // 0: leave OpenMP's default
@@ -86,8 +96,12 @@ public:
     /// gmix build or from another configuration (time.end, time.steps and checkpoint: may
     /// differ) unless force is set.
     void load_checkpoint(const std::string& path, bool force = false);
-    /// Largest overlap / R* seen so far by the run-time checks.
+    /// Largest overlap / R* seen so far (every step).
     Real max_overlap_ratio() const;
+    /// The run's overlap record per phase (checks.phases; one phase 'run' by default) and the
+    /// depth above which contacts are counted (checks.count_above, in R*).
+    const std::vector<PhaseOverlap>& overlap_phases() const;
+    Real overlap_count_above() const;
 
     SceneView view() const;
     /// The composition report (text, also stored in results.h5).

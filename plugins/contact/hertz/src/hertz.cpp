@@ -1,6 +1,6 @@
-// hertz: Hertz normal force with restitution damping (physics.md sections 2-3). Fills the normal
-// and damping slots; publishes the per-pair tables Gstar and restitution_beta for mindlin and
-// rolling. Composed alone it is a frictionless model: no history, no angular columns.
+// hertz: Hertz normal force with restitution damping. Fills the normal and damping slots;
+// publishes the per-pair tables Gstar and restitution_beta for mindlin and rolling. Composed
+// alone it is a frictionless model: no history, no angular columns.
 #include "hertz_family.hpp"
 
 namespace {
@@ -21,9 +21,19 @@ public:
         rmin_ = *ctx.species_r_min;
         species_ = ctx.species;
         walls_ = *ctx.geometry_species;
+        tables_ = ctx.pair_tables;
     }
     TimeScales time_scales(Real v) const override {
-        return b_.scales(rmin_, *species_, cfg_.mode, walls_, v);
+        // the tangential and rolling springs of the composed models (published at their bind,
+        // which follows this one), for the coupled-mode check
+        auto table = [&](const char* name) {
+            const auto it = tables_->find(name);
+            return it == tables_->end() ? std::vector<Real>{} : it->second;
+        };
+        const std::vector<Real> lever = table("rolling_lever_factor");
+        return b_.scales(rmin_, *species_, cfg_.mode, walls_, v,
+                         table("tangential_stiffness_factor"), table("rolling_stiffness_factor"),
+                         lever.empty() ? 1 : lever.front() * lever.front());
     }
     std::string report() const override { return hm::hertz_report(cfg_, b_); }
     void compute(ContactBatch& b) override {
@@ -49,6 +59,7 @@ private:
     std::vector<Real> rmin_;
     const std::vector<Species>* species_ = nullptr;
     std::vector<int> walls_;
+    const std::map<std::string, std::vector<Real>>* tables_ = nullptr;
 };
 } // namespace
 

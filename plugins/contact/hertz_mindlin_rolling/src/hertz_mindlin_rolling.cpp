@@ -10,7 +10,7 @@ class HertzMindlinRolling final : public ContactModel {
 public:
     explicit HertzMindlinRolling(Params& p)
         : h_(hm::parse_hertz(p, false)), t_(hm::parse_mindlin(p, false)),
-          r_(hm::parse_rolling(p, false)),
+          r_(hm::parse_rolling(p, false, true)),
           pairs_(hm::parse_pairs(p, {hm::kRestitutionKey, hm::kMuKey, hm::kMuRKey})) {
         h_.pairs = pairs_;
     }
@@ -33,13 +33,18 @@ public:
         walls_ = *ctx.geometry_species;
     }
     TimeScales time_scales(Real v) const override {
-        return b_.scales(rmin_, *species_, h_.mode, walls_, v);
+        const std::size_t n2 = b_.Estar.size();
+        const Real lever = r_.two_rstar ? 2 : 1;
+        return b_.scales(rmin_, *species_, h_.mode, walls_, v, std::vector<Real>(n2, t_.ct),
+                         std::vector<Real>(n2, 1.0), lever * lever);
     }
     std::string report() const override {
         return hm::hertz_report(h_, b_) +
                fmt::format(
-                   "\n  mindlin (fused): mu_s = {}, c_t = {}; rolling (fused): mu_r = {}, lever {}",
-                   t_.mu, t_.ct, r_.mu_r, r_.two_rstar ? "2 R*" : "R*");
+                   "\n  mindlin (fused): mu_s = {}, c_t = {}, coulomb_test {}; rolling (fused): "
+                   "mu_r = {}, lever {}, rolling_coulomb_test {}",
+                   t_.mu, t_.ct, t_.total_test ? "total" : "spring", r_.mu_r,
+                   r_.two_rstar ? "2 R*" : "R*", r_.total_test ? "total" : "spring");
     }
     void compute(ContactBatch& b) override {
         Vec3* xi = reinterpret_cast<Vec3*>(b.history[ht_]);

@@ -1,6 +1,7 @@
 // mindlin: Mindlin no-slip tangential spring with history, projection into the current tangent
-// plane, Coulomb cap with spring reset and tangential damping (physics.md section 4). Needs the
-// Gstar and restitution_beta tables of a normal model (hertz).
+// plane, tangential damping and a Coulomb cap (spring test by default). Needs the Gstar and
+// restitution_beta tables of a normal model (hertz); publishes its stiffness factor for the
+// time-step check of the coupled tangential/rotation mode.
 #include "hertz_family.hpp"
 
 namespace {
@@ -15,12 +16,15 @@ public:
         r.add_history("mindlin_spring", 3);
         r.need_pair_table("Gstar");
         r.need_pair_table("restitution_beta");
+        r.provide_pair_table("tangential_stiffness_factor");
     }
     void bind(const BindContext& ctx) override {
         gstar_ = ctx.pair_table("Gstar");
         beta_ = ctx.pair_table("restitution_beta");
         mu_ = hm::pair_table(ctx, cfg_.mu, cfg_.pairs, "mu_s");
         hist_ = ctx.history_id("mindlin_spring");
+        ctx.publish_pair_table("tangential_stiffness_factor",
+                               std::vector<Real>(ctx.n_species() * ctx.n_species(), cfg_.ct));
     }
     std::string report() const override {
         return fmt::format("  mindlin: mu_s = {}, c_t = {}, damping {}, coulomb_test {}, {}",

@@ -1,5 +1,5 @@
 // rolling: Luding (2008) rolling resistance, spring-dashpot-slider on the objective rolling
-// velocity, stiffness equal to the Mindlin tangential stiffness (physics.md section 5).
+// velocity, stiffness 8 G* sqrt(R* delta) (the Mindlin tangential stiffness with c_t = 1).
 #include "hertz_family.hpp"
 
 namespace {
@@ -14,16 +14,23 @@ public:
         r.add_history("rolling_spring", 3);
         r.need_pair_table("Gstar");
         r.need_pair_table("restitution_beta");
+        r.provide_pair_table("rolling_stiffness_factor");
+        r.provide_pair_table("rolling_lever_factor");
     }
     void bind(const BindContext& ctx) override {
         gstar_ = ctx.pair_table("Gstar");
         beta_ = ctx.pair_table("restitution_beta");
         mu_r_ = hm::pair_table(ctx, cfg_.mu_r, cfg_.pairs, "mu_r");
         hist_ = ctx.history_id("rolling_spring");
+        const std::size_t n2 = ctx.n_species() * ctx.n_species();
+        ctx.publish_pair_table("rolling_stiffness_factor", std::vector<Real>(n2, 1.0));
+        ctx.publish_pair_table("rolling_lever_factor",
+                               std::vector<Real>(n2, cfg_.two_rstar ? 2.0 : 1.0));
     }
     std::string report() const override {
-        return fmt::format("  rolling: mu_r = {}, lever {}, damping factor {}", cfg_.mu_r,
-                           cfg_.two_rstar ? "2 R*" : "R*", cfg_.fr);
+        return fmt::format("  rolling: mu_r = {}, lever {}, damping factor {}, coulomb_test {}",
+                           cfg_.mu_r, cfg_.two_rstar ? "2 R*" : "R*", cfg_.fr,
+                           cfg_.total_test ? "total" : "spring");
     }
     void compute(ContactBatch& b) override {
         Vec3* xr = reinterpret_cast<Vec3*>(b.history[hist_]);

@@ -1,6 +1,5 @@
-// lacey: the Lacey mixing index M(t') with equal-mass bins, axial or cross-sectional
-// (shared/spec/analysis.md section 1), and in finish() the Ceres fit of
-// M = 1 - exp(-(t' - t0)/tm) with one-sigma errors (section 2).
+// lacey: the Lacey mixing index M(t') with equal-mass bins, axial or cross-sectional, and in
+// finish() the Ceres fit of M = 1 - exp(-(t' - t0)/tm) with one-sigma errors.
 #include "../../common/split_labels.hpp"
 #include "lacey_index.hpp"
 
@@ -46,6 +45,13 @@ public:
                         "sigma^2 denominator (S-1: the paper)") == "S"
                    ? lacey::Denominator::s
                    : lacey::Denominator::s_minus_1;
+        den_.random =
+            p.choice("random_variance", "effective_count", {"effective_count", "count"},
+                     "sigma_r^2: effective_count = f(1-f) mean_b(sum m^2 / (sum m)^2) (right for "
+                     "polydisperse, mass-weighted bins); count = f(1-f)/n_mean (monodisperse)") ==
+                    "count"
+                ? lacey::RandomVariance::count
+                : lacey::RandomVariance::effective_count;
         frozen_ =
             p.choice("bin_mode", "dynamic", {"dynamic", "frozen"},
                      "equal-mass bins recomputed at every sample, or edges frozen at the first") ==
@@ -136,20 +142,26 @@ public:
         m_.push_back(r.M);
         s2_.push_back(r.sigma2);
         nm_.push_back(r.n_mean);
+        ne_.push_back(r.n_eff);
         se_.push_back(r.s_eff);
         f_.push_back(r.f);
     }
     void finish(ResultSink& out) override {
-        out.write_table("", {"t", "M", "sigma2", "n_mean", "S_eff", "f"},
-                        {t_, m_, s2_, nm_, se_, f_});
+        out.write_table("", {"t", "M", "sigma2", "n_mean", "n_eff", "S_eff", "f"},
+                        {t_, m_, s2_, nm_, ne_, se_, f_});
         out.attr("", "mode", mode_);
         out.attr("", "axis", std::string(1, "xyz"[axis_]));
         out.attr("", "bins", static_cast<Real>(mode_ == "axial" ? bins_ : bins_ * bins_));
-        out.attr("", "denominator", std::string(den_ == lacey::Denominator::s ? "S" : "S-1"));
+        out.attr("", "denominator", std::string(den_.den == lacey::Denominator::s ? "S" : "S-1"));
+        const bool eff = den_.random == lacey::RandomVariance::effective_count;
+        out.attr("", "random_variance", std::string(eff ? "effective_count" : "count"));
         out.attr("", "bin_mode", std::string(frozen_ ? "frozen" : "dynamic"));
         out.attr("", "weighting",
-                 std::string("mass: equal-mass bins, mass fractions; sigma0^2 = f(1-f), "
-                             "sigma_r^2 = f(1-f)/n_mean, f from the same particles"));
+                 std::string(eff ? "mass: equal-mass bins, mass fractions; sigma0^2 = f(1-f), "
+                                   "sigma_r^2 = f(1-f) mean_b(sum m^2/(sum m)^2) = f(1-f)/n_eff, "
+                                   "f from the same particles"
+                                 : "mass: equal-mass bins, mass fractions; sigma0^2 = f(1-f), "
+                                   "sigma_r^2 = f(1-f)/n_mean, f from the same particles"));
         out.attr("", "labels",
                  source_ == "species" ? "species " + red_species_
                  : source_ == "column"
@@ -191,6 +203,7 @@ public:
         w.put("M", m_);
         w.put("sigma2", s2_);
         w.put("n_mean", nm_);
+        w.put("n_eff", ne_);
         w.put("S_eff", se_);
         w.put("f", f_);
         w.put("labels_by_id", by_id_);
@@ -207,6 +220,7 @@ public:
         m_ = r.reals("M");
         s2_ = r.reals("sigma2");
         nm_ = r.reals("n_mean");
+        ne_ = r.reals("n_eff");
         se_ = r.reals("S_eff");
         f_ = r.reals("f");
         by_id_ = r.ints_as<std::int8_t>("labels_by_id");
@@ -289,14 +303,14 @@ private:
     Schedule sched_;
     std::string mode_, source_, red_species_, column_, where_;
     int axis_ = 2, bins_ = 10, red_id_ = -1;
-    lacey::Denominator den_ = lacey::Denominator::s_minus_1;
+    lacey::Variance den_;
     bool frozen_ = false, do_fit_ = true;
     Real t_label_ = 0;
     fit::MixingFitOptions fopt_;
     std::vector<Real> a_, b_, mass_, edges_;
     std::vector<std::vector<Real>> cell_edges_;
     std::vector<int> red_;
-    std::vector<Real> t_, m_, s2_, nm_, se_, f_;
+    std::vector<Real> t_, m_, s2_, nm_, ne_, se_, f_;
     std::string split_;
     std::vector<Real> split_range_;
     Real split_value_ = NAN, label_split_ = NAN, label_f_ = NAN, label_time_ = NAN;

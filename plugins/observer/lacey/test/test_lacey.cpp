@@ -1,10 +1,12 @@
-// The Lacey index with known answers (shared/spec/analysis.md section 1, tests a-e), and the
-// observer in situ with its fit.
+// The Lacey index with known answers (segregated, random, hand-computed, bin masses,
+// permutations; monodisperse and polydisperse), and the observer in situ with its fit.
 #include <doctest/doctest.h>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/testing/harness.hpp>
 
 #include "lacey_index.hpp"
+
+#include <gmix/core/psd.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -69,6 +71,66 @@ TEST_CASE("(b) random labels: E[M] = 1 with S-1, 1 + 1/(S(n-1)) with S, axial S 
         INFO("S = " << S << ": mean M (S-1) " << m1 << " +- " << s1 / 20 << ", (S) " << m2);
         CHECK(std::fabs(m1 - 1.0) < 3 * s1 / 20);
         CHECK(std::fabs(m2 - (1.0 + 1.0 / (S * (n - 1)))) < 3 * s2 / 20);
+    }
+}
+
+TEST_CASE("(b2) random labels on the HSBR size distribution: E[M] = 1 with the effective "
+          "count, axial and cross-section; the count form reads low; monodisperse unchanged") {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<Real> u(0, 1);
+    std::bernoulli_distribution coin(0.5);
+    // the HSBR PSD (d10 ... d90 of the powder) at size scale 5, full tails
+    const Psd psd =
+        Psd::from_table({506.0e-6, 712.7e-6, 904.6e-6, 1123.0e-6, 1345.0e-6},
+                        {0.10, 0.25, 0.50, 0.75, 0.90}, 5, "linear", "point_mass", "exact");
+    const std::size_t N = 6000;
+    const std::vector<Real> d = psd.sample(N, rng);
+    std::vector<Real> x(N), y(N), z(N), m(N), m1(N, 1.0);
+    Real s1 = 0, s2 = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+        x[i] = u(rng);
+        y[i] = u(rng);
+        z[i] = u(rng);
+        m[i] = d[i] * d[i] * d[i];
+        s1 += m[i];
+        s2 += m[i] * m[i];
+    }
+    MESSAGE("HSBR PSD: effective count (sum m)^2 / sum m^2 = " << s1 * s1 / s2 / N << " n");
+    const Variance eff{Denominator::s_minus_1, RandomVariance::effective_count};
+    const Variance cnt{Denominator::s_minus_1, RandomVariance::count};
+    for (int mode = 0; mode < 2; ++mode) {
+        std::vector<Real> a_eff, a_cnt;
+        for (int draw = 0; draw < 400; ++draw) {
+            std::vector<int> red(N);
+            for (auto& r : red) r = coin(rng);
+            if (mode == 0) {
+                a_eff.push_back(axial(z, m, red, 10, eff).M);
+                a_cnt.push_back(axial(z, m, red, 10, cnt).M);
+                // monodisperse: the two forms agree (equal counts per bin)
+                CHECK(axial(z, m1, red, 10, eff).M ==
+                      doctest::Approx(axial(z, m1, red, 10, cnt).M).epsilon(1e-12));
+            } else {
+                a_eff.push_back(cross_section(x, y, m, red, 10, 10, eff).M);
+                a_cnt.push_back(cross_section(x, y, m, red, 10, 10, cnt).M);
+                CHECK(cross_section(x, y, m1, red, 10, 10, eff).M ==
+                      doctest::Approx(cross_section(x, y, m1, red, 10, 10, cnt).M).epsilon(1e-12));
+            }
+        }
+        auto mean_se = [](const std::vector<Real>& v) {
+            Real mu = 0, s = 0;
+            for (Real a : v) mu += a;
+            mu /= static_cast<Real>(v.size());
+            for (Real a : v) s += (a - mu) * (a - mu);
+            return std::pair<Real, Real>{
+                mu, std::sqrt(s / static_cast<Real>(v.size() - 1) / static_cast<Real>(v.size()))};
+        };
+        const auto [me, se] = mean_se(a_eff);
+        const auto [mc, sc] = mean_se(a_cnt);
+        MESSAGE(std::string(mode == 0 ? "axial S = 10" : "cross-section S = 100")
+                << ": mean M effective_count " << me << " +- " << se << ", count " << mc << " +- "
+                << sc);
+        CHECK(std::fabs(me - 1.0) < 3 * se);
+        CHECK(mc < 1.0 - 3 * sc); // the monodisperse form is biased low for this PSD
     }
 }
 

@@ -336,10 +336,19 @@ public:
         alpha_range_ = p.get<std::vector<Real>>("alpha_range", {25.0, 100.0}, any(),
                                                 "Delta t range of the MSD exponent fit (s)");
         L_ = p.get<Real>("length", 0.15, gt(0), "bed length L for the confinement check (m)");
-        confined_fit_ = p.get<bool>("confined_fit", false, any(),
-                                    "also fit D of bounded diffusion to the MSD sweep");
+        confined_fit_ = p.get<bool>(
+            "confined_fit", true, any(),
+            "fit D of bounded diffusion in the bed length to the MSD sweep and report it as D "
+            "(needs the sweep); false: D is the fixed-Delta t value");
+        confined_range_ =
+            p.get<std::vector<Real>>("confined_range", {}, any(),
+                                     "Delta t range of the confined fit (s); default: alpha_range");
         if (!p.describing() && (alpha_range_.size() != 2 || alpha_range_[0] >= alpha_range_[1]))
             p.fail_key("alpha_range", "expected [low, high] in s with low < high");
+        if (confined_range_.empty()) confined_range_ = alpha_range_;
+        if (!p.describing() &&
+            (confined_range_.size() != 2 || confined_range_[0] >= confined_range_[1]))
+            p.fail_key("confined_range", "expected [low, high] in s with low < high");
     }
     std::string report() const override {
         const Real span = std::max<Real>(0, t_end_ - t_label_ - t_skip_);
@@ -399,21 +408,35 @@ public:
         EinsteinPoint e;
         if (S > 1 && lag >= 1 && lag < S) e = einstein(z, used, S, dts, lag, stride(lag));
         out.attr("", "einstein_dt", e.dt);
-        out.attr("", "D", e.D);
-        out.attr("", "sigma_D", e.sigma_D);
+        // the paper's estimator: MSD / (2 Delta t) at the one window Delta t
+        out.attr("", "D_fixed_dt", e.D);
+        out.attr("", "sigma_D_fixed_dt", e.sigma_D);
         out.attr("", "msd", e.msd);
         out.attr("", "mean_dz", e.mean_dz);
         out.attr("", "windows", static_cast<Real>(e.windows));
         out.attr("", "msd_over_L2_6", e.msd / (L_ * L_ / 6));
         out.attr("", "D_confinement_bound", L_ * L_ / (12 * e.dt));
+        auto report_fixed = [&](const std::string& why) {
+            out.attr("", "D", e.D);
+            out.attr("", "sigma_D", e.sigma_D);
+            out.attr("", "estimator", std::string("fixed_dt"));
+            if (!why.empty()) out.attr("", "estimator_note", why);
+        };
         if (!std::isfinite(e.D))
             out.attr("", "message",
                      fmt::format("einstein_dt = {} s does not fit in the record of {} s", lag_s_,
                                  S > 1 ? times_.back() - times_.front() : 0.0));
-        if (per_decade_ == 0 || S < 3) return;
+        if (per_decade_ == 0 || S < 3) {
+            report_fixed(confined_fit_ ? "no MSD sweep (sweep_per_decade 0 or too few samples)"
+                                       : "");
+            return;
+        }
         std::vector<Real> sdt, sD, sSE, sMSD, sRatio, sW;
+        std::vector<std::vector<double>> per;
         for (std::size_t l : sweep_lags(S, per_decade_)) {
-            const EinsteinPoint q = einstein(z, used, S, dts, l, stride(l));
+            per.emplace_back();
+            const EinsteinPoint q =
+                einstein(z, used, S, dts, l, stride(l), confined_fit_ ? &per.back() : nullptr);
             sdt.push_back(q.dt);
             sD.push_back(q.D);
             sSE.push_back(q.sigma_D);
@@ -437,23 +460,33 @@ public:
         out.attr("", "alpha_status", std::string(fit::status_name(a.status)));
         out.attr("", "alpha_range_low", alpha_range_[0]);
         out.attr("", "alpha_range_high", alpha_range_[1]);
-        if (confined_fit_) {
-            const Real L = L_;
-            auto f = [L](Real x, Real p) { return fit::confined_msd(x, std::pow(10.0, p), L); };
-            auto df = [f](Real x, Real p) { return (f(x, p + 1e-6) - f(x, p - 1e-6)) / 2e-6; };
-            const Real p0 = std::log10(std::isfinite(e.D) && e.D > 0 ? e.D : 1e-5);
-            const fit::OneParameterFit c = fit::fit_one_parameter(f, df, sdt, sMSD, p0);
-            out.attr("", "confined_D", std::pow(10.0, c.p));
-            out.attr("", "sigma_confined_D", std::log(10.0) * std::pow(10.0, c.p) * c.sigma_p);
-            out.attr("", "confined_status", std::string(fit::status_name(c.status)));
+        if (!confined_fit_) {
+            report_fixed("");
+            return;
         }
+        const ConfinedFit c =
+            confined_fit(sdt, per, L_, confined_range_[0], confined_range_[1], e.D);
+        out.attr("", "confined_D", c.D);
+        out.attr("", "sigma_confined_D", c.sigma_D);
+        out.attr("", "confined_points", static_cast<Real>(c.points));
+        out.attr("", "confined_status", std::string(fit::status_name(c.status)));
+        out.attr("", "confined_range_low", confined_range_[0]);
+        out.attr("", "confined_range_high", confined_range_[1]);
+        if (!std::isfinite(c.D) || c.points < 2) {
+            report_fixed(fmt::format("the confined fit failed ({} sweep points in [{}, {}] s)",
+                                     c.points, confined_range_[0], confined_range_[1]));
+            return;
+        }
+        out.attr("", "D", c.D);
+        out.attr("", "sigma_D", c.sigma_D);
+        out.attr("", "estimator", std::string("confined_fit"));
     }
 
 private:
     Real t_skip_ = 0, lag_s_ = 50, L_ = 0.15;
-    bool nonover_ = false, confined_fit_ = false;
+    bool nonover_ = false, confined_fit_ = true;
     int per_decade_ = 20;
-    std::vector<Real> alpha_range_;
+    std::vector<Real> alpha_range_, confined_range_;
     std::vector<float> cur_, z_; // z_: sample-major while recording
     std::vector<Real> times_;
 };

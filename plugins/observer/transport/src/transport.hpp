@@ -3,6 +3,8 @@
 // and small state machines over samples, so that the tests can feed synthetic trajectories and
 // the observers in transport.cpp only gather samples from the scene.
 #include <gmix/core/types.hpp>
+#include <gmix/fit/diffusion.hpp>
+#include <gmix/fit/fit.hpp>
 #include <gmix/io/state.hpp>
 
 #include <algorithm>
@@ -299,8 +301,10 @@ struct EinsteinPoint {
     Real msd = NAN;              // MSD_c, m^2 (mean removed)
     Real D = NAN, sigma_D = NAN; // m^2/s, standard error from the per-particle spread
 };
+/// per_particle (optional): each particle's MSD at this lag (about the common mean), m^2.
 inline EinsteinPoint einstein(const std::vector<float>& z, std::size_t particles,
-                              std::size_t samples, Real dt_s, std::size_t lag, std::size_t stride) {
+                              std::size_t samples, Real dt_s, std::size_t lag, std::size_t stride,
+                              std::vector<double>* per_particle = nullptr) {
     EinsteinPoint r;
     r.dt = static_cast<Real>(lag) * dt_s;
     if (particles == 0 || lag == 0 || lag >= samples || stride == 0) return r;
@@ -323,9 +327,11 @@ inline EinsteinPoint einstein(const std::vector<float>& z, std::size_t particles
     const double N = static_cast<double>(nt) * static_cast<double>(particles);
     const double mu = tot / N;
     double sumD = 0, sumD2 = 0;
+    if (per_particle) per_particle->resize(particles);
     for (std::size_t i = 0; i < particles; ++i) {
         const double msd_i =
             (s2[i] - 2 * mu * s1[i] + static_cast<double>(nt) * mu * mu) / static_cast<double>(nt);
+        if (per_particle) (*per_particle)[i] = msd_i;
         const double Di = msd_i / (2 * r.dt);
         sumD += Di;
         sumD2 += Di * Di;
@@ -351,6 +357,64 @@ inline std::vector<std::size_t> sweep_lags(std::size_t samples, int per_decade =
         if (lags.empty() || li != lags.back()) lags.push_back(li);
     }
     return lags;
+}
+
+/// D of bounded diffusion in a box of length L fitted to the MSD sweep: least squares on
+/// log MSD against log confined_msd(dt, D, L) over the lags in [lo, hi] (relative residuals, so
+/// every decade of dt counts alike). msd_i[l][i] is particle i's MSD at lag dts[l]. The standard
+/// error is a delete-one-group jackknife over `groups` groups of particles (the sweep points are
+/// correlated, so the fit's own sigma would be too small).
+struct ConfinedFit {
+    Real D = NAN, sigma_D = NAN;
+    std::size_t points = 0;
+    fit::Status status = fit::Status::failed;
+};
+inline ConfinedFit confined_fit(const std::vector<Real>& dts,
+                                const std::vector<std::vector<double>>& msd_i, Real L, Real lo,
+                                Real hi, Real D0, std::size_t groups = 20) {
+    ConfinedFit out;
+    std::vector<std::size_t> use;
+    for (std::size_t l = 0; l < dts.size(); ++l)
+        if (dts[l] >= lo * (1 - 1e-9) && dts[l] <= hi * (1 + 1e-9) && !msd_i[l].empty())
+            use.push_back(l);
+    out.points = use.size();
+    if (use.empty()) return out;
+    const std::size_t P = msd_i[use.front()].size();
+    if (P < 2) return out;
+    groups = std::clamp<std::size_t>(groups, 2, P);
+    auto f = [L](Real x, Real p) { return std::log(fit::confined_msd(x, std::pow(10.0, p), L)); };
+    auto df = [f](Real x, Real p) { return (f(x, p + 1e-6) - f(x, p - 1e-6)) / 2e-6; };
+    const Real p0 = std::log10(std::isfinite(D0) && D0 > 0 ? D0 : 1e-5);
+    // skip = groups: all particles; else leave out the particles i with i % groups == skip
+    auto fit_without = [&](std::size_t skip, fit::Status* st) {
+        std::vector<Real> x, y;
+        for (std::size_t l : use) {
+            double sum = 0;
+            std::size_t n = 0;
+            for (std::size_t i = 0; i < P; ++i)
+                if (i % groups != skip) {
+                    sum += msd_i[l][i];
+                    ++n;
+                }
+            const Real m = n ? sum / static_cast<double>(n) : 0;
+            if (m > 0) {
+                x.push_back(dts[l]);
+                y.push_back(std::log(m));
+            }
+        }
+        const fit::OneParameterFit c = fit::fit_one_parameter(f, df, x, y, p0);
+        if (st) *st = c.status;
+        return c.status == fit::Status::failed ? NAN : std::pow(10.0, c.p);
+    };
+    out.D = fit_without(groups, &out.status);
+    if (!std::isfinite(out.D)) return out;
+    double s = 0, mean = 0;
+    std::vector<Real> Dg(groups);
+    for (std::size_t g = 0; g < groups; ++g) mean += (Dg[g] = fit_without(g, nullptr));
+    mean /= static_cast<double>(groups);
+    for (Real d : Dg) s += (d - mean) * (d - mean);
+    out.sigma_D = std::sqrt(static_cast<double>(groups - 1) / static_cast<double>(groups) * s);
+    return out;
 }
 
 } // namespace gmix::transport

@@ -1,6 +1,7 @@
 // Circulation and transport analysis with known answers (shared/spec/analysis.md sections 3-7,
 // the tests listed there), on synthetic trajectories and fields.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <gmix/fit/diffusion.hpp>
 #include <gmix/fit/fit.hpp>
 
@@ -316,6 +317,35 @@ TEST_CASE("Einstein (c): reflecting walkers in [0, L] follow the bounded-diffusi
     CHECK(fit::confined_msd(1e6, D, L) == doctest::Approx(L * L / 6).epsilon(1e-12));
 }
 
+TEST_CASE("Einstein (e): the confined fit recovers D of reflected walkers in a 0.15 m bed where "
+          "the fixed 50 s window is biased low") {
+    const std::size_t P = 2000, S = 801; // 400 s at 0.5 s
+    const Real dt = 0.5, L = 0.15;
+    int seed = 31;
+    for (Real D : {1e-5, 4e-5, 9e-5}) {
+        const auto z = walkers(P, S, D, dt, 0, true, L, seed++);
+        std::vector<Real> dts;
+        std::vector<std::vector<double>> per;
+        for (std::size_t lag : sweep_lags(S)) {
+            per.emplace_back();
+            dts.push_back(einstein(z, P, S, dt, lag, 1, &per.back()).dt);
+        }
+        const EinsteinPoint fixed = einstein(z, P, S, dt, 100, 1); // 50 s
+        const ConfinedFit c = confined_fit(dts, per, L, 25, 100, fixed.D);
+        const Real bias = fit::confined_msd(50, D, L) / (2 * D * 50);
+        MESSAGE(fmt::format(
+            "D = {:.0e}: confined fit {:.4e} +- {:.2e} ({:+.2f} SE, {} points); "
+            "fixed 50 s window {:.4e} = {:.3f} D (bounded-diffusion formula {:.3f})",
+            D, c.D, c.sigma_D, (c.D - D) / c.sigma_D, c.points, fixed.D, fixed.D / D, bias));
+        CHECK(c.status != fit::Status::failed);
+        CHECK(c.points > 5);
+        CHECK(std::fabs(c.D - D) < 3 * c.sigma_D);
+        CHECK(c.sigma_D < 0.1 * D);
+        CHECK(fixed.D / D == doctest::Approx(bias).epsilon(0.03));
+        CHECK(fixed.D < 0.85 * D); // the known bias of the fixed window
+    }
+}
+
 TEST_CASE("Einstein (d): ballistic motion gives MSD = var(u) dt^2 and alpha = 2") {
     const std::size_t P = 500, S = 2001;
     const Real dt = 0.1;
@@ -500,13 +530,16 @@ observers:
     INFO("Dc = " << Dc << " +- " << sDc << ", bounded diffusion " << Dc_ref);
     CHECK(std::fabs(Dc - Dc_ref) < 3 * sDc + 0.01 * Dc_ref);
     // Einstein: MSD at 0.5 s against the bounded-diffusion formula; the confined fit finds D
-    const Real De = read_attr_real(f, "/observers/einstein", "D");
-    const Real sDe = read_attr_real(f, "/observers/einstein", "sigma_D");
+    const Real De = read_attr_real(f, "/observers/einstein", "D_fixed_dt");
+    const Real sDe = read_attr_real(f, "/observers/einstein", "sigma_D_fixed_dt");
     const Real De_ref = fit::confined_msd(0.5, D, L) / (2 * 0.5);
     INFO("D_einstein = " << De << " +- " << sDe << ", formula " << De_ref);
     CHECK(std::fabs(De - De_ref) < 3 * sDe);
     CHECK(read_attr_real(f, "/observers/einstein", "confined_D") ==
           doctest::Approx(D).epsilon(0.05));
+    // the confined D is the one reported as D
+    CHECK(read_attr_real(f, "/observers/einstein", "D") ==
+          read_attr_real(f, "/observers/einstein", "confined_D"));
     // the exponent over 0.1-0.5 s is that of the bounded-diffusion formula (slightly below 1)
     std::vector<Real> xs, ys;
     for (const Real x : read_dataset(f, "/observers/einstein/sweep/dt"))
