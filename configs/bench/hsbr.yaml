@@ -19,6 +19,9 @@ geometry:
     rpm: 40
     shaft_diameter: 0.02
     length: 0.15
+    blade_edge_radius: 0      # the peers' sharp blades, so that the comparison stays exact
+    side_memory: false        # the peers' nearest-face distance
+    gap_check: off            # the peers' 4 mm tip gap is a pinch band for these particles
     blades:
       - {angle_deg: 24, z: [0.002000, 0.017000], r_in: 0.009, r_out: 0.063, thickness: 0.003}
       - {angle_deg: 114, z: [0.002000, 0.017000], r_in: 0.009, r_out: 0.063, thickness: 0.003}

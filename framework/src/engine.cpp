@@ -574,7 +574,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             for (const auto& [g0, g1] : groups_) {
                 const std::size_t lo = std::max(g0, c0), hi = std::min(g1, c1);
                 if (lo >= hi) continue;
-                SphereBatch sb{hi - lo, qx_.data() + lo, qr_.data() + lo, qe_.data() + lo};
+                SphereBatch sb{hi - lo, qx_.data() + lo, qr_.data() + lo, qe_.data() + lo,
+                               pw.touching.data() + lo};
                 SurfaceHits hits{qd_.data() + lo, qn_.data() + lo, qv_.data() + lo};
                 G[static_cast<std::size_t>(pw.j[lo])]->query(sb, hits);
             }

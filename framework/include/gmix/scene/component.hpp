@@ -127,7 +127,13 @@ struct SphereBatch {
     const Vec3* x = nullptr;
     const Real* radius = nullptr;
     const Index* element = nullptr;
+    /// Per-contact memory a geometry may keep while the contact lasts (e.g. the side of a thin
+    /// wall the sphere came from): the geometry owns bits 4-7 (mask kGeometryMemoryBits); the
+    /// kernel zeroes the byte when the contact ends and keeps it across rebuilds, sorting and
+    /// checkpoints. Null when there is no contact to remember (candidate searches, analysis).
+    std::uint8_t* memory = nullptr;
 };
+inline constexpr std::uint8_t kGeometryMemoryBits = 0xf0;
 /// Per entry: distance from the sphere centre to the element's surface (signed: negative behind a
 /// half-space), unit normal from the surface towards the centre, and the velocity of the wall
 /// material at the contact point.

@@ -1,7 +1,10 @@
-// hsbr_agitator: the rotating agitator of the HSBR (shared/spec/hsbr.md section 2): a shaft
-// (solid cylinder about z) and flat rectangular blades (boxes in the rotating frame), each one
-// wall element (one contact per particle per primitive). The angle is computed from time,
-// theta(t) = theta_k + sign Omega t, never accumulated; the surface velocity is Omega x r.
+// hsbr_agitator: the rotating agitator of the HSBR: a shaft (solid cylinder about z) and flat
+// blades (boxes with rounded edges in the rotating frame), each one wall element (one contact per
+// particle per primitive). A blade contact remembers the side of the blade it started on, so a
+// pressed particle is never pushed through. The angle is computed from time, theta(t) = theta_k +
+// sign Omega t, never accumulated; the surface velocity is Omega x r. The gaps of the scene (tip
+// to shell, blades to end plates, facing blades, shaft to blade root) are checked against the
+// particle sizes.
 #include "shapes.hpp"
 
 #include <gmix/plugin/plugin.hpp>
@@ -10,6 +13,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace {
 using namespace gmix;
@@ -19,7 +23,11 @@ constexpr Real kDeg = std::numbers::pi / 180;
 class Agitator final : public Geometry {
 public:
     struct Blade {
-        Real z0, z1, angle, r_in, r_out, thickness;
+        Real z0, z1, angle, r_in, r_out, thickness, edge;
+    };
+    struct Gap {
+        std::string what;
+        Real width;
     };
 
     explicit Agitator(Params& p) {
@@ -32,9 +40,30 @@ public:
         shaft_r_ = 0.5 * p.get<Real>("shaft_diameter", 0.02, gt(0), "shaft diameter (m)");
         const Real vessel_r =
             p.get<Real>("vessel_radius", 0.067, gt(0), "vessel inner radius (m), for the tip");
+        vessel_r_ = vessel_r;
         clearance_ =
-            p.get<Real>("tip_clearance", 0.007, gt(0), "gap between blade tip and vessel (m)");
+            p.get<Real>("tip_clearance", 0.014, gt(0),
+                        "gap between blade tip and vessel (m); the default is at least twice "
+                        "the largest particle diameter of the scale-3 and scale-5 beds");
         const Real thick = p.get<Real>("blade_thickness", 0.003, gt(0), "blade thickness (m)");
+        const auto edge_opt = p.maybe<Real>(
+            "blade_edge_radius", ge(0),
+            "radius of the blades' rounded edges and tips (m); default: blade_thickness / 2 "
+            "(fully rounded tip and edges); 0: sharp box");
+        shaft_edge_ = p.get<Real>("shaft_edge_radius", 0.0, ge(0),
+                                  "radius of the shaft's rounded rims (m); the shaft runs the "
+                                  "full length, so its rims sit against the end plates");
+        side_memory_ = p.get<bool>("side_memory", true, any(),
+                                   "a blade contact keeps the side it started on (no tunnelling "
+                                   "through the blade)");
+        gap_check_ = p.choice("gap_check", "warn", {"warn", "error", "off"},
+                              "a gap of the scene inside [d_min, 2 d_max) of the run's particles "
+                              "(a pinch band): warning, error, or not checked");
+        const auto end_gap = p.maybe<Real>(
+            "end_gap", ge(0),
+            "axial gap between the end plates and the outer blades (m); default 0.8 mm (below "
+            "the smallest particle of the scaled beds) unless blade_gap_axial is given, which "
+            "then sets every gap");
         const auto widths =
             p.get<std::vector<Real>>("blade_widths", {0.015, 0.02, 0.02, 0.02, 0.02, 0.02, 0.015},
                                      gt(0), "axial width of each blade position (m)");
@@ -63,6 +92,9 @@ public:
             bl.r_in = b.get<Real>("r_in", shaft_r_, ge(0), "inner radius (m)");
             bl.r_out = b.get<Real>("r_out", vessel_r - clearance_, gt(0), "tip radius (m)");
             bl.thickness = b.get<Real>("thickness", thick, gt(0), "thickness (m)");
+            const auto e = b.maybe<Real>("edge_radius", ge(0),
+                                         "rounded edges (m); default: blade_edge_radius");
+            bl.edge = e ? *e : -1;
             blades_.push_back(bl);
         }
         if (p.describing()) return;
@@ -73,23 +105,83 @@ public:
         if (blades_.empty()) {
             Real wsum = 0;
             for (Real w : widths) wsum += w;
-            const Real g = gap ? *gap : (length_ - wsum) / static_cast<Real>(widths.size() + 1);
-            if (g < 0 || wsum + g * static_cast<Real>(widths.size() + 1) > length_ * (1 + 1e-12))
+            const Real nw = static_cast<Real>(widths.size());
+            Real ge_ = 0, gi = 0; // end and inner gaps
+            const auto end = end_gap ? end_gap
+                             : gap   ? std::optional<Real>{}
+                                     : std::optional<Real>{8e-4};
+            if (end && gap) {
+                ge_ = *end;
+                gi = *gap;
+            } else if (end) {
+                ge_ = *end;
+                gi = widths.size() > 1 ? (length_ - wsum - 2 * ge_) / (nw - 1) : 0;
+            } else {
+                gi = ge_ = gap ? *gap : (length_ - wsum) / (nw + 1);
+            }
+            if (ge_ < 0 || gi < 0 || wsum + 2 * ge_ + gi * (nw - 1) > length_ * (1 + 1e-12))
                 p.fail(fmt::format("the blades ({} m) and gaps do not fit the length {} m", wsum,
                                    length_));
-            Real z = g;
+            Real z = ge_;
             for (std::size_t k = 0; k < widths.size(); ++k) {
                 for (int j = 0; j < per; ++j)
                     blades_.push_back({z, z + widths[k],
                                        kDeg * (theta0 + offset * static_cast<Real>(k) + pair * j),
-                                       shaft_r_, tip_, thick});
-                z += widths[k] + g;
+                                       shaft_r_, tip_, thick, -1});
+                z += widths[k] + gi;
             }
         } else {
             tip_ = 0;
             for (const auto& b : blades_) tip_ = std::max(tip_, b.r_out);
         }
         omega_ = sign_ * rpm_ * 2 * std::numbers::pi / 60;
+        for (auto& b : blades_) {
+            if (b.edge < 0) b.edge = edge_opt ? *edge_opt : 0.5 * b.thickness;
+            const Real lim =
+                0.5 * std::min({b.thickness, b.z1 - b.z0, b.r_out - b.r_in}) * (1 + 1e-12);
+            if (b.edge > lim)
+                p.fail_key(edge_opt ? "blade_edge_radius" : "blade_thickness",
+                           fmt::format("an edge radius of {} m does not fit a blade of thickness "
+                                       "{} m, width {} m and length {} m (at most half the "
+                                       "smallest)",
+                                       b.edge, b.thickness, b.z1 - b.z0, b.r_out - b.r_in));
+            b.edge = std::min(b.edge, 0.5 * std::min({b.thickness, b.z1 - b.z0, b.r_out - b.r_in}));
+        }
+        if (shaft_edge_ > std::min(shaft_r_, 0.5 * length_))
+            p.fail_key("shaft_edge_radius", "at most the shaft radius and half its length");
+        // the gaps of the scene, from the actual blades
+        auto add_gap = [&](const std::string& what, Real w) {
+            for (const auto& g : gaps_)
+                if (std::fabs(g.width - w) < 1e-9) return;
+            gaps_.push_back({what, w});
+        };
+        Real zmin = kInf, zmax = -kInf;
+        for (std::size_t k = 0; k < blades_.size(); ++k) {
+            const Blade& b = blades_[k];
+            add_gap(fmt::format("tip to shell (blade {})", k), vessel_r - b.r_out);
+            if (b.r_in > shaft_r_)
+                add_gap(fmt::format("shaft to blade {} root", k), b.r_in - shaft_r_);
+            zmin = std::min(zmin, b.z0);
+            zmax = std::max(zmax, b.z1);
+            for (std::size_t j = 0; j < blades_.size(); ++j) {
+                const Blade& c = blades_[j];
+                if (j == k || c.z0 < b.z1) continue;
+                Real da = std::remainder(c.angle - b.angle, 2 * std::numbers::pi);
+                if (std::fabs(da) * std::max(b.r_in, 1e-3) > 0.5 * (b.thickness + c.thickness))
+                    continue;         // they do not face each other
+                bool between = false; // another blade at this angle in between
+                for (const Blade& e : blades_)
+                    if (e.z0 >= b.z1 && e.z1 <= c.z0 && &e != &b && &e != &c &&
+                        std::fabs(std::remainder(e.angle - b.angle, 2 * std::numbers::pi)) < 1e-9)
+                        between = true;
+                if (!between)
+                    add_gap(fmt::format("blade {} to blade {} (axial)", k, j), c.z0 - b.z1);
+            }
+        }
+        if (!blades_.empty()) {
+            add_gap("end plate z = 0 to the first blade", zmin);
+            add_gap("last blade to the end plate z = length", length_ - zmax);
+        }
     }
 
     Real angle(Real t) const { return omega_ * std::max<Real>(0, t - start_); }
@@ -143,15 +235,22 @@ public:
             Vec3 n = Vec3::Zero();
             const int e = s.element[k];
             if (e == 0) {
-                d = shapes::cylinder_distance(x, shaft_r_, 0, length_, n);
+                d = shaft_edge_ > 0
+                        ? shapes::rounded_cylinder_distance(x, shaft_r_, 0, length_, shaft_edge_, n)
+                        : shapes::cylinder_distance(x, shaft_r_, 0, length_, n);
             } else {
                 const Blade& b = blades_[static_cast<std::size_t>(e - 1)];
                 const Real a = b.angle + phi, c = std::cos(a), sn = std::sin(a);
-                // local frame: u radial, v tangential, z axial
+                // local frame: u radial, v tangential (the thin axis), z axial
                 const Vec3 loc(c * x.x() + sn * x.y(), -sn * x.x() + c * x.y(), x.z());
                 Vec3 nl = Vec3::Zero();
-                d = shapes::box_distance(loc, Vec3(b.r_in, -0.5 * b.thickness, b.z0),
-                                         Vec3(b.r_out, 0.5 * b.thickness, b.z1), nl);
+                std::uint8_t* mem = side_memory_ && s.memory ? s.memory + k : nullptr;
+                const int side = mem && (*mem & kSideKnown) ? ((*mem & kSideNeg) ? -1 : 1) : 0;
+                d = shapes::rounded_box_distance(loc, Vec3(b.r_in, -0.5 * b.thickness, b.z0),
+                                                 Vec3(b.r_out, 0.5 * b.thickness, b.z1), b.edge, nl,
+                                                 1, side);
+                if (mem && side == 0 && s.radius[k] - d > 0)
+                    *mem |= static_cast<std::uint8_t>(kSideKnown | (loc.y() < 0 ? kSideNeg : 0));
                 n = Vec3(c * nl.x() - sn * nl.y(), sn * nl.x() + c * nl.y(), nl.z());
             }
             h.distance[k] = d;
@@ -162,7 +261,7 @@ public:
     }
 
     std::string report() const override {
-        const Real g = clearance_;
+        const Real g = vessel_r_ - tip_;
         std::string r = fmt::format(
             "  hsbr_agitator: {} rpm (Omega = {:.4g} rad/s, period {:.4g} s), shaft radius {} m, "
             "{} blades, tip radius {:.4g} m, tip speed {:.4g} m/s, Fr = Omega^2 R_v/g = {:.4g}, "
@@ -170,14 +269,12 @@ public:
             rpm_, omega_, rpm_ > 0 ? 60 / rpm_ : kInf, shaft_r_, blades_.size(), tip_,
             std::fabs(omega_) * tip_, omega_ * omega_ * (tip_ + g) / 9.81,
             2 * omega_ * omega_ * (tip_ + g) / 9.81);
-        r += fmt::format("\n  hsbr_agitator: pinch band for the tip clearance {} m: particle radii "
-                         "in ({:.4g}, {:.4g}) m",
-                         g, 0.5 * g, g);
-        if (std::isfinite(rmin_))
-            r += (rmax_ <= 0.5 * g || rmin_ >= g)
-                     ? fmt::format(" -- none of the radii {:.4g}-{:.4g} m is in it", rmin_, rmax_)
-                     : fmt::format(" -- WARNING: radii {:.4g}-{:.4g} m overlap the band", rmin_,
-                                   rmax_);
+        r += fmt::format("\n  hsbr_agitator: blade edge radius {}, side memory {}, shaft rim "
+                         "radius {} m",
+                         edge_summary(), side_memory_ ? "on" : "off", shaft_edge_);
+        r += "\n  hsbr_agitator: gaps against the particles (pinch band: d_min <= gap < 2 d_max; "
+             "a gap g pinches radii in [g/4, g/2)):";
+        for (const auto& g : gaps_) r += "\n    " + gap_line(g);
         return r;
     }
     void bind(const BindContext& ctx) override {
@@ -185,18 +282,54 @@ public:
             rmin_ = std::min(rmin_, x);
             rmax_ = std::max(rmax_, x);
         }
+        if (gap_check_ == "off" || !std::isfinite(rmin_)) return;
+        for (const auto& g : gaps_)
+            if (in_band(g.width)) {
+                const std::string msg = fmt::format(
+                    "hsbr_agitator: the gap '{}' of {:.4g} m lies in the pinch band [d_min, 2 "
+                    "d_max) = [{:.4g}, {:.4g}) m of this run's particles: two particles can lock "
+                    "in it; widen it to >= {:.4g} m or narrow it below {:.4g} m (gap_check: off "
+                    "to accept)",
+                    g.what, g.width, 2 * rmin_, 4 * rmax_, 4 * rmax_, 2 * rmin_);
+                if (gap_check_ == "error") throw ConfigError(msg);
+                std::fprintf(stderr, "gmix: warning: %s\n", msg.c_str());
+            }
+    }
+    bool in_band(Real g) const { return g >= 2 * rmin_ && g < 4 * rmax_; }
+    std::string gap_line(const Gap& g) const {
+        std::string l = fmt::format("{}: {:.4g} m", g.what, g.width);
+        if (!std::isfinite(rmin_)) return l;
+        if (!in_band(g.width))
+            return l + (g.width < 2 * rmin_ ? " (below d_min: no particle enters)"
+                                            : " (>= 2 d_max: two particles pass)");
+        const Real lo = std::max(rmin_, 0.25 * g.width), hi = std::min(rmax_, 0.5 * g.width);
+        return l + fmt::format(" -- PINCH BAND: radii {:.4g}-{:.4g} m of this run can lock in it",
+                               lo, hi);
+    }
+    std::string edge_summary() const {
+        Real lo = kInf, hi = 0;
+        for (const auto& b : blades_) {
+            lo = std::min(lo, b.edge);
+            hi = std::max(hi, b.edge);
+        }
+        if (blades_.empty()) return "-";
+        return lo == hi ? fmt::format("{} m", lo) : fmt::format("{}-{} m", lo, hi);
     }
 
 private:
     Real rpm_ = 40, omega_ = 0, start_ = 0, length_ = 0.15, shaft_r_ = 0.01, clearance_ = 0.007,
          tip_ = 0.06;
     int sign_ = 1;
-    Real t_ = 0, rmin_ = kInf, rmax_ = 0;
+    Real t_ = 0, rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067;
+    bool side_memory_ = true;
+    std::string gap_check_ = "warn";
     std::vector<Blade> blades_;
+    std::vector<Gap> gaps_;
+    static constexpr std::uint8_t kSideKnown = 0x10, kSideNeg = 0x20;
 };
 } // namespace
 
-GMIX_PLUGIN(
-    "hsbr_agitator", "0.1.0",
-    GMIX_GEOMETRY(Agitator, "hsbr_agitator",
-                  "rotating HSBR agitator: shaft and flat blades (exact sphere-box distance)"))
+GMIX_PLUGIN("hsbr_agitator", "0.1.0",
+            GMIX_GEOMETRY(Agitator, "hsbr_agitator",
+                          "rotating HSBR agitator: shaft and flat blades with rounded edges (exact "
+                          "distances, side memory, gap check)"))

@@ -37,6 +37,29 @@ inline Real box_distance(const Vec3& p, const Vec3& lo, const Vec3& hi, Vec3& n)
     return -best;
 }
 
+/// Rounded box: the points within re of the core box [lo + re, hi - re] (every edge and corner
+/// rounded with radius re; 0 <= re <= half the smallest extent; re = 0 is the sharp box), so the
+/// normal turns continuously around edges and tips. Side memory: with thin in {0, 1, 2} and side
+/// = +1 or -1 (the side of that axis the sphere came from), a point that projects onto the
+/// core's footprint in the other two axes is measured from the remembered face, however deep:
+/// the normal never flips when the centre passes the mid-plane. side = 0: no memory.
+inline Real rounded_box_distance(const Vec3& p, const Vec3& lo, const Vec3& hi, Real re, Vec3& n,
+                                 int thin = -1, int side = 0) {
+    const Vec3 clo = lo.array() + re, chi = hi.array() - re;
+    if (side != 0 && thin >= 0) {
+        bool foot = true;
+        for (int k = 0; k < 3; ++k)
+            if (k != thin) foot = foot && p[k] >= clo[k] && p[k] <= chi[k];
+        if (foot) {
+            const Real face = side > 0 ? chi[thin] : clo[thin];
+            n = Vec3::Zero();
+            n[thin] = side;
+            return side * (p[thin] - face) - re;
+        }
+    }
+    return box_distance(p, clo, chi, n) - re;
+}
+
 /// Solid finite cylinder of radius R about the z axis, z0 <= z <= z1.
 inline Real cylinder_distance(const Vec3& p, Real R, Real z0, Real z1, Vec3& n) {
     const Real r = std::hypot(p.x(), p.y());
@@ -64,6 +87,11 @@ inline Real cylinder_distance(const Vec3& p, Real R, Real z0, Real z1, Vec3& n) 
     const Real l = v.norm();
     n = v / l;
     return l;
+}
+
+/// Cylinder with its two rims rounded with radius re (0 <= re <= min(R, (z1 - z0) / 2)).
+inline Real rounded_cylinder_distance(const Vec3& p, Real R, Real z0, Real z1, Real re, Vec3& n) {
+    return cylinder_distance(p, R - re, z0 + re, z1 - re, n) - re;
 }
 
 } // namespace gmix::shapes

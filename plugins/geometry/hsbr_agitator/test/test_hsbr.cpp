@@ -85,6 +85,93 @@ TEST_CASE("sphere-box distance and normal against brute-force sampling (inside, 
     CHECK((n - Vec3(1, 2, 2) / 3.0).norm() < 1e-12);
 }
 
+TEST_CASE("rounded-box distance and normal against brute-force sampling of the rounded surface "
+          "(faces, edge cylinders, corner spheres), and the side memory") {
+    const Vec3 lo(0.01, -0.0015, 0.02), hi(0.06, 0.0015, 0.04);
+    for (Real re : {0.0015, 0.0007}) {
+        const Vec3 clo = lo.array() + re, chi = hi.array() - re;
+        // the rounded surface itself: flat faces offset by re, quarter cylinders along the 12
+        // core edges, octant spheres at the 8 core corners
+        auto surface = [&](int n, auto&& f) {
+            for (int a = 0; a <= n; ++a)
+                for (int b = 0; b <= n; ++b) {
+                    const Real u = static_cast<Real>(a) / n, v = static_cast<Real>(b) / n;
+                    for (int k = 0; k < 3; ++k) {
+                        const int i = (k + 1) % 3, j = (k + 2) % 3;
+                        for (int sd : {-1, 1}) {
+                            Vec3 q;
+                            q[k] = (sd < 0 ? clo[k] : chi[k]) + sd * re;
+                            q[i] = clo[i] + u * (chi[i] - clo[i]);
+                            q[j] = clo[j] + v * (chi[j] - clo[j]);
+                            f(q);
+                            // edges along axis i at the k-face's side, both j sides
+                            for (int sj : {-1, 1}) {
+                                const Real ph = 0.5 * std::numbers::pi * v;
+                                Vec3 e;
+                                e[i] = clo[i] + u * (chi[i] - clo[i]);
+                                e[k] = (sd < 0 ? clo[k] : chi[k]) + sd * re * std::cos(ph);
+                                e[j] = (sj < 0 ? clo[j] : chi[j]) + sj * re * std::sin(ph);
+                                f(e);
+                            }
+                        }
+                    }
+                    // corners: octant of a sphere, (u, v) as polar angles
+                    const Real th = 0.5 * std::numbers::pi * u, ph = 0.5 * std::numbers::pi * v;
+                    for (int c = 0; c < 8; ++c) {
+                        const Vec3 sg((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
+                        const Vec3 corner((c & 1) ? chi.x() : clo.x(), (c & 2) ? chi.y() : clo.y(),
+                                          (c & 4) ? chi.z() : clo.z());
+                        f(corner + re * Vec3(sg.x() * std::sin(th) * std::cos(ph),
+                                             sg.y() * std::sin(th) * std::sin(ph),
+                                             sg.z() * std::cos(th)));
+                    }
+                }
+        };
+        std::mt19937_64 rng(3);
+        std::uniform_real_distribution<Real> ux(0.0, 0.07), uy(-0.006, 0.006), uz(0.01, 0.05);
+        int outside = 0, inside = 0;
+        for (int t = 0; t < 300; ++t) {
+            Vec3 p(ux(rng), uy(rng), uz(rng));
+            if (t % 3 == 0) p = Vec3(t % 2 ? 0.062 : 0.008, uy(rng), t % 4 ? 0.042 : 0.018);
+            Vec3 n = Vec3::Zero(), q = Vec3::Zero();
+            const Real d = shapes::rounded_box_distance(p, lo, hi, re, n);
+            CHECK(std::fabs(n.norm() - 1) < 1e-12);
+            // the surface point p - d n is on the surface
+            Vec3 n2;
+            CHECK(std::fabs(shapes::rounded_box_distance(p - d * n, lo, hi, re, n2)) < 1e-12);
+            if (d < 0) {
+                ++inside;
+                continue;
+            }
+            ++outside;
+            const Real db = brute(p, surface, 80, q);
+            CHECK(d <= db + 1e-12);               // never above a sample's distance
+            CHECK(d >= db - 4e-4);                // within the sample spacing
+            CHECK((p - d * n - q).norm() < 8e-4); // the closest point agrees
+        }
+        CHECK(inside > 5);
+        CHECK(outside > 200);
+        // sharp limit: re = 0 is the box
+        const Vec3 p(0.065, 0.004, 0.045);
+        Vec3 na, nb;
+        CHECK(shapes::rounded_box_distance(p, lo, hi, 0, na) ==
+              doctest::Approx(shapes::box_distance(p, lo, hi, nb)).epsilon(1e-14));
+    }
+    // side memory: a centre pushed from +y through the mid-plane of the thin axis keeps the +y
+    // face, with a distance that keeps decreasing (no flip of the normal)
+    Real last = kInf;
+    for (Real y = 0.004; y > -0.004; y -= 1e-4) {
+        Vec3 n, nf;
+        const Real d = shapes::rounded_box_distance(Vec3(0.03, y, 0.03), lo, hi, 0.0015, n, 1, 1);
+        shapes::rounded_box_distance(Vec3(0.03, y, 0.03), lo, hi, 0.0015, nf);
+        CHECK(n.y() == 1);
+        CHECK(d < last);
+        CHECK(d == doctest::Approx(y - 0.0015));
+        if (y < -1e-9) CHECK(nf.y() == -1); // without memory the normal flips past the middle
+        last = d;
+    }
+}
+
 TEST_CASE("sphere-cylinder (shaft) distance against brute force, including the rims") {
     const Real R = 0.01, z0 = 0, z1 = 0.15;
     auto surface = [&](int n, auto&& f) {
@@ -159,6 +246,114 @@ TEST_CASE("a particle resting on a rotating blade is carried at the blade speed"
     CHECK(std::atan2(P.x[0].y(), P.x[0].x()) > 0.2); // turned with the blade
 }
 
+TEST_CASE("side memory: a particle pressed into a turning blade to 2 R* stays on its side") {
+    // blade 0 (angle 0 at t = 0, 3 mm thick, rounded) turns at 10 rpm; the particle is held in
+    // the blade's frame at u = 40 mm, z = 10 mm and pressed from +v through the mid-plane until
+    // the overlap is 2 R (centre 0.5 mm past the middle); the wall force always points to +v
+    for (const char* edge : {"", ", blade_edge_radius: 0"}) {
+        const Real R = 2e-3, w = 10 * 2 * std::numbers::pi / 60;
+        testing::Harness h(hsbr_scene(
+            fmt::format("  - {{species: pp, placement: explicit, radius: {}, positions: [[0.04, "
+                        "0.004, 0.010]]}}",
+                        R),
+            fmt::format("rpm: 10{}", edge), kFull, "checks: {abort_overlap: 5.0}", 2e-5,
+            "[0, 0, 0]"));
+        auto& P = h.particles();
+        const int n = 4000;
+        Real deepest = 0;
+        int wrong = 0;
+        for (int k = 0; k <= n; ++k) {
+            const Real t = h.scene->time() + h.scene->dt(); // the time of the next evaluation
+            const Real a = w * t, c = std::cos(a), sn = std::sin(a);
+            const Real v = 0.0015 + R - 2 * R * k / n; // overlap 0 ... 2R
+            const Vec3 ev(-sn, c, 0);                  // the blade's +v direction
+            P.x[0] = Vec3(c * 0.04, sn * 0.04, 0.010) + v * ev;
+            P.v[0] = Vec3(-w * P.x[0].y(), w * P.x[0].x(), 0);
+            h.scene->advance(1);
+            const Real delta = 0.0015 + R - v;
+            if (delta > 1e-4) {
+                wrong += P.f[0].dot(ev) <= 0;
+                deepest = std::max(deepest, delta / R);
+            }
+        }
+        INFO("edge" << edge << ": deepest " << deepest << " R*");
+        CHECK(deepest > 1.99);
+        CHECK(wrong == 0);
+    }
+}
+
+TEST_CASE("a jammed stack in a pinch gap: 1e5 steps never lose a particle or leave one behind a "
+          "blade") {
+    // 60 particles of 5 mm in a 7.5 mm tip gap (1.5 d: a pinch band) stirred at 60 rpm
+    const Real R = 2.5e-3, L = 0.15, Rv = 0.067;
+    testing::Harness h(hsbr_scene(
+        fmt::format("  - {{species: pp, count: 60, radius: {}, region: {{min: [-0.012, 0.035, "
+                    "0.005], max: [0.012, 0.0615, 0.145]}}}}",
+                    R),
+        "rpm: 60, tip_clearance: 0.0075, theta0_deg: 45, gap_check: off", kFull,
+        "checks: {abort_overlap: 5.0, max_speed_factor: 200}", 2e-5));
+    auto& P = h.particles();
+    REQUIRE(P.size() == 60);
+    const auto& G = h.scene->geometries();
+    int lost = 0, behind = 0;
+    for (int round = 0; round < 100; ++round) {
+        h.scene->advance(1000);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const Vec3& x = P.x[a];
+            lost += !(std::hypot(x.x(), x.y()) < Rv && x.z() > 0 && x.z() < L);
+            // the agitator's own distance without memory: a centre inside a blade is negative
+            std::vector<Real> d(static_cast<std::size_t>(G[1]->elements()));
+            std::vector<Vec3> nn(d.size()), vv(d.size());
+            std::vector<Vec3> xs(d.size(), x);
+            std::vector<Real> rs(d.size(), R);
+            std::vector<Index> el(d.size());
+            for (std::size_t e = 0; e < el.size(); ++e) el[e] = static_cast<Index>(e);
+            SphereBatch sb{d.size(), xs.data(), rs.data(), el.data()};
+            SurfaceHits hits{d.data(), nn.data(), vv.data()};
+            G[1]->query(sb, hits);
+            for (Real di : d) behind += di < 0;
+        }
+    }
+    MESSAGE("jammed stack: max overlap " << h.scene->max_overlap_ratio() << " R* over 1e5 steps");
+    CHECK(lost == 0);
+    CHECK(behind == 0);
+    CHECK(h.scene->max_overlap_ratio() > 0.1); // it did jam
+}
+
+TEST_CASE("the gap check lists every gap of the scene from the actual blades") {
+    const std::string parts =
+        "  - {species: pp, placement: explicit, radius: 2.5e-3, positions: [[0, 0.03, 0.075]]}";
+    {
+        // defaults: tip gap 14 mm >= 2 d_max, end gaps 0.8 mm < d_min: nothing in a band
+        testing::Harness h(hsbr_scene(parts, "rpm: 10, gap_check: error", kFull));
+        const std::string r = h.scene->composition_report();
+        CHECK(r.find("tip to shell (blade 0): 0.014 m (>= 2 d_max") != std::string::npos);
+        CHECK(r.find("end plate z = 0 to the first blade: 0.0008 m (below d_min") !=
+              std::string::npos);
+        CHECK(r.find("PINCH BAND") == std::string::npos);
+    }
+    // a blade table with a 4 mm tip gap (r_out 63 mm in a 67 mm shell): the gap is the table's
+    bool threw = false;
+    try {
+        testing::Harness h(hsbr_scene(
+            "  - {species: pp, placement: explicit, radius: 1.5e-3, positions: [[0, 0.03, "
+            "0.075]]}",
+            "rpm: 10, gap_check: error, blades: [{z: [0.01, 0.03], angle_deg: 0, r_out: 0.063}]",
+            kFull));
+    } catch (const ConfigError& e) {
+        threw = std::string(e.what()).find("tip to shell (blade 0)' of 0.004 m lies in the pinch "
+                                           "band") != std::string::npos;
+        MESSAGE(std::string(e.what()));
+    }
+    CHECK(threw);
+    // warn (the default) lists the band in the report and runs
+    testing::Harness h(hsbr_scene(parts, "rpm: 10, tip_clearance: 0.007, end_gap: 0.0025", kFull));
+    const std::string r = h.scene->composition_report();
+    CHECK(r.find("tip to shell (blade 0): 0.007 m -- PINCH BAND: radii 0.0025-0.0025 m") !=
+          std::string::npos);
+    CHECK(r.find("end plate z = 0 to the first blade: 0.0025 m (below d_min") != std::string::npos);
+}
+
 TEST_CASE("a particle dropped on the shaft bounces with the configured restitution") {
     // position 1 (z 20-40 mm) has its blades at 180 and 270 degrees: the top of the shaft is free
     const Real R = 2e-3, v = 0.3;
@@ -203,8 +398,10 @@ TEST_CASE("a short HSBR run: the fill target is inserted, nothing escapes, label
         "  - {model: power_draw, interval: 0.01}\n"
         "checks: {abort_overlap: 3.0}\n"; // tip-edge pinches: see docs/hsbr.md
     testing::Harness h(
-        hsbr_scene(parts, "rpm: 40", "  - {model: hertz}\n  - {model: mindlin}", obs, 3.5e-5), {},
-        {"time.steps=23000"}, true, out);
+        // a shallow bed: the blades reach it with the 7 mm tip gap (a pinch band here, warned)
+        hsbr_scene(parts, "rpm: 40, tip_clearance: 0.007",
+                   "  - {model: hertz}\n  - {model: mindlin}", obs, 3.5e-5),
+        {}, {"time.steps=23000"}, true, out);
     CHECK(h.scene->composition_report().find("rolling_spring") ==
           std::string::npos); // no rolling composed
     {
