@@ -36,6 +36,9 @@ public:
                            "+1: counter-clockwise seen from +z");
         start_ = p.get<Real>("start_time", 0.0, ge(0),
                              "rotation starts at this time (s); before it the agitator rests");
+        spin_up_ = p.get<Real>("spin_up", 0.0, ge(0),
+                               "the speed ramps linearly from 0 to rpm over this time (s) after "
+                               "start_time");
         length_ = p.get<Real>("length", 0.15, gt(0), "shaft length, from z = 0 (m)");
         shaft_r_ = 0.5 * p.get<Real>("shaft_diameter", 0.02, gt(0), "shaft diameter (m)");
         const Real vessel_r =
@@ -184,7 +187,18 @@ public:
         }
     }
 
-    Real angle(Real t) const { return omega_ * std::max<Real>(0, t - start_); }
+    /// Angle and rate from time: at rest before start_time, then Omega ramps linearly over
+    /// spin_up seconds (theta = Omega tau^2 / (2 T)), then turns at Omega.
+    Real angle(Real t) const {
+        const Real tau = std::max<Real>(0, t - start_);
+        if (tau < spin_up_) return omega_ * tau * tau / (2 * spin_up_);
+        return omega_ * (tau - 0.5 * spin_up_);
+    }
+    Real rate(Real t) const {
+        if (t < start_) return 0;
+        const Real tau = t - start_;
+        return tau < spin_up_ ? omega_ * tau / spin_up_ : omega_;
+    }
     Aabb bounds(Real) const override { return {Vec3(-tip_, -tip_, 0), Vec3(tip_, tip_, length_)}; }
     int elements() const override { return 1 + static_cast<int>(blades_.size()); }
     std::string element_name(int e) const override {
@@ -194,7 +208,7 @@ public:
     void save_state(StateWriter& w) const override { w.put_real("t", t_); }
     void load_state(const StateReader& r) override { t_ = r.real("t"); }
     Real max_surface_speed() const override { return std::fabs(omega_) * tip_; }
-    Vec3 angular_velocity() const override { return Vec3(0, 0, t_ >= start_ ? omega_ : 0.0); }
+    Vec3 angular_velocity() const override { return Vec3(0, 0, rate(t_)); }
 
     bool element_bounds(int e, Aabb& box) const override {
         if (e == 0) {
@@ -228,7 +242,7 @@ public:
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         const Real phi = angle(t_);
-        const Real w = t_ >= start_ ? omega_ : 0.0;
+        const Real w = rate(t_);
         for (std::size_t k = 0; k < s.n; ++k) {
             const Vec3& x = s.x[k];
             Real d = 0;
@@ -320,7 +334,7 @@ private:
     Real rpm_ = 40, omega_ = 0, start_ = 0, length_ = 0.15, shaft_r_ = 0.01, clearance_ = 0.007,
          tip_ = 0.06;
     int sign_ = 1;
-    Real t_ = 0, rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067;
+    Real t_ = 0, rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067, spin_up_ = 0;
     bool side_memory_ = true;
     std::string gap_check_ = "warn";
     std::vector<Blade> blades_;
