@@ -72,7 +72,7 @@ struct Cli {
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_stop_signal(int sig) {
-    g_stop = sig;
+    if (g_stop == 0) g_stop = sig; // later signals are ignored: the checkpoint is finished
 }
 
 Cli parse(int argc, char** argv) {
@@ -100,6 +100,11 @@ Cli parse(int argc, char** argv) {
             }
             if (c.threads < 1)
                 throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
+            const int hw = std::max(1, omp_get_num_procs());
+            if (c.threads > 4 * hw)
+                throw ConfigError(fmt::format("--threads {} is more than 4 x the {} processors of "
+                                              "this machine; use --threads {} or fewer",
+                                              c.threads, hw, 4 * hw));
         } else if (a == "--config")
             c.analysis = value("--config");
         else if (a == "--restart")
@@ -217,11 +222,12 @@ int cmd_run(const Cli& cli, bool check_only) {
                    scene->particles().size(), scene->total_steps(), scene->dt());
         return 0;
     }
-    // SIGINT/SIGTERM: finish the step, write a checkpoint, stop (a second signal kills).
+    // SIGINT/SIGTERM: finish the step, write a checkpoint, stop; repeated signals do not
+    // interrupt the checkpoint (SIGKILL still does).
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
+    sa.sa_flags = 0;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     const RunSummary s = scene->run();

@@ -128,6 +128,10 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
                                       "standard, Eigen and gmix version",
                                       path, d->build_id ? d->build_id : "(null)", GMIX_BUILD_ID));
     std::vector<ComponentInfo> add;
+    if (d->n_components > 0 && !d->components)
+        throw PluginError(fmt::format("not a gmix plugin: '{}' declares {} components but gives "
+                                      "no component list",
+                                      path, d->n_components));
     for (std::uint32_t k = 0; k < d->n_components; ++k) {
         const gmix_component_desc& c = d->components[k];
         if (c.kind < 1 || c.kind > 4 || !c.name || !c.create || !c.destroy)

@@ -54,7 +54,8 @@ else bad "restart is not bitwise exact"; fi
 pid=$!
 for _ in $(seq 200); do [ -f "$d/C/trajectory.h5.part" ] && break; sleep 0.05; done
 sleep "0.$((RANDOM % 6 + 2))"
-kill -TERM $pid
+# a second and third SIGTERM right after the first must not interrupt the checkpoint
+kill -TERM $pid; sleep 0.01; kill -TERM $pid 2>/dev/null; kill -INT $pid 2>/dev/null
 wait $pid
 rc=$?
 if [ $rc -eq 143 ] && [ -f "$d/C/checkpoint.h5" ]; then

@@ -174,6 +174,10 @@ TEST_CASE("bad input: one line, file, key and fix, exit code 2") {
     CHECK(r.out.find("did you mean 'run'") != std::string::npos);
     r = sh(run_gmix("run x.yaml --threads zero"));
     CHECK(r.code == 2);
+    // an absurd thread count is refused before OpenMP sees it (it crashed the runtime)
+    r = sh(run_gmix("run x.yaml --threads 100000"));
+    CHECK(r.code == 2);
+    CHECK(r.out.find("gmix: error: --threads 100000 is more than 4 x the") == 0);
 }
 
 TEST_CASE("an unstable run stops with exit code 3 and leaves an existing results file intact") {

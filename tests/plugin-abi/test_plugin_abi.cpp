@@ -73,6 +73,13 @@ TEST_CASE("build-id mismatch names both strings") {
     CHECK(e.find(std::string("'") + GMIX_BUILD_ID + "'") != std::string::npos);
 }
 
+TEST_CASE("a plugin that declares components without a list is refused, not followed") {
+    PluginRegistry r;
+    const auto e = load_error(r, lib("nullcomp"));
+    CHECK(e.find("not a gmix plugin: '" + lib("nullcomp") +
+                 "' declares 3 components but gives no component list") == 0);
+}
+
 TEST_CASE("duplicate component names both files") {
     PluginRegistry r;
     r.load(lib("dup_a"));

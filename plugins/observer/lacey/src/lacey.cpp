@@ -24,8 +24,9 @@ public:
             p.choice("mode", "axial", {"axial", "cross_section"},
                      "axial: bins along the axis; cross_section: cells in the plane normal to it");
         axis_ = axis_of(p.choice("axis", "z", {"x", "y", "z"}, "the vessel axis"));
-        bins_ = p.get<int>("bins", 10, gt(1),
-                           "axial: S bins; cross_section: bins per direction (S = bins^2)");
+        bins_ = p.get<int>("bins", 10, Bound{Bound::Kind::range, 2, 1000000},
+                           "axial: S bins; cross_section: bins per direction (S = bins^2, at most "
+                           "1000)");
         source_ = p.choice(
             "label_source", "species", {"species", "column", "axial_split", "radial_split"},
             "which particles are 'red': a species, a non-zero integer column, or labels set "
@@ -66,6 +67,8 @@ public:
         if (auto lo = p.maybe<Real>("fit_start_m", any(), "fit from the first t' with M >= this"))
             fopt_.fit_start_m = *lo;
         if (p.describing()) return;
+        if (mode_ == "cross_section" && bins_ > 1000)
+            p.fail_key("bins", "cross_section takes at most 1000 bins per direction (10^6 cells)");
         if (source_ == "axial_split" && split_ != "midplane" && split_ != "mass_median") {
             try {
                 split_value_ = std::stod(split_);

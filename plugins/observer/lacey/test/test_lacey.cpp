@@ -207,6 +207,32 @@ TEST_CASE("(e) permuting the particles leaves M unchanged; empty bins are droppe
     CHECK(std::isnan(axial({0.1}, {1}, {1}, 10, Denominator::s_minus_1).M));
 }
 
+TEST_CASE("bin counts are bounded: a cross-section of 65536^2 cells is refused at build") {
+    auto build = [](const std::string& lacey) {
+        testing::Harness h("time: {dt: 1.0e-5, steps: 1}\nspecies: [{name: red, density: "
+                           "2500}]\nparticles:\n  - {species: red, count: 10, radius: 0.8e-3, "
+                           "region: {min: [0, 0, 0], max: [0.02, 0.02, 0.02]}}\ncontact: {model: "
+                           "linear_spring_dashpot, kn: 2000}\nobservers:\n  - " +
+                           lacey + "\n");
+    };
+    std::string msg;
+    try {
+        build("{model: lacey, mode: cross_section, bins: 65536, red_species: red}");
+    } catch (const ConfigError& e) {
+        msg = e.what();
+    }
+    CHECK(msg.find("'bins'") != std::string::npos);
+    CHECK(msg.find("at most 1000 bins per direction") != std::string::npos);
+    msg.clear();
+    try {
+        build("{model: lacey, mode: axial, bins: 1000000000, red_species: red}");
+    } catch (const ConfigError& e) {
+        msg = e.what();
+    }
+    CHECK(msg.find("'bins'") != std::string::npos);
+    CHECK_NOTHROW(build("{model: lacey, mode: cross_section, bins: 1000, red_species: red}"));
+}
+
 TEST_CASE("in situ: both modes and the fit on a mixing granular gas, stored in results.h5") {
     const std::string out = (std::filesystem::temp_directory_path() / "gmix_lacey_test").string();
     std::filesystem::remove_all(out);
