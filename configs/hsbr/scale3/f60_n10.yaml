@@ -8,7 +8,7 @@ time:
   end: 203.0                    # s = t_L (3.0 s) + t_run (200.0 s)
   v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.056 m/s)
 species:
-  - {name: pp, density: 646.2}   # rho_p = rho_b / phi = 368.0 / 0.5695 kg/m^3 (phi measured by configs/hsbr/calibrate_scale3.yaml)
+  - {name: pp, density: 649.3}   # rho_p = rho_b / phi = 368.0 / 0.5668 kg/m^3 (phi measured by configs/hsbr/calibrate_scale3.yaml)
 particles:
   - species: pp
     mass: 0.467078              # kg = fill 0.6 x V_v 2.11539e-03 m^3 x rho_b 368.0 kg/m^3
@@ -21,7 +21,7 @@ particles:
         upper_tail: point_mass
         conversion: exact
     region: {min: [-0.067, -0.067, 0.0], max: [0.067, 0.067, 0.15], cylinder_radius: 0.067}
-    insert: {start: 0, interval: 0.01, duration: 2.0, fill_floor: true, fill_solid_fraction: 0.5695,
+    insert: {start: 0, interval: 0.01, duration: 2.0, fill_floor: true, fill_solid_fraction: 0.5668,
              fill_radius: 0.067, fill_length: 0.15, wall_margin: 0.0015, max_drop_height: 0.02}
 contact:
   - {model: hertz, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5}
