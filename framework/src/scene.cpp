@@ -722,11 +722,22 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
 
     ctx.dt = m->dt;
     ctx.t_end = m->t_end;
+    std::vector<std::pair<std::string, std::string>> obs_names;
+    for (const auto& e : m->observers) obs_names.push_back({e.name, e.model});
+    ctx.geometry_names = &m->geom_names;
+    ctx.observers = &obs_names;
     for (auto& c : m->owned) {
         bool is_model = false;
         for (auto& [cm, nm] : m->models) is_model |= (static_cast<Component*>(cm) == c.get());
-        if (!is_model) c->bind(ctx);
+        if (is_model) continue;
+        ctx.self_observer = -1;
+        for (std::size_t k = 0; k < m->observers.size(); ++k)
+            if (static_cast<Component*>(m->observers[k].obs) == c.get())
+                ctx.self_observer = static_cast<int>(k);
+        c->bind(ctx);
     }
+    ctx.observers = nullptr;
+    ctx.self_observer = -1;
     for (std::size_t o = 0; o < m->observers.size(); ++o) {
         ObserverEntry& e = m->observers[o];
         e.sched = e.obs->schedule();

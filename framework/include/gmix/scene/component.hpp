@@ -66,6 +66,12 @@ struct GMIX_API BindContext {
     const std::vector<Real>* planned_radius = nullptr;
     const std::vector<int>* planned_species = nullptr;
     const std::vector<Real>* species_r_min = nullptr;
+    /// Names of the geometries (config 'name', in order) and of the observers with their
+    /// models (in config order); self_observer: the index of the observer being bound (-1
+    /// for other components). For cross-references checked before the run starts.
+    const std::vector<std::string>* geometry_names = nullptr;
+    const std::vector<std::pair<std::string, std::string>>* observers = nullptr;
+    int self_observer = -1;
     void publish_pair_table(const std::string& name, std::vector<Real> table) const;
     const std::vector<Real>& pair_table(const std::string& name) const;
     /// Index of a declared history column (throws if it was not declared).

@@ -101,6 +101,33 @@ public:
             blades_.push_back(bl);
         }
         if (p.describing()) return;
+        if (sign_ == 0) p.fail_key("rotation_sign", "expected +1 or -1 (0 would never turn)");
+        if (widths.empty() && blades_.empty())
+            p.fail_key("blade_widths", "needs at least one blade position (or a blades: table)");
+        for (std::size_t k = 0; k < blades_.size(); ++k) {
+            const Blade& b = blades_[k];
+            if (!(b.r_out > b.r_in))
+                p.fail(fmt::format("blades[{}]: r_in = {} m is not below r_out = {} m", k, b.r_in,
+                                   b.r_out));
+            if (b.r_out > vessel_r)
+                p.fail(fmt::format("blades[{}]: r_out = {} m reaches beyond the vessel radius {} "
+                                   "m; keep r_out below vessel_radius",
+                                   k, b.r_out, vessel_r));
+            if (b.z0 < 0 || b.z1 > length_)
+                p.fail(fmt::format("blades[{}]: z = [{}, {}] m leaves the shaft length [0, {}] m",
+                                   k, b.z0, b.z1, length_));
+        }
+        for (std::size_t k = 0; k < blades_.size(); ++k)
+            for (std::size_t j = k + 1; j < blades_.size(); ++j) {
+                const Blade &a = blades_[k], &c = blades_[j];
+                const bool axial = a.z0 < c.z1 && c.z0 < a.z1;
+                const Real da = std::remainder(a.angle - c.angle, 2 * std::numbers::pi);
+                const Real rmin = std::max(std::max(a.r_in, c.r_in), 1e-3);
+                if (axial && std::fabs(da) * rmin < 0.5 * (a.thickness + c.thickness))
+                    p.fail(fmt::format("blades[{}] and blades[{}] overlap (same axial range and "
+                                       "angle); move one of them",
+                                       k, j));
+            }
         if (pitch != 0)
             p.fail_key("blade_pitch_deg", "only flat, zero-pitch blades are implemented; set 0");
         tip_ = vessel_r - clearance_;

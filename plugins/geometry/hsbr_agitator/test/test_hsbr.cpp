@@ -354,6 +354,44 @@ TEST_CASE("the gap check lists every gap of the scene from the actual blades") {
     CHECK(r.find("end plate z = 0 to the first blade: 0.0025 m (below d_min") != std::string::npos);
 }
 
+TEST_CASE("bad agitator input and wrong cross-references are refused before the run") {
+    const std::string parts =
+        "  - {species: pp, placement: explicit, radius: 2.5e-3, positions: [[0, 0.03, 0.075]]}";
+    auto error = [&](const std::string& agitator, const std::string& extra = "") {
+        try {
+            testing::Harness h(hsbr_scene(parts, agitator, kFull, extra));
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    CHECK(error("rotation_sign: 0").find("'rotation_sign'") != std::string::npos);
+    CHECK(error("blade_widths: []").find("'blade_widths'") != std::string::npos);
+    CHECK(error("blades: [{z: [0.01, 0.03], angle_deg: 0, r_in: 0.05, r_out: 0.04}]")
+              .find("r_in = 0.05 m is not below r_out = 0.04 m") != std::string::npos);
+    CHECK(error("blades: [{z: [0.01, 0.03], angle_deg: 0, r_out: 0.07}]")
+              .find("reaches beyond the vessel radius") != std::string::npos);
+    CHECK(error("blades: [{z: [0.01, 0.03], angle_deg: 0}, {z: [0.02, 0.04], angle_deg: 0}]")
+              .find("blades[0] and blades[1] overlap") != std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: power_draw, geometry: agitatorr}]")
+              .find("no 'agitatorr' geometry (geometries: vessel, agitator)") != std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: h5md_writer, file: ''}]").find("'file'") !=
+          std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: lacey, name: lz, label_source: axial_split}, "
+                           "{model: diffusion_model, lacey: lacey_axial}]")
+              .find("'lacey: lacey_axial' names no lacey observer (lacey observers: lz)") !=
+          std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: diffusion_model, lacey: lz}, {model: lacey, name: "
+                           "lz, label_source: axial_split}]")
+              .find("is listed after diffusion_model") != std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: lacey, name: lz, label_source: axial_split}, "
+                           "{model: diffusion_model, lacey: lz, dispersion: [nope]}]")
+              .find("'dispersion' names 'nope'") != std::string::npos);
+    CHECK(error("rpm: 10", "observers: [{model: lacey, name: lz, label_source: axial_split}, "
+                           "{model: diffusion_model, lacey: lz}, {model: power_draw}]")
+              .empty());
+}
+
 TEST_CASE("a particle dropped on the shaft bounces with the configured restitution") {
     // position 1 (z 20-40 mm) has its blades at 180 and 270 degrees: the top of the shaft is free
     const Real R = 2e-3, v = 0.3;

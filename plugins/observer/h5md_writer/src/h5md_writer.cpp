@@ -44,6 +44,8 @@ public:
     explicit H5mdWriter(Params& p) : sched_(parse_schedule(p, 1000)) {
         file_ = p.get<std::string>("file", "trajectory.h5", any(),
                                    "trajectory file, relative to the output folder");
+        if (!p.describing() && (file_.empty() || file_.back() == '/'))
+            p.fail_key("file", "expected a file name, e.g. trajectory.h5");
         fields_ = p.get<std::vector<std::string>>(
             "fields", {"position", "velocity", "radius", "species", "id"}, any(),
             "per-particle fields: position, velocity, angular_velocity, force, radius, species, "

@@ -19,8 +19,23 @@ public:
                                        "geometry name; default: the first rotating geometry");
         t_from_ = p.get<Real>("average_from", 0.0, ge(0),
                               "time from which the mean torque and power are taken (s)");
+        where_ = p.where();
     }
     Schedule schedule() const override { return sched_; }
+    void bind(const BindContext& ctx) override {
+        // resolve the geometry before the run, so that a wrong name cannot waste it
+        if (!ctx.geometry_names || !ctx.geometries) return;
+        const auto& names = *ctx.geometry_names;
+        for (std::size_t k = 0; k < names.size() && g_ < 0; ++k)
+            if (geometry_.empty() ? (*ctx.geometries)[k]->max_surface_speed() > 0
+                                  : names[k] == geometry_)
+                g_ = static_cast<int>(k);
+        if (g_ < 0)
+            throw ConfigError(fmt::format(
+                "power_draw at {}: no {} geometry (geometries: {}); set 'geometry' to one of them",
+                where_, geometry_.empty() ? "rotating" : "'" + geometry_ + "'",
+                names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+    }
     void sample(const SceneView& s, const StepInfo& info) override {
         if (g_ < 0) {
             const auto& names = s.geometry_names();
@@ -78,7 +93,7 @@ public:
 
 private:
     Schedule sched_;
-    std::string geometry_;
+    std::string geometry_, where_;
     Real t_from_ = 0;
     int g_ = -1;
     std::vector<Real> t_, torque_, power_, fy_;

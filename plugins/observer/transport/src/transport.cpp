@@ -690,6 +690,47 @@ public:
         return s;
     }
     void sample(const SceneView&, const StepInfo&) override {}
+    /// The observers it reads must exist, be of the right kind and finish before it: checked
+    /// before the run, so that a wrong name cannot waste it.
+    void bind(const BindContext& ctx) override {
+        if (!ctx.observers || ctx.self_observer < 0) return;
+        const auto& obs = *ctx.observers;
+        auto find = [&](const std::string& name) -> int {
+            for (std::size_t k = 0; k < obs.size(); ++k)
+                if (obs[k].first == name) return static_cast<int>(k);
+            return -1;
+        };
+        auto listed = [&](const char* model) {
+            std::vector<std::string> v;
+            for (const auto& [n, m] : obs)
+                if (m == model) v.push_back(n);
+            return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
+        };
+        const int l = find(lacey_);
+        if (l < 0 || obs[static_cast<std::size_t>(l)].second != "lacey")
+            throw ConfigError(fmt::format("{}: 'lacey: {}' names no lacey observer (lacey "
+                                          "observers: {})",
+                                          where_, lacey_, listed("lacey")));
+        if (l > ctx.self_observer)
+            throw ConfigError(fmt::format("{}: the lacey observer '{}' is listed after "
+                                          "diffusion_model; list diffusion_model after it",
+                                          where_, lacey_));
+        for (const auto& d : disp_) {
+            const int k = find(d);
+            const bool ok =
+                k >= 0 && (obs[static_cast<std::size_t>(k)].second == "einstein_dispersion" ||
+                           obs[static_cast<std::size_t>(k)].second == "cycle_dispersion");
+            if (!ok)
+                throw ConfigError(fmt::format(
+                    "{}: 'dispersion' names '{}', which is no einstein_dispersion or "
+                    "cycle_dispersion observer (those: {}, {})",
+                    where_, d, listed("einstein_dispersion"), listed("cycle_dispersion")));
+            if (k > ctx.self_observer)
+                throw ConfigError(fmt::format("{}: the dispersion observer '{}' is listed after "
+                                              "diffusion_model; list diffusion_model after it",
+                                              where_, d));
+        }
+    }
     /// Works on the other observers' results in finish(): no state of its own.
     bool checkpointable() const override { return true; }
     void finish(ResultSink& out) override {

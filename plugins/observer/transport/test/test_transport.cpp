@@ -573,11 +573,13 @@ observers:
           read_dataset(f, "/observers/lacey_axial/t").size());
 }
 
-TEST_CASE("in situ: diffusion_model listed before its lacey observer says so") {
+TEST_CASE("diffusion_model listed before its lacey observer is refused before the run") {
     const std::string out =
         (std::filesystem::temp_directory_path() / "gmix_transport_order").string();
     std::filesystem::remove_all(out);
-    testing::Harness h(R"(
+    bool threw = false;
+    try {
+        testing::Harness h(R"(
 time: {dt: 0.01, end: 0.5}
 gravity: [0, 0, 0]
 species: [{name: pp, density: 900}]
@@ -588,11 +590,9 @@ observers:
   - {model: diffusion_model, name: model, lacey: lacey_axial}
   - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, interval: 0.1}
 )",
-                       {GMIX_TEST_PRESCRIBED}, {}, true, out);
-    bool threw = false;
-    try {
+                           {GMIX_TEST_PRESCRIBED}, {}, true, out);
         h.scene->run();
-    } catch (const Error& e) {
+    } catch (const ConfigError& e) {
         threw = true;
         CHECK(std::string(e.what()).find("list diffusion_model after it") != std::string::npos);
     }
