@@ -1,4 +1,4 @@
-# The paper's contact model (Hertz + Mindlin + rolling, physics.md defaults: E = 1.325 GPa,
+# The paper's contact model (Hertz + Mindlin + rolling, the HSBR defaults: E = 1.325 GPa,
 # G = 0.4 GPa, nu = 0.25, stiffness reduced 1e3, e = 0.5, mu_s = 0.8, mu_r = 0.4) on 2,000
 # polypropylene-like spheres settling in a box, with dt = 0.2 x the Rayleigh time.
 name: settle_hertz

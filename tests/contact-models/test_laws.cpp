@@ -1,4 +1,4 @@
-// The Hertz-Mindlin-rolling laws as pure functions (physics.md sections 3-5, 11): invariants that
+// The Hertz-Mindlin-rolling laws as pure functions: invariants that
 // must hold for any input, checked without a scene.
 #include <doctest/doctest.h>
 
@@ -128,7 +128,7 @@ TEST_CASE("Hertz normal law: elastic force, restitution damping, clamp") {
           doctest::Approx(8.0 / 15.0 * E * std::sqrt(R) * std::pow(d, 2.5)));
 }
 
-TEST_CASE("effective moduli for every moduli_mode match physics.md section 2 (kappa = 1)") {
+TEST_CASE("effective moduli for every moduli_mode match their closed forms (kappa = 1)") {
     const Material m{1.325e9, 4e8, 0.25};
     auto e = effective("material_with_nu", m, m, 1.0);
     CHECK(e.Estar == doctest::Approx(7.067e8).epsilon(1e-3));

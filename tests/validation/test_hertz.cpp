@@ -1,4 +1,4 @@
-// Hertz-Mindlin-rolling in whole scenes against closed-form results (physics.md sections 3-5, 9,
+// Hertz-Mindlin-rolling in whole scenes against closed-form results (
 // 11, 12; Chung & Ooi 2011 tests 1-4 and the gross-sliding limit).
 #include <doctest/doctest.h>
 #include <gmix/testing/harness.hpp>
@@ -673,7 +673,7 @@ contact: [{model: hertz}]
     CHECK(rmin > 0.449e-3);
     const Real tr = kPi * 0.449e-3 * std::sqrt(669 / (1e-3 * 4e8)) / (0.1631 * 0.25 + 0.8766);
     CHECK(h.scene->dt() == doctest::Approx(0.2 * tr).epsilon(1e-12));
-    // physics.md section 9: R_min = 0.449 mm gives a Rayleigh step of 6.29e-5 s
+    // R_min = 0.449 mm gives a Rayleigh step of 6.29e-5 s (0.2 x Rayleigh)
     CHECK(kPi * 0.449e-3 * std::sqrt(669 / (1e-3 * 4e8)) / (0.1631 * 0.25 + 0.8766) ==
           doctest::Approx(6.29e-5).epsilon(2e-3));
 }

@@ -1,6 +1,6 @@
 
 
-// Physics with the linear spring-dashpot model (physics.md section 6) against analytic answers.
+// Physics with the linear spring-dashpot model against analytic answers.
 #include <doctest/doctest.h>
 #include <gmix/testing/harness.hpp>
 

@@ -1,4 +1,4 @@
-// The 1-D diffusion model of the axial Lacey curve (shared/spec/analysis.md section 7).
+// The 1-D diffusion model of the axial Lacey curve (docs/analysis.md).
 #include <gmix/fit/diffusion.hpp>
 
 #include <algorithm>

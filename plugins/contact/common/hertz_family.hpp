@@ -1,5 +1,5 @@
 #pragma once
-// The Hertz-Mindlin-rolling family (shared/spec/physics.md sections 2-5): configuration parsing
+// The Hertz-Mindlin-rolling family: configuration parsing
 // and per-contact laws, shared by the slot plugins hertz, mindlin, rolling and the fused
 // hertz_mindlin_rolling. Header-only, compiled into each plugin (not part of the kernel).
 #include <gmix/plugin/plugin.hpp>
@@ -99,7 +99,7 @@ inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
     c.mode = p.choice(
         "moduli_mode", "material_with_nu",
         {"material_with_nu", "material_E_nu", "effective_given", "implied_nu", "peer_demo_compat"},
-        "how E, G, nu become E*, G* (physics.md section 2)");
+        "how E, G, nu become E*, G* (see the hertz README)");
     c.kappa = p.get<Real>("stiffness_scale", 1e-3, gt(0),
                           "factor on E and G (stiffness reduction); density is not scaled");
     c.e = p.get<Real>("restitution", 0.5, in_range_open_lo(0, 1), "coefficient of restitution");
@@ -136,7 +136,7 @@ inline Effective effective(const std::string& mode, Material a, Material b, Real
         if (mode == "effective_given") return {m.E, m.G};
         const Real nu = m.E / (2 * m.G) - 1; // implied_nu, peer_demo_compat
         if (mode == "implied_nu") return {m.E / (2 * (1 - nu * nu)), m.G / (2 * (2 - nu))};
-        const Real es = m.E / (2 * nu); // peer_demo_compat (non-standard; see physics.md)
+        const Real es = m.E / (2 * nu); // peer_demo_compat (non-standard; see the hertz README)
         return {es, es * (1 + nu) / 2};
     };
     Effective r;

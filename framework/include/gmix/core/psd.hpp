@@ -1,5 +1,5 @@
 #pragma once
-// Particle size distributions (shared/spec/hsbr.md section 4): a cumulative volume table
+// Particle size distributions: a cumulative volume table
 // (d, Q3) with tails and a size scale, or discrete classes; exact volume -> number conversion and
 // stratified, shuffled sampling.
 #include <gmix/core/types.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The one-dimensional diffusion model of the axial mixing (shared/spec/analysis.md section 7):
+// The one-dimensional diffusion model of the axial mixing:
 // dc/dt = D d2c/dz2 on [0, L], zero flux at both ends, c(z, 0) = 1 below z_s = f L. Exact
 // cosine-series solution, its Lacey index on S axial bins, and the fit of D to a measured curve.
 #include <gmix/fit/fit.hpp>

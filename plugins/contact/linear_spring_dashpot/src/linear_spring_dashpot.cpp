@@ -1,6 +1,6 @@
 // linear_spring_dashpot: linear normal spring-dashpot with damping from the restitution
 // coefficient, and (when mu_s > 0) a linear tangential spring with history and a Coulomb cap
-// (physics.md section 6, tangential part as section 4).
+// (tangential part as in mindlin).
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>

@@ -505,7 +505,7 @@ TEST_CASE("PSD: for 2e5 samples the volume-weighted CDF matches the table within
         INFO("d = " << d[k]);
         CHECK(std::fabs(v / vt - q[k]) < 0.005);
     }
-    // number fractions of the spec (hsbr.md section 4): lowest class 0.530, point mass 0.012
+    // number fractions expected for this table: lowest class 0.530, point mass 0.012
     CHECK(p.classes.front().p == doctest::Approx(0.530).epsilon(0.01));
     CHECK(p.classes.back().p == doctest::Approx(0.012).epsilon(0.05));
     CHECK(p.mean_diameter() == doctest::Approx(1.69e-3).epsilon(0.01));

@@ -1,4 +1,4 @@
-// velocity_verlet: kick-drift-kick (physics.md section 8); rotation only if the store has it.
+// velocity_verlet: kick-drift-kick; rotation only if the store has it.
 #include <gmix/plugin/plugin.hpp>
 
 namespace {

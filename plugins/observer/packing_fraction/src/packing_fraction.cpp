@@ -1,5 +1,5 @@
 // packing_fraction: the settled solid fraction in the core of a bed poured into a vertical
-// cylinder (the density calibration of shared/spec/hsbr.md section 5, method 'core'), and the
+// cylinder (the density calibration, method 'core', docs/hsbr.md), and the
 // particle density rho_p = rho_b / phi that reproduces a target bulk density.
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/plugin.hpp>

@@ -1,4 +1,4 @@
-// Circulation and transport observers (shared/spec/analysis.md sections 3-7): cycle_time,
+// Circulation and transport observers: cycle_time,
 // cycle_dispersion, einstein_dispersion, cg_angular_velocity and diffusion_model. The analysis
 // itself lives in transport.hpp and gmix/fit/diffusion.hpp; these classes only gather samples.
 #include "transport.hpp"

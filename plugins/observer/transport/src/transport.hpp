@@ -1,5 +1,5 @@
 #pragma once
-// Circulation and transport analysis (shared/spec/analysis.md sections 3-6) as plain functions
+// Circulation and transport analysis as plain functions
 // and small state machines over samples, so that the tests can feed synthetic trajectories and
 // the observers in transport.cpp only gather samples from the scene.
 #include <gmix/core/types.hpp>

@@ -1,4 +1,4 @@
-// Circulation and transport analysis with known answers (shared/spec/analysis.md sections 3-7,
+// Circulation and transport analysis with known answers (
 // the tests listed there), on synthetic trajectories and fields.
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -272,7 +272,7 @@ std::vector<float> walkers(std::size_t P, std::size_t S, Real D, Real dt, Real d
 
 TEST_CASE("Einstein (a, b): free Brownian walkers give D for every lag and alpha = 1; a drift "
           "changes nothing") {
-    // 2000 walkers, 300 s, step 0.1 s (the spec's 4000 walkers at 0.02 s, scaled for CI time)
+    // 2000 walkers, 300 s, step 0.1 s (4000 at 0.02 s would take too long in CI)
     const std::size_t P = 2000, S = 3001;
     const Real D = 1e-5, dt = 0.1;
     const auto z = walkers(P, S, D, dt, 0, false, 0.15, 21);
@@ -450,7 +450,7 @@ TEST_CASE("diffusion model: the fit recovers D from a noisy synthetic curve, wit
     CHECK(std::fabs(f.D - D) < 3 * f.sigma_D);
     CHECK(f.sigma_D < 0.05 * D);
     CHECK(f.rms == doctest::Approx(0.01).epsilon(0.15));
-    // sigma_D by the spec's formula: sqrt(s^2 / sum (dM/dD)^2), central differences
+    // sigma_D by its formula: sqrt(s^2 / sum (dM/dD)^2), central differences
     Real sj = 0, ssr = 0;
     for (std::size_t k = 0; k < t.size(); ++k) {
         const Real h = 1e-3 * f.D;
