@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -656,12 +657,88 @@ std::string yaml_error(const std::string& file, const YAML::Exception& e) {
 }
 } // namespace
 
+namespace {
+/// Line and column (1-based) of byte offset k in text.
+std::pair<std::size_t, std::size_t> line_col(const std::string& text, std::size_t k) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < k && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            col = 1;
+        } else {
+            ++col;
+        }
+    }
+    return {line, col};
+}
+
+/// Refuse NUL bytes and invalid UTF-8 (they would be copied into every output).
+void check_text(const std::string& text, const std::string& file) {
+    const auto* u = reinterpret_cast<const unsigned char*>(text.data());
+    const std::size_t n = text.size();
+    for (std::size_t k = 0; k < n;) {
+        const unsigned char c = u[k];
+        if (c == 0) {
+            const auto [l, col] = line_col(text, k);
+            throw ConfigError(fmt::format("{}:{}:{}: a NUL byte: this is not a text file (a "
+                                          "configuration is YAML text)",
+                                          file, l, col));
+        }
+        std::size_t len = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xe  ? 3
+                          : (c >> 3) == 0x1e ? 4
+                                             : 0;
+        bool ok = len > 0 && k + len <= n;
+        for (std::size_t j = 1; ok && j < len; ++j) ok = (u[k + j] >> 6) == 0x2;
+        if (!ok) {
+            const auto [l, col] = line_col(text, k);
+            throw ConfigError(fmt::format("{}:{}:{}: invalid UTF-8 byte 0x{:02x}; save the file "
+                                          "as UTF-8",
+                                          file, l, col, static_cast<unsigned>(c)));
+        }
+        k += len;
+    }
+}
+
+/// Refuse duplicate keys in any map (YAML forbids them; yaml-cpp would keep the first).
+void check_duplicates(const YAML::Node& n, const std::string& file) {
+    if (n.IsMap()) {
+        std::vector<std::pair<std::string, YAML::Mark>> seen;
+        for (const auto& kv : n) {
+            if (kv.first.IsScalar()) {
+                const std::string k = kv.first.Scalar();
+                for (const auto& [s, m] : seen)
+                    if (s == k)
+                        throw ConfigError(fmt::format(
+                            "{}:{}:{}: duplicate key '{}' (first at line {}): YAML keeps one of "
+                            "them silently; remove the other",
+                            file, kv.first.Mark().line + 1, kv.first.Mark().column + 1, k,
+                            m.line + 1));
+                seen.push_back({k, kv.first.Mark()});
+            }
+            check_duplicates(kv.second, file);
+        }
+    } else if (n.IsSequence()) {
+        for (const auto& v : n) check_duplicates(v, file);
+    }
+}
+} // namespace
+
 Params Params::from_string(const std::string& text, const std::string& file) {
     auto d = std::make_shared<Document>();
     d->file = file;
     d->text = text;
+    check_text(text, file);
     try {
-        d->root = YAML::Load(text);
+        std::vector<YAML::Node> docs = YAML::LoadAll(text);
+        if (docs.size() > 1)
+            throw ConfigError(fmt::format("{}:{}: a second YAML document ('---'): a "
+                                          "configuration is one document; remove it or put it "
+                                          "in its own file",
+                                          file, docs[1].Mark().line + 1));
+        d->root = docs.empty() ? YAML::Node() : docs.front();
+        check_duplicates(d->root, file);
     } catch (const YAML::Exception& e) {
         throw ConfigError(yaml_error(file, e));
     }
@@ -675,14 +752,33 @@ Params Params::from_string(const std::string& text, const std::string& file) {
 }
 
 Params Params::from_file(const std::string& path) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!ec && std::filesystem::is_directory(st))
+        throw ConfigError(fmt::format("configuration file '{}' is a directory; give the YAML file "
+                                      "in it",
+                                      path));
+    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+        st.type() != std::filesystem::file_type::fifo)
+        throw ConfigError(
+            fmt::format("configuration file '{}' is not a regular file (a device?)", path));
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw ConfigError(fmt::format("cannot open configuration file '{}': no such file or not "
                                       "readable (check the path)",
                                       path));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return from_string(ss.str(), path);
+    constexpr std::size_t kMax = 16u << 20; // 16 MiB: far above any scene file
+    std::string text;
+    char buf[65536];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+        text.append(buf, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > kMax)
+            throw ConfigError(fmt::format("configuration file '{}' is larger than 16 MiB: not a "
+                                          "scene file (particle data belong in a data file, "
+                                          "placement: file)",
+                                          path));
+    }
+    return from_string(text, path);
 }
 
 Params Params::describe_mode(const std::string& component) {

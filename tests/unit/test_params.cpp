@@ -135,3 +135,39 @@ TEST_CASE("edit distance and nearest") {
     CHECK(nearest("restituion", {"restitution", "mu_s"}) == "restitution");
     CHECK(nearest("xyz", {"restitution", "mu_s"}).empty());
 }
+
+namespace {
+std::string load_error(const std::string& text) {
+    try {
+        Params::from_string(text, "f.yaml");
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+std::string file_error(const std::string& path) {
+    try {
+        Params::from_file(path);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+} // namespace
+
+TEST_CASE("the document itself: duplicate keys, a second document, NUL and invalid UTF-8, "
+          "directories and devices are refused with the place") {
+    CHECK(load_error("time: {dt: 1.0e-5, dt: 1.0e-2}\n") ==
+          "f.yaml:1:20: duplicate key 'dt' (first at line 1): YAML keeps one of them silently; "
+          "remove the other");
+    CHECK(load_error("a: 1\nb:\n  - {c: 1, d: 2}\n  - {c: 1, c: 3}\n")
+              .find("f.yaml:4:12: "
+                    "duplicate key 'c'") == 0);
+    CHECK(load_error("a: 1\n---\nb: 2\n").find("f.yaml:3: a second YAML document") == 0);
+    CHECK(load_error(std::string("a: x\0y\n", 7)).find("f.yaml:1:5: a NUL byte") == 0);
+    CHECK(load_error("a: \xff\n").find("f.yaml:1:4: invalid UTF-8 byte 0xff") == 0);
+    CHECK(load_error("name: caf\xc3\xa9\n").empty()); // valid UTF-8 passes
+    CHECK(load_error("a: 1\nb: {c: 1}\n").empty());
+    CHECK(file_error("/tmp").find("is a directory") != std::string::npos);
+    CHECK(file_error("/dev/zero").find("is not a regular file") != std::string::npos);
+}
