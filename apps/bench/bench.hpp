@@ -1,9 +1,25 @@
 #pragma once
 // gmix bench: benchmark scenes run from the command line, printing one table.
+#include <gmix/core/types.hpp>
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace gmix::bench {
+/// A command-line integer, read whole ("2abc" is an error) and within [lo, hi].
+inline std::int64_t whole_int(const std::string& opt, const std::string& v, std::int64_t lo,
+                              std::int64_t hi) {
+    std::int64_t x = 0;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (ec != std::errc() || end != v.data() + v.size() || x < lo || x > hi)
+        throw ConfigError(
+            fmt::format("{} expects an integer from {} to {}, got '{}'", opt, lo, hi, v));
+    return x;
+}
 /// gmix bench accuracy [--out DIR] [--quick]: what time step and stiffness cost and buy.
 int accuracy(const std::vector<std::string>& args);
 /// gmix bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--quick] ...:

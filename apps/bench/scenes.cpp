@@ -137,13 +137,15 @@ int scenes(const std::vector<std::string>& args) {
             names = list(val());
         else if (a == "--threads") {
             threads.clear();
-            for (const auto& t : list(val())) threads.push_back(std::stoi(t));
+            const int hw = std::max(1, omp_get_num_procs());
+            for (const auto& t : list(val()))
+                threads.push_back(static_cast<int>(whole_int("--threads", t, 1, 4 * hw)));
         } else if (a == "--repeat")
-            repeat = std::stoi(val());
+            repeat = static_cast<int>(whole_int("--repeat", val(), 1, 1000));
         else if (a == "--warm")
-            warm = std::stoll(val());
+            warm = whole_int("--warm", val(), 0, std::int64_t{1} << 40);
         else if (a == "--steps")
-            steps = std::stoll(val());
+            steps = whole_int("--steps", val(), 1, std::int64_t{1} << 40);
         else if (a == "--data")
             data = val();
         else if (a == "--set")

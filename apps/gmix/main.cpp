@@ -93,18 +93,18 @@ Cli parse(int argc, char** argv) {
             c.out = value("--out");
         else if (a == "--threads") {
             const std::string v = value("--threads");
+            const int hw = std::max(1, omp_get_num_procs());
+            std::int64_t t = 0;
             try {
-                c.threads = std::stoi(v);
-            } catch (...) {
+                t = gmix::bench::whole_int("--threads", v, 1, std::int64_t{1} << 30);
+            } catch (const ConfigError&) {
                 throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
             }
-            if (c.threads < 1)
-                throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
-            const int hw = std::max(1, omp_get_num_procs());
-            if (c.threads > 4 * hw)
+            if (t > 4 * hw)
                 throw ConfigError(fmt::format("--threads {} is more than 4 x the {} processors of "
                                               "this machine; use --threads {} or fewer",
-                                              c.threads, hw, 4 * hw));
+                                              t, hw, 4 * hw));
+            c.threads = static_cast<int>(t);
         } else if (a == "--config")
             c.analysis = value("--config");
         else if (a == "--restart")
@@ -114,12 +114,10 @@ Cli parse(int argc, char** argv) {
         else if (a == "--stop-at") {
             const std::string v = value("--stop-at");
             try {
-                c.stop_at = std::stoll(v);
-            } catch (...) {
-                c.stop_at = -1;
-            }
-            if (c.stop_at < 1)
+                c.stop_at = gmix::bench::whole_int("--stop-at", v, 1, INT64_MAX);
+            } catch (const ConfigError&) {
                 throw ConfigError(fmt::format("--stop-at expects a step number >= 1, got '{}'", v));
+            }
         } else if (a == "--markdown")
             c.markdown = true;
         else if (!a.empty() && a[0] == '-')

@@ -178,6 +178,19 @@ TEST_CASE("bad input: one line, file, key and fix, exit code 2") {
     r = sh(run_gmix("run x.yaml --threads 100000"));
     CHECK(r.code == 2);
     CHECK(r.out.find("gmix: error: --threads 100000 is more than 4 x the") == 0);
+    // numbers are read whole
+    r = sh(run_gmix("run x.yaml --threads 2abc"));
+    CHECK(r.code == 2);
+    CHECK(r.out == "gmix: error: --threads expects a positive integer, got '2abc'\n");
+    r = sh(run_gmix("run x.yaml --stop-at 5abc"));
+    CHECK(r.code == 2);
+    CHECK(r.out == "gmix: error: --stop-at expects a step number >= 1, got '5abc'\n");
+    r = sh(run_gmix("bench scenes --threads abc"));
+    CHECK(r.code == 2);
+    CHECK(r.out.find("gmix: error: --threads expects an integer from 1 to") == 0);
+    r = sh(run_gmix("bench scenes --repeat x"));
+    CHECK(r.code == 2);
+    CHECK(r.out == "gmix: error: --repeat expects an integer from 1 to 1000, got 'x'\n");
 }
 
 TEST_CASE("an unstable run stops with exit code 3 and leaves an existing results file intact") {
