@@ -269,6 +269,8 @@ int cmd_run(const Cli& cli, bool check_only) {
                    q.name, std::max(q.max_pp, q.max_pw), q.max_pp, q.max_pw,
                    scene->overlap_count_above(), q.deep_pp, dw,
                    where.empty() ? "" : " (" + where + ")");
+        if (!q.where_pp.empty()) fmt::print("      deepest pair  {}\n", q.where_pp);
+        if (!q.where_pw.empty()) fmt::print("      deepest wall  {}\n", q.where_pw);
     }
     fmt::print("  contacts at end      {} particle-particle, {} particle-wall (max {})\n", npp, npw,
                s.max_contacts);

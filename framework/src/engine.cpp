@@ -455,6 +455,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
     tstats_.resize(static_cast<std::size_t>(T));
     for (auto& q : tstats_) {
         q.max_pp = q.max_pw = 0;
+        q.at_pp = q.at_pw = -1;
         q.deep_pp = 0;
         q.deep_pw.assign(G.size(), 0);
     }
@@ -488,6 +489,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
             Real mx = 0; // kept local: no shared cache line written per contact
+            std::int64_t at = -1;
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pp_[c] = -1;
@@ -502,7 +504,10 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Real delta = rs - dist;
                 const Real rstar = P.radius[a] * P.radius[b] / rs;
                 const Real ratio = delta / rstar;
-                mx = std::max(mx, ratio);
+                if (ratio > mx) {
+                    mx = ratio;
+                    at = static_cast<std::int64_t>(w);
+                }
                 std::uint8_t tf = pp.touching[c] | 1;
                 if (ratio > deep_ratio && !(tf & 2)) {
                     tf |= 2;
@@ -530,6 +535,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 ++w;
             }
             st.max_pp = mx;
+            st.at_pp = at;
             if (fuse)
                 run_models(*fuse, B, false, dt, pp, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
@@ -592,6 +598,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
             Real mx = 0; // kept local: no shared cache line written per contact
+            std::int64_t at = -1;
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pw_[c] = -1;
@@ -601,7 +608,10 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Index g = pw.j[c];
                 const Real delta = P.radius[a] - qd_[c];
                 const Real ratio = delta / P.radius[a];
-                mx = std::max(mx, ratio);
+                if (ratio > mx) {
+                    mx = ratio;
+                    at = static_cast<std::int64_t>(w);
+                }
                 std::uint8_t tf = pw.touching[c] | 1;
                 if (ratio > deep_ratio && !(tf & 2)) {
                     tf |= 2;
@@ -628,17 +638,27 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 ++w;
             }
             st.max_pw = mx;
+            st.at_pw = at;
             if (fuse)
                 run_models(*fuse, B, true, dt, pw, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
         B.n = cnt_[static_cast<std::size_t>(used)];
     }
     ostats_.max_pp = ostats_.max_pw = 0;
+    ostats_.at_pp = ostats_.at_pw = -1;
     ostats_.deep_pp = 0;
     ostats_.deep_pw.assign(G.size(), 0);
     for (const auto& q : tstats_) {
-        ostats_.max_pp = std::max(ostats_.max_pp, q.max_pp);
-        ostats_.max_pw = std::max(ostats_.max_pw, q.max_pw);
+        // threads hold consecutive chunks in order: a strictly larger value wins, so a tie
+        // keeps the first contact in candidate order whatever the thread count
+        if (q.max_pp > ostats_.max_pp) {
+            ostats_.max_pp = q.max_pp;
+            ostats_.at_pp = q.at_pp;
+        }
+        if (q.max_pw > ostats_.max_pw) {
+            ostats_.max_pw = q.max_pw;
+            ostats_.at_pw = q.at_pw;
+        }
         ostats_.deep_pp += q.deep_pp;
         for (std::size_t g = 0; g < G.size(); ++g) ostats_.deep_pw[g] += q.deep_pw[g];
     }

@@ -63,6 +63,7 @@ public:
     /// geometry. Independent of the thread count (a max and integer sums).
     struct OverlapStats {
         Real max_pp = 0, max_pw = 0;
+        std::int64_t at_pp = -1, at_pw = -1; // batch position of the deepest contact (-1: none)
         std::int64_t deep_pp = 0;
         std::vector<std::int64_t> deep_pw; // per geometry
     };

@@ -958,6 +958,27 @@ void Scene::Impl::record_overlaps() {
     while (phase_now + 1 < phases.size() && t > phases[phase_now].t_to + 1e-12 * dt) ++phase_now;
     PhaseOverlap& ph = phases[phase_now];
     ++ph.steps;
+    auto pos = [&](std::size_t a) {
+        return fmt::format("({:.4g}, {:.4g}, {:.4g}) m", P.x[a].x(), P.x[a].y(), P.x[a].z());
+    };
+    if (o.max_pp > ph.max_pp && o.at_pp >= 0) {
+        const BatchData& B = eng.pp_batch;
+        const auto k = static_cast<std::size_t>(o.at_pp);
+        const auto a = static_cast<std::size_t>(B.i[k]), b = static_cast<std::size_t>(B.j[k]);
+        ph.where_pp = fmt::format("{:.3g} R*: particle id {} (r = {:.4g} m) at {} and id {} (r = "
+                                  "{:.4g} m), t = {:.6g} s",
+                                  o.max_pp, P.id[a], P.radius[a], pos(a), P.id[b], P.radius[b], t);
+    }
+    if (o.max_pw > ph.max_pw && o.at_pw >= 0) {
+        const BatchData& B = eng.pw_batch;
+        const auto k = static_cast<std::size_t>(o.at_pw);
+        const auto a = static_cast<std::size_t>(B.i[k]);
+        const auto g = static_cast<std::size_t>(B.j[k]);
+        ph.where_pw = fmt::format(
+            "{:.3g} R*: particle id {} (r = {:.4g} m) at {} on geometry '{}' {}, t = {:.6g} s",
+            o.max_pw, P.id[a], P.radius[a], pos(a), geom_names[g],
+            geoms[g]->element_name(pw.element[static_cast<std::size_t>(B.row[k])]), t);
+    }
     ph.max_pp = std::max(ph.max_pp, o.max_pp);
     ph.max_pw = std::max(ph.max_pw, o.max_pw);
     ph.deep_pp += o.deep_pp;
@@ -1212,6 +1233,10 @@ StateMap Scene::Impl::state_map() const {
                 ph.push_back(g < q.deep_pw.size() ? static_cast<Real>(q.deep_pw[g]) : 0);
         }
         w.put("scene/phase_overlaps", ph);
+        for (std::size_t k = 0; k < phases.size(); ++k) {
+            w.put(fmt::format("scene/phase_where_pp/{}", k), phases[k].where_pp);
+            w.put(fmt::format("scene/phase_where_pw/{}", k), phases[k].where_pw);
+        }
     }
     w.put_int("scene/sorts", sorts);
     {
@@ -1324,6 +1349,8 @@ void Scene::load_checkpoint(const std::string& path, bool force) {
                 q.deep_pw.assign(m.geoms.size(), 0);
                 for (std::size_t g = 0; g < m.geoms.size(); ++g)
                     q.deep_pw[g] = static_cast<std::int64_t>(v[4 + g]);
+                q.where_pp = r.string(fmt::format("scene/phase_where_pp/{}", k));
+                q.where_pw = r.string(fmt::format("scene/phase_where_pw/{}", k));
                 if (q.steps > 0) m.phase_now = k;
             }
         }
@@ -1566,6 +1593,8 @@ void Scene::Impl::write_results(const RunSummary& s) {
             dw += static_cast<Real>(q.deep_pw[k]);
         }
         sink.attr(g, "deep_pw", dw);
+        sink.attr(g, "deepest_pp", q.where_pp);
+        sink.attr(g, "deepest_pw", q.where_pw);
     }
     for (int p = 0; p < static_cast<int>(Phase::count); ++p)
         sink.attr("/run/phase_seconds", phase_name(static_cast<Phase>(p)),

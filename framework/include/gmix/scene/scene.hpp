@@ -53,6 +53,7 @@ struct PhaseOverlap {
     Real max_pp = 0, max_pw = 0;       // largest overlap / R*, particle pairs and walls
     std::int64_t deep_pp = 0;          // particle contacts deeper than checks.count_above
     std::vector<std::int64_t> deep_pw; // wall contacts deeper than that, per geometry
+    std::string where_pp, where_pw;    // the deepest contact of each family: who, where, when
 };
 
 struct BuildOptions {
