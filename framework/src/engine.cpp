@@ -445,6 +445,24 @@ void ContactEngine::load(const StateReader& r, const ParticleStore& P, std::size
     loads_.assign(n_geometries, WallLoads{});
 }
 
+namespace {
+/// Overlap bookkeeping of one touching contact: the largest ratio and its batch position w, the
+/// touching flag set, and true the first time the contact is deeper than deep (bit 2 marks it).
+inline bool note_overlap(Real ratio, Real deep, std::size_t w, Real& mx, std::int64_t& at,
+                         std::uint8_t& touching) {
+    if (ratio > mx) {
+        mx = ratio;
+        at = static_cast<std::int64_t>(w);
+    }
+    touching |= 1;
+    if (ratio > deep && !(touching & 2)) {
+        touching |= 2;
+        return true;
+    }
+    return false;
+}
+} // namespace
+
 void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                const std::vector<int>& geom_species, int n_species,
                                ContactStore& pp, ContactStore& pw,
@@ -504,16 +522,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Real delta = rs - dist;
                 const Real rstar = P.radius[a] * P.radius[b] / rs;
                 const Real ratio = delta / rstar;
-                if (ratio > mx) {
-                    mx = ratio;
-                    at = static_cast<std::int64_t>(w);
-                }
-                std::uint8_t tf = pp.touching[c] | 1;
-                if (ratio > deep_ratio && !(tf & 2)) {
-                    tf |= 2;
-                    ++st.deep_pp;
-                }
-                pp.touching[c] = tf;
+                if (note_overlap(ratio, deep_ratio, w, mx, at, pp.touching[c])) ++st.deep_pp;
                 m_pp_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
                 B.j[w] = static_cast<Index>(b);
@@ -608,16 +617,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Index g = pw.j[c];
                 const Real delta = P.radius[a] - qd_[c];
                 const Real ratio = delta / P.radius[a];
-                if (ratio > mx) {
-                    mx = ratio;
-                    at = static_cast<std::int64_t>(w);
-                }
-                std::uint8_t tf = pw.touching[c] | 1;
-                if (ratio > deep_ratio && !(tf & 2)) {
-                    tf |= 2;
+                if (note_overlap(ratio, deep_ratio, w, mx, at, pw.touching[c]))
                     ++st.deep_pw[static_cast<std::size_t>(g)];
-                }
-                pw.touching[c] = tf;
                 const Vec3 nrm = qn_[c];
                 m_pw_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);

@@ -24,7 +24,8 @@ public:
     Schedule schedule() const override { return sched_; }
     void bind(const BindContext& ctx) override {
         // resolve the geometry before the run, so that a wrong name cannot waste it
-        if (!ctx.geometry_names || !ctx.geometries) return;
+        if (!ctx.geometry_names || !ctx.geometries)
+            throw ConfigError("power_draw: the host gives no geometry names to bind to");
         const auto& names = *ctx.geometry_names;
         for (std::size_t k = 0; k < names.size() && g_ < 0; ++k)
             if (geometry_.empty() ? (*ctx.geometries)[k]->max_surface_speed() > 0
@@ -37,17 +38,6 @@ public:
                 names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
     }
     void sample(const SceneView& s, const StepInfo& info) override {
-        if (g_ < 0) {
-            const auto& names = s.geometry_names();
-            for (std::size_t k = 0; k < names.size() && g_ < 0; ++k)
-                if (geometry_.empty() ? s.geometries()[k]->max_surface_speed() > 0
-                                      : names[k] == geometry_)
-                    g_ = static_cast<int>(k);
-            if (g_ < 0)
-                throw RuntimeError(
-                    fmt::format("power_draw: no {} geometry",
-                                geometry_.empty() ? "rotating" : "'" + geometry_ + "'"));
-        }
         const Vec3 w = s.geometries()[static_cast<std::size_t>(g_)]->angular_velocity();
         const WallLoads L = s.geometry_loads(static_cast<std::size_t>(g_));
         const Real axis_torque = w.norm() > 0 ? L.torque.dot(w.normalized()) : L.torque.z();
