@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -42,8 +44,14 @@ commands:
   plot RESULTS.h5 [--trajectory TRAJECTORY.h5] [--out DIR] [--times t1,t2,...]
                       pictures: bed snapshots coloured by the axial and radial labels and a
                       one-page report with every observer's plot (Python + matplotlib)
-  check CONFIG [--set key.path=value]...
-                      validate everything (plugins, keys, placement, time step), run nothing
+  check CONFIG [--set key.path=value]... [--write-config FILE]
+                      validate everything (plugins, keys, placement, time step), run nothing;
+                      --write-config writes CONFIG with the overrides applied (a runnable
+                      file; left untouched when it already holds the same text)
+  study STUDY.yaml [--cores N] [--slurm PROFILE_DIR] [--dry-run] [--table-only] [-- SNAKEMAKE...]
+                      a matrix of cases (fills x speeds x seeds, any key an axis) through
+                      Snakemake, locally or on Slurm: case table with cost, resumable runs,
+                      one results table, figures (see docs/study.md)
   plugins             list every loaded component: kind, name, version, file, summary
   describe NAME [--markdown]
                       the YAML keys of component NAME: type, default, constraint, meaning
@@ -65,7 +73,7 @@ struct Cli {
     std::string out;
     int threads = 0;
     bool markdown = false;
-    std::string restart, analysis;
+    std::string restart, analysis, write_config;
     bool restart_force = false;
     std::int64_t stop_at = -1;
 };
@@ -111,6 +119,8 @@ Cli parse(int argc, char** argv) {
             c.restart = value("--restart");
         else if (a == "--restart-force")
             c.restart_force = true;
+        else if (a == "--write-config")
+            c.write_config = value("--write-config");
         else if (a == "--stop-at") {
             const std::string v = value("--stop-at");
             try {
@@ -190,6 +200,35 @@ int cmd_describe(const Cli& cli) {
     return 0;
 }
 
+/// Write text to path unless the file already holds exactly that text (its time stamp then
+/// stays, so workflow engines do not rerun what depends on it); atomic via a temporary file.
+void write_config(const std::string& path, const std::string& text) {
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (in) {
+            std::ostringstream old;
+            old << in.rdbuf();
+            if (old.str() == text) return;
+        }
+    }
+    const fs::path p(path);
+    std::error_code ec;
+    if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.close();
+        if (!out)
+            throw ConfigError(fmt::format("--write-config {}: cannot write '{}' ({})", path, tmp,
+                                          std::strerror(errno)));
+    }
+    fs::rename(tmp, p, ec);
+    if (ec)
+        throw ConfigError(fmt::format("--write-config {}: cannot rename '{}' into place ({})", path,
+                                      tmp, ec.message()));
+}
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
@@ -208,6 +247,9 @@ int cmd_run(const Cli& cli, bool check_only) {
     opt.stop_at = cli.stop_at;
     if (cli.restart_force && cli.restart.empty())
         throw ConfigError("--restart-force needs --restart CHECKPOINT");
+    if (!cli.write_config.empty() && !check_only)
+        throw ConfigError("--write-config belongs to gmix check (gmix check CONFIG --set ... "
+                          "--write-config FILE)");
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
@@ -217,7 +259,8 @@ int cmd_run(const Cli& cli, bool check_only) {
     std::cout.flush();
     if (check_only) {
         fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
-                   scene->particles().size(), scene->total_steps(), scene->dt());
+                   scene->planned_particles(), scene->total_steps(), scene->dt());
+        if (!cli.write_config.empty()) write_config(cli.write_config, root.config_yaml());
         return 0;
     }
     // SIGINT/SIGTERM: finish the step, write a checkpoint, stop; repeated signals do not
@@ -313,29 +356,32 @@ int cmd_analyze(const Cli& cli) {
     return 0;
 }
 
-int cmd_plot(int argc, char** argv) {
-    // the pictures are a Python script next to the program (build tree) or in share/gmix
-    const fs::path exe = fs::canonical("/proc/self/exe").parent_path();
+/// Run a Python tool of the project (build tree or share/gmix) with the remaining arguments.
+[[noreturn]] void exec_python_tool(const char* what, const std::string& rel_install,
+                                   const std::string& rel_source, int argc, char** argv,
+                                   const std::string& needs) {
+    const fs::path exe = fs::canonical("/proc/self/exe");
+    const fs::path dir = exe.parent_path();
     std::string script;
-    for (const fs::path& c :
-         {exe / "../share/gmix/plots/gmix_plot.py", exe / "../../apps/plots/gmix_plot.py",
-          fs::path(GMIX_SOURCE_DIR) / "apps/plots/gmix_plot.py"})
+    for (const fs::path& c : {dir / "../share/gmix" / rel_install, dir / "../.." / rel_source,
+                              fs::path(GMIX_SOURCE_DIR) / rel_source})
         if (fs::exists(c)) {
             script = fs::canonical(c).string();
             break;
         }
     if (script.empty())
-        throw ConfigError("gmix plot: cannot find gmix_plot.py (install share/gmix/plots)");
+        throw ConfigError(fmt::format("gmix {}: cannot find {} (install share/gmix/{})", what,
+                                      fs::path(rel_source).filename().string(), rel_install));
     std::vector<std::string> args{"/usr/bin/python3", script};
     for (int k = 2; k < argc; ++k) args.emplace_back(argv[k]);
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());
     cargs.push_back(nullptr);
+    setenv("GMIX_EXE", exe.c_str(), 1);
     std::fflush(stdout);
     execv(cargs[0], cargs.data());
-    throw ConfigError(fmt::format("gmix plot: cannot run {}: {} (install python3-matplotlib and "
-                                  "python3-h5py)",
-                                  cargs[0], std::strerror(errno)));
+    throw ConfigError(fmt::format("gmix {}: cannot run {}: {} ({})", what, cargs[0],
+                                  std::strerror(errno), needs));
 }
 
 } // namespace
@@ -357,7 +403,12 @@ int main(int argc, char** argv) {
             throw ConfigError(
                 fmt::format("unknown benchmark '{}'; available: accuracy, scenes", what));
         }
-        if (argc >= 2 && !std::strcmp(argv[1], "plot")) return cmd_plot(argc, argv);
+        if (argc >= 2 && !std::strcmp(argv[1], "plot"))
+            exec_python_tool("plot", "plots/gmix_plot.py", "apps/plots/gmix_plot.py", argc, argv,
+                             "install python3-matplotlib and python3-h5py");
+        if (argc >= 2 && !std::strcmp(argv[1], "study"))
+            exec_python_tool("study", "study/gmix_study.py", "apps/study/gmix_study.py", argc, argv,
+                             "install snakemake, python3-h5py and python3-matplotlib");
         const Cli cli = parse(argc, argv);
         if (cli.command == "analyze" || cli.command == "analyse") return cmd_analyze(cli);
         if (cli.command == "run") return cmd_run(cli, false);
@@ -368,8 +419,8 @@ int main(int argc, char** argv) {
             fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
             return 0;
         }
-        const std::string n = nearest(
-            cli.command, {"run", "check", "analyze", "plot", "plugins", "describe", "version"});
+        const std::string n = nearest(cli.command, {"run", "check", "analyze", "plot", "study",
+                                                    "plugins", "describe", "version"});
         throw ConfigError(fmt::format("unknown command '{}'{}; try 'gmix --help'", cli.command,
                                       n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
     } catch (const ConfigError& e) {

@@ -820,6 +820,12 @@ std::string Params::resolved_yaml_without(const std::vector<std::string>& dotted
     return std::string(e.c_str()) + "\n";
 }
 
+std::string Params::config_yaml() const {
+    YAML::Emitter e;
+    e << impl_->doc->root;
+    return std::string(e.c_str()) + "\n";
+}
+
 std::string Params::source_text() const {
     return impl_->doc->text;
 }

@@ -233,6 +233,9 @@ std::int64_t Scene::step() const {
 std::int64_t Scene::total_steps() const {
     return impl_->total;
 }
+std::size_t Scene::planned_particles() const {
+    return std::max(impl_->planned_r.size(), particles().size());
+}
 Vec3 Scene::gravity() const {
     return impl_->g;
 }

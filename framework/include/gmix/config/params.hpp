@@ -125,6 +125,9 @@ public:
     std::string resolved_yaml_without(const std::vector<std::string>& dotted_keys) const;
     /// The original text of the document.
     std::string source_text() const;
+    /// The document as given, with the --set overrides applied and no defaults added, as YAML
+    /// text (comments are not kept).
+    std::string config_yaml() const;
     /// Apply "a.b.c=value" (value parsed as YAML) to the document root. Throws ConfigError.
     void set_override(const std::string& assignment);
 

@@ -120,6 +120,8 @@ public:
     Real dt() const;
     std::int64_t step() const;
     std::int64_t total_steps() const;
+    /// Particles of the run once every insertion is done (those present plus those planned).
+    std::size_t planned_particles() const;
     Vec3 gravity() const;
     /// Elastic energy stored in all contacts (J), from the contact models.
     Real contact_potential_energy() const;
