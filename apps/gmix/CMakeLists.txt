@@ -10,3 +10,6 @@ endif()
 install(TARGETS gmix_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ../plots/gmix_plot.py ../plots/plot_transport.py ../plots/plot_lacey.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/plots)
+install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
+install(FILES ../study/slurm/config.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)
+install(PROGRAMS ../study/slurm/slurm-status.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)

@@ -15,8 +15,12 @@ add_test(NAME plot_lacey_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/mixing_box.yaml --out ${PROJECT_BINARY_DIR}/plot_smoke --set particles.0.count=40 --set particles.1.count=40 --set time.end=0.05 >/dev/null 2>&1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_lacey.py ${PROJECT_BINARY_DIR}/plot_smoke/results.h5 ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && test -s ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && echo '1 passed, 0 failed'")
 # every paper config (and the base and demo) passes gmix check
 add_test(NAME hsbr_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do case $f in */study*.yaml) continue;; esac; $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
+# every study file expands, and every case of it passes gmix check (gmix study --table-only)
+add_test(NAME study_configs_check COMMAND bash -c
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/study*.yaml ${PROJECT_SOURCE_DIR}/configs/examples/study_tiny.yaml; do $<TARGET_FILE:gmix_cli> study $f --table-only --out ${PROJECT_BINARY_DIR}/study_configs/$(basename $f .yaml) > ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log 2>&1 && grep -q '^  total ' ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log || { echo FAIL: $f; tail -3 ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 3 ]")
+set_tests_properties(study_configs_check PROPERTIES TIMEOUT 600)
 # the transport plots run on the results of the in-situ transport test
 add_test(NAME plot_transport_smoke COMMAND bash -c
   "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_transport.py ${PROJECT_BINARY_DIR}/transport_insitu/results.h5 ${PROJECT_BINARY_DIR}/transport_insitu/plots && n=$(ls ${PROJECT_BINARY_DIR}/transport_insitu/plots/*.png | wc -l) && [ $n -eq 4 ] && echo '4 passed, 0 failed'")
@@ -48,3 +52,11 @@ set_tests_properties(plot_report_smoke PROPERTIES FIXTURES_REQUIRED restart_resu
 add_test(NAME trajectory_paraview COMMAND bash -c
   "set -o pipefail; command -v pvbatch >/dev/null || { echo 'pvbatch not found: install paraview python3-paraview (scripts/setup --tests)'; exit 1; }; rm -rf ${PROJECT_BINARY_DIR}/pv_check && $<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/trajectory_box.yaml --out ${PROJECT_BINARY_DIR}/pv_check >/dev/null 2>&1 && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/pv_check/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/restart_check/A/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' | tail -2 && echo '2 passed, 0 failed'")
 set_tests_properties(trajectory_paraview PROPERTIES FIXTURES_REQUIRED restart_results)
+# the study workflow through Snakemake: local run, no reruns, only touched cases rerun, SIGTERM
+# resumed from the checkpoint; then a real single-node Slurm with a cancelled job (needs root to
+# start munged/slurmctld/slurmd; scripts/setup --tests installs them)
+add_test(NAME study_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/study_local)
+add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/study_slurm slurm)
+set_tests_properties(study_local study_slurm PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

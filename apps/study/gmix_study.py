@@ -1,0 +1,864 @@
+#!/usr/bin/python3
+"""gmix study: a matrix of cases (fills x speeds x seeds, any config key an axis) run through
+Snakemake, locally or on a Slurm cluster, ending in one results table and figures.
+
+usage: gmix study STUDY.yaml [--cores N] [--slurm | --profile DIR] [--dry-run] [--table-only]
+                  [--out DIR] [-- SNAKEMAKE ARGS...]
+
+The study file (see docs/study.md) names a base scene, the axes and the overrides of each case.
+This tool writes one runnable config per case (OUT/cases/<id>/config.yaml, via gmix check, so
+every case is validated before anything runs), prints the case table with the cost of each
+case, writes OUT/study.json and runs the project's Snakefile on it. Internal subcommands used
+by the Snakefile: run-case, summarize, table, figures.
+"""
+import argparse
+import ast
+import csv
+import itertools
+import json
+import math
+import operator
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class StudyError(Exception):
+    pass
+
+
+def die(msg, code=2):
+    print(f"gmix study: error: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+# ---- study file ---------------------------------------------------------------------------
+
+_OPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+        ast.Div: operator.truediv, ast.Pow: operator.pow, ast.USub: operator.neg,
+        ast.UAdd: operator.pos}
+_FUNCS = {"sqrt": math.sqrt, "pi": math.pi, "round": round, "int": int, "float": float,
+          "min": min, "max": max}
+
+
+def arith(expr, names, where):
+    """Evaluate +-*/** arithmetic over numbers, the axis values and a few functions."""
+    def ev(n):
+        if isinstance(n, ast.Expression):
+            return ev(n.body)
+        if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)):
+            return n.value
+        if isinstance(n, ast.BinOp) and type(n.op) in _OPS:
+            return _OPS[type(n.op)](ev(n.left), ev(n.right))
+        if isinstance(n, ast.UnaryOp) and type(n.op) in _OPS:
+            return _OPS[type(n.op)](ev(n.operand))
+        if isinstance(n, ast.Name):
+            if n.id in names:
+                return names[n.id]
+            if n.id in _FUNCS and not callable(_FUNCS[n.id]):
+                return _FUNCS[n.id]
+            raise StudyError(f"{where}: unknown name '{n.id}' in '{expr}' (axes: "
+                             f"{', '.join(names) or 'none'})")
+        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id in _FUNCS \
+                and callable(_FUNCS[n.func.id]) and not n.keywords:
+            return _FUNCS[n.func.id](*[ev(a) for a in n.args])
+        raise StudyError(f"{where}: '{expr}' is not arithmetic over numbers and axis names")
+    try:
+        tree = ast.parse(expr, mode="eval")
+    except SyntaxError:
+        raise StudyError(f"{where}: '{expr}' is not a valid expression")
+    return ev(tree)
+
+
+def as_number(v):
+    """YAML 1.1 reads 1e-3 as a string; accept it as a number."""
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, str):
+        try:
+            return int(v)
+        except ValueError:
+            try:
+                return float(v)
+            except ValueError:
+                return v
+    return v
+
+
+def fmt_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        r = repr(v)
+        return r if ("e" in r or "." in r or "inf" in r or "nan" in r) else r + ".0"
+    return str(v)
+
+
+def substitute(value, names, where):
+    """A string with {axis} placeholders: '{rpm}' alone gives the axis value; otherwise the
+    placeholders are replaced and, if the result is arithmetic ('{fill} * 2.1e-3 * 368'), it is
+    evaluated to a number, else the text is kept ('scale{scale}/f40_n40.yaml')."""
+    if not isinstance(value, str) or "{" not in value:
+        return as_number(value)
+    keys = re.findall(r"\{([^{}]*)\}", value)
+    for k in keys:
+        if k not in names:
+            raise StudyError(f"{where}: '{{{k}}}' is not an axis (axes: {', '.join(names)})")
+    if re.fullmatch(r"\s*\{[^{}]*\}\s*", value):
+        return names[value.strip()[1:-1]]
+    text = value
+    for k, v in names.items():
+        text = text.replace("{" + k + "}", fmt_value(v))
+    try:
+        return arith(text, {}, where)
+    except StudyError:
+        return text
+
+
+def short_name(axis):
+    return axis.split(".")[-1]
+
+
+def case_id(axes_values, shorts):
+    parts = []
+    for k, v in axes_values.items():
+        s = fmt_value(v)
+        s = s[:-2] if s.endswith(".0") else s
+        parts.append(f"{shorts[k]}{s}")
+    cid = "_".join(parts)
+    return re.sub(r"[^A-Za-z0-9_.+-]", "-", cid)
+
+
+def load_study(path):
+    import yaml
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError as e:
+        raise StudyError(f"cannot read the study file '{path}': {e.strerror}")
+    try:
+        S = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise StudyError(f"{path}: not valid YAML: {e}")
+    if not isinstance(S, dict):
+        raise StudyError(f"{path}: expected a mapping with study:, base:, axes:")
+    known = {"study", "description", "base", "out", "axes", "matrix", "set", "threads",
+             "throughput", "slurm", "figures", "reports", "protocol"}
+    for k in S:
+        if k not in known:
+            raise StudyError(f"{path}: unknown key '{k}' (known: {', '.join(sorted(known))})")
+    name = S.get("study")
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_-]+", name):
+        raise StudyError(f"{path}: 'study' must be a name of letters, digits, _ and - "
+                         f"(got {name!r})")
+    if not isinstance(S.get("base"), str):
+        raise StudyError(f"{path}: 'base' must name the scene config (relative to the study "
+                         f"file; may use {{axis}} placeholders)")
+    axes = S.get("axes")
+    if not isinstance(axes, dict) or not axes:
+        raise StudyError(f"{path}: 'axes' must map each axis name to a list of values, e.g. "
+                         f"axes: {{rpm: [10, 40], seed: [1, 2]}}")
+    for k, v in axes.items():
+        if not isinstance(v, list) or not v:
+            raise StudyError(f"{path}: axes.{k} must be a non-empty list of values")
+        axes[k] = [as_number(x) for x in v]
+    matrix = S.get("matrix")
+    if matrix is None:
+        matrix = [{}]
+    if not isinstance(matrix, list) or not all(isinstance(m, dict) for m in matrix):
+        raise StudyError(f"{path}: 'matrix' must be a list of mappings axis -> values")
+    for i, m in enumerate(matrix):
+        for k, v in m.items():
+            if k not in axes:
+                raise StudyError(f"{path}: matrix[{i}].{k} is not an axis (axes: "
+                                 f"{', '.join(axes)})")
+            if not isinstance(v, list) or not v:
+                raise StudyError(f"{path}: matrix[{i}].{k} must be a non-empty list")
+            m[k] = [as_number(x) for x in v]
+    sets = S.get("set") or {}
+    if not isinstance(sets, dict):
+        raise StudyError(f"{path}: 'set' must map config keys (a.b.0.c) to values")
+    threads = S.get("threads", 1)
+    if not isinstance(threads, int) or threads < 1:
+        raise StudyError(f"{path}: 'threads' must be a whole number >= 1 (threads per case)")
+    tp = S.get("throughput") or {}
+    if not isinstance(tp, dict):
+        raise StudyError(f"{path}: 'throughput' must be a mapping (particle_steps_per_second, "
+                         f"source)")
+    pss = as_number(tp.get("particle_steps_per_second", 3.0e6))
+    if not isinstance(pss, (int, float)) or pss <= 0:
+        raise StudyError(f"{path}: throughput.particle_steps_per_second must be > 0")
+    slurm = S.get("slurm") or {}
+    if not isinstance(slurm, dict):
+        raise StudyError(f"{path}: 'slurm' must be a mapping")
+    for k in slurm:
+        if k not in {"partition", "account", "time_factor", "min_minutes", "max_minutes",
+                     "mem_factor", "min_mem_mb", "extra"}:
+            raise StudyError(f"{path}: unknown key slurm.{k}")
+    return {
+        "study": name, "description": S.get("description", ""), "base": S["base"],
+        "out": S.get("out"), "axes": axes, "matrix": matrix, "set": sets, "threads": threads,
+        "throughput": {"particle_steps_per_second": float(pss),
+                       "source": str(tp.get("source", "gmix's default planning value"))},
+        "slurm": slurm, "figures": S.get("figures") or {}, "reports": bool(S.get("reports", True)),
+        "protocol": S.get("protocol") or {},
+    }
+
+
+def expand_cases(S, where):
+    axes = S["axes"]
+    shorts = {}
+    for k in axes:
+        s = short_name(k)
+        if s in shorts.values():
+            s = re.sub(r"\W", "_", k)
+        shorts[k] = s
+    cases, seen = [], set()
+    for m in S["matrix"]:
+        lists = [m.get(k, axes[k]) for k in axes]
+        for combo in itertools.product(*lists):
+            vals = dict(zip(axes, combo))
+            cid = case_id(vals, shorts)
+            if cid in seen:
+                continue
+            seen.add(cid)
+            sets = []
+            for k, v in vals.items():
+                if "." in k or k == "seed":
+                    sets.append((k, v))
+            for k, v in S["set"].items():
+                sets.append((str(k), substitute(v, vals, f"{where}: set.{k}")))
+            base = substitute(S["base"], vals, f"{where}: base")
+            cases.append({"id": cid, "axes": vals, "base": str(base), "set": sets})
+    return cases
+
+
+# ---- the study command ----------------------------------------------------------------------
+
+def gmix_exe():
+    exe = os.environ.get("GMIX_EXE")
+    if exe and os.path.exists(exe):
+        return os.path.abspath(exe)
+    for c in (os.path.join(HERE, "../../build/bin/gmix"), os.path.join(HERE, "../../bin/gmix")):
+        if os.path.exists(c):
+            return os.path.abspath(c)
+    found = shutil.which("gmix")
+    if found:
+        return found
+    raise StudyError("cannot find the gmix program (set GMIX_EXE or run 'gmix study')")
+
+
+def check_case(gmix, study_dir, out, c, S):
+    base = c["base"] if os.path.isabs(c["base"]) else os.path.join(study_dir, c["base"])
+    if not os.path.exists(base):
+        raise StudyError(f"case {c['id']}: base config '{base}' does not exist (base: "
+                         f"{S['base']!r} in the study file)")
+    cfg = os.path.join(out, "cases", c["id"], "config.yaml")
+    cmd = [gmix, "check", base, "--write-config", cfg]
+    for k, v in c["set"] + [("name", f"{S['study']}_{c['id']}")]:
+        cmd += ["--set", f"{k}={fmt_value(v)}"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        last = (r.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise StudyError(f"case {c['id']}: {last.replace('gmix: error: ', '')}")
+    m = re.search(r"is valid \((\d+) particles, (\d+) steps of ([0-9.eE+-]+) s\)", r.stdout)
+    if not m:
+        raise StudyError(f"case {c['id']}: unexpected output of gmix check")
+    mem = re.search(r"memory estimate: .*= ([0-9.]+) MB", r.stdout)
+    c["config"] = os.path.relpath(cfg, out)
+    c["particles"] = int(m.group(1))
+    c["steps"] = int(m.group(2))
+    c["dt"] = float(m.group(3))
+    c["memory_mb"] = float(mem.group(1)) if mem else 50.0
+    c["particle_steps"] = c["particles"] * c["steps"]
+    return c
+
+
+def human_time(s):
+    if s < 90:
+        return f"{s:.0f} s"
+    if s < 5400:
+        return f"{s / 60:.0f} min"
+    if s < 2 * 86400:
+        return f"{s / 3600:.1f} h"
+    return f"{s / 86400:.1f} d"
+
+
+def cmd_study(argv):
+    ap = argparse.ArgumentParser(prog="gmix study", add_help=True)
+    ap.add_argument("study")
+    ap.add_argument("--cores", type=int, default=None)
+    ap.add_argument("--slurm", action="store_true",
+                    help="run every case as a Slurm job (the project's profile)")
+    ap.add_argument("--profile", default=None, help="a Snakemake profile folder")
+    ap.add_argument("--dry-run", "-n", action="store_true")
+    ap.add_argument("--table-only", action="store_true",
+                    help="print the case table and stop")
+    ap.add_argument("--out", default=None)
+    rest = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, rest = argv[:i], argv[i + 1:]
+    a = ap.parse_args(argv)
+    if a.cores is not None and a.cores < 1:
+        raise StudyError(f"--cores {a.cores}: give a whole number >= 1")
+    if a.slurm and a.profile:
+        raise StudyError("give --slurm (the project's Slurm profile) or --profile DIR, not both")
+    S = load_study(a.study)
+    study_dir = os.path.dirname(os.path.abspath(a.study))
+    out = os.path.abspath(a.out or S["out"] or os.path.join("out", S["study"]))
+    gmix = gmix_exe()
+    cases = expand_cases(S, a.study)
+    os.makedirs(out, exist_ok=True)
+    pss = S["throughput"]["particle_steps_per_second"]
+    sl = S["slurm"]
+    tf = float(as_number(sl.get("time_factor", 1.5)))
+    tmin = int(as_number(sl.get("min_minutes", 5)))
+    tmax = int(as_number(sl.get("max_minutes", 1440)))
+    mf = float(as_number(sl.get("mem_factor", 4)))
+    mmin = int(as_number(sl.get("min_mem_mb", 1000)))
+    for c in cases:
+        check_case(gmix, study_dir, out, c, S)
+        c["predicted_s"] = c["particle_steps"] / pss
+        need = math.ceil(c["predicted_s"] * tf / 60)
+        c["runtime_min"] = max(tmin, min(tmax, need))
+        c["allocations"] = max(1, math.ceil(need / c["runtime_min"]))
+        c["mem_mb"] = max(mmin, int(math.ceil(c["memory_mb"] * mf)))
+    extra = []
+    if sl.get("partition"):
+        extra.append(f"--partition={sl['partition']}")
+    if sl.get("account"):
+        extra.append(f"--account={sl['account']}")
+    if sl.get("extra"):
+        extra.append(str(sl["extra"]))
+    state = {
+        "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
+        "gmix": gmix, "python": sys.executable or "/usr/bin/python3",
+        "tool": os.path.abspath(__file__), "threads": S["threads"],
+        "retries": max(c["allocations"] for c in cases) + 2,
+        "slurm_extra": " ".join(extra), "axes": list(S["axes"]),
+        "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
+        "cases": cases,
+    }
+    text = json.dumps(state, indent=1, sort_keys=True) + "\n"
+    sj = os.path.join(out, "study.json")
+    old = open(sj).read() if os.path.exists(sj) else None
+    if old != text:
+        with open(sj + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(sj + ".tmp", sj)
+    # the case table
+    names = list(S["axes"])
+    print(f"study '{S['study']}': {len(cases)} cases, {S['threads']} thread(s) per case, "
+          f"out {out}")
+    print(f"  predicted wall time from {pss:.3g} particle-steps/s per case "
+          f"({S['throughput']['source']})")
+    head = "  " + " ".join(f"{short_name(n):>8}" for n in names) + \
+        f" {'particles':>10} {'steps':>10} {'part-steps':>11} {'predicted':>10}  case"
+    print(head)
+    tot_ps, tot_s = 0, 0.0
+    for c in cases:
+        vals = " ".join(f"{fmt_value(c['axes'][n]):>8}" for n in names)
+        print(f"  {vals} {c['particles']:>10} {c['steps']:>10} {c['particle_steps']:>11.3g} "
+              f"{human_time(c['predicted_s']):>10}  {c['id']}")
+        tot_ps += c["particle_steps"]
+        tot_s += c["predicted_s"]
+    print(f"  total {tot_ps:.3g} particle-steps, {human_time(tot_s)} of one case's cores "
+          f"({human_time(tot_s * S['threads'])} core time)")
+    done = sum(os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
+    part = sum(os.path.exists(os.path.join(out, "cases", c["id"], "checkpoint.h5")) and not
+               os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
+    print(f"  finished {done}, with a checkpoint {part}, to run {len(cases) - done - part}")
+    if a.table_only:
+        return 0
+    snake = shutil.which("snakemake")
+    if not snake:
+        raise StudyError("snakemake is not installed (Debian: apt-get install snakemake)")
+    cmd = [snake, "--snakefile", os.path.join(HERE, "Snakefile"), "--directory", out,
+           "--configfile", sj, "--rerun-incomplete", "--rerun-triggers", "mtime", "input",
+           "--keep-going"]
+    if a.slurm:
+        cmd += ["--profile", os.path.join(HERE, "slurm")]
+    elif a.profile:
+        cmd += ["--profile", os.path.abspath(a.profile)]
+    if a.cores is not None:
+        cmd += ["--cores", str(a.cores)]
+    elif not (a.slurm or a.profile):
+        cmd += ["--cores", "1"]
+    if a.dry_run:
+        cmd += ["--dry-run"]
+    cmd += rest
+    print("  " + " ".join(cmd), flush=True)
+    os.execv(snake, cmd)
+
+
+# ---- run one case (Snakemake's run rule) ------------------------------------------------------
+
+def cmd_run_case(argv):
+    ap = argparse.ArgumentParser(prog="gmix_study.py run-case")
+    ap.add_argument("--gmix", required=True)
+    ap.add_argument("--case", required=True)
+    ap.add_argument("--threads", type=int, default=1)
+    a = ap.parse_args(argv)
+    d = a.case
+    cfg = os.path.join(d, "config.yaml")
+    ckpt = os.path.join(d, "checkpoint.h5")
+    seglog = os.path.join(d, "segments.json")
+    segs = json.load(open(seglog)) if os.path.exists(seglog) else []
+    child = {"p": None}
+    started = {"at": ""}
+
+    def forward(sig, _frame):
+        if child["p"] is not None and child["p"].poll() is None:
+            child["p"].send_signal(sig)
+
+    signal.signal(signal.SIGTERM, forward)
+    signal.signal(signal.SIGINT, forward)
+
+    def run(restart):
+        cmd = [a.gmix, "run", cfg, "--out", d, "--threads", str(a.threads)]
+        if restart:
+            cmd += ["--restart", ckpt]
+        print(f"[{time.strftime('%Y-%m-%d %H:%M:%S')}] {' '.join(cmd)}", flush=True)
+        started["at"] = time.strftime("%Y-%m-%dT%H:%M:%S")
+        t0 = time.monotonic()
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             bufsize=1)
+        child["p"] = p
+        text = []
+        for line in p.stdout:
+            sys.stdout.write(line)
+            sys.stdout.flush()
+            text.append(line)
+        rc = p.wait()
+        child["p"] = None
+        return rc, time.monotonic() - t0, "".join(text)
+
+    restart = os.path.exists(ckpt)
+    rc, wall, text = run(restart)
+    if restart and rc == 2 and ("another configuration" in text or "another build" in text or
+                                "is not a gmix checkpoint" in text):
+        stale = os.path.join(d, "checkpoint.stale.h5")
+        os.replace(ckpt, stale)
+        print(f"gmix study: the checkpoint of case {d} belongs to another config or build; "
+              f"kept as {stale}, starting the case afresh", flush=True)
+        segs = []
+        restart = False
+        rc, wall, text = run(False)
+    steps = re.search(r"steps\s+(\d+) \(dt", text)
+    segs.append({"started": started["at"], "wall_seconds": wall,
+                 "restart": restart, "exit": rc,
+                 "steps": int(steps.group(1)) if steps else None})
+    with open(seglog + ".tmp", "w") as f:
+        json.dump(segs, f, indent=1)
+    os.replace(seglog + ".tmp", seglog)
+    if rc == 0 and not os.path.exists(os.path.join(d, "results.h5")):
+        print(f"gmix study: case {d} stopped without results (exit 0); run it again",
+              flush=True)
+        return 1
+    return rc
+
+
+# ---- per-case summary ---------------------------------------------------------------------------
+
+def _attr(g, k, default=float("nan")):
+    v = g.attrs.get(k, default)
+    if isinstance(v, bytes):
+        v = v.decode()
+    if hasattr(v, "item") and getattr(v, "size", 2) == 1:
+        v = v.item()
+    return v
+
+
+def _num(g, k):
+    try:
+        return float(_attr(g, k))
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def summarize(results, case=None):
+    """The scalar answers of one run (results.h5) as a flat dict."""
+    import h5py
+    row = {}
+    with h5py.File(results, "r") as f:
+        run = f["run"]
+        row["particles"] = int(_num(run, "particles"))
+        row["steps"] = int(_num(run, "steps") + _num(run, "first_step"))
+        row["dt"] = _num(run, "dt")
+        row["t_end"] = _num(run, "t_end")
+        row["max_overlap"] = _num(run, "max_overlap")
+        row["git_commit"] = str(_attr(f, "git_commit", ""))
+        row["gmix_version"] = str(_attr(f, "gmix_version", ""))
+        ov = run.get("overlap")
+        if ov is not None:
+            for ph in ov:
+                row[f"max_overlap_{ph}"] = _num(ov[ph], "max")
+                row[f"contacts_over_{ph}"] = int(_num(ov[ph], "deep_pp") + _num(ov[ph], "deep_pw"))
+        obs = f.get("observers", {})
+        for name in obs:
+            g = obs[name]
+            model = _attr(g, "model", "")
+            if model == "lacey":
+                tag = "z" if _attr(g, "mode", "") == "axial" else "xy"
+                fit = g.get("fit")
+                if fit is None:
+                    continue
+                row[f"tm_{tag}"] = _num(fit, "tm")
+                row[f"sigma_tm_{tag}"] = _num(fit, "sigma_tm")
+                row[f"t0_{tag}"] = _num(fit, "t0")
+                row[f"R2_{tag}"] = _num(fit, "R2")
+                row[f"t99_{tag}"] = _num(fit, "t99_fit")
+                row[f"status_{tag}"] = str(_attr(fit, "status", ""))
+                M = g.get("M")
+                row[f"M_last_{tag}"] = float(M[-1]) if M is not None and len(M) else float("nan")
+            elif model == "cycle_time":
+                row["cycle_mean"] = _num(g, "mean")
+                row["sigma_cycle_mean"] = _num(g, "sigma_mean")
+                row["cycle_median"] = _num(g, "median")
+                row["cycle_sd"] = _num(g, "sd")
+                row["cycle_n"] = int(_num(g, "cycles")) if not math.isnan(_num(g, "cycles")) else 0
+            elif model == "cg_angular_velocity":
+                row["cg_t_c"] = _num(g, "t_c")
+                row["cg_omega"] = _num(g, "omega_mean")
+                row["cg_t_c_large"] = _num(g, "t_c_p_large")
+            elif model == "einstein_dispersion":
+                row["D_einstein"] = _num(g, "D")
+                row["sigma_D_einstein"] = _num(g, "sigma_D")
+                row["D_einstein_fixed_dt"] = _num(g, "D_fixed_dt")
+                row["sigma_D_einstein_fixed_dt"] = _num(g, "sigma_D_fixed_dt")
+                row["D_confinement_bound"] = _num(g, "D_confinement_bound")
+                row["einstein_alpha"] = _num(g, "alpha")
+                row["einstein_estimator"] = str(_attr(g, "estimator", ""))
+            elif model == "cycle_dispersion":
+                row["D_cycle"] = _num(g, "D")
+                row["sigma_D_cycle"] = _num(g, "sigma_D")
+            elif model == "diffusion_model":
+                fit = g.get("fit")
+                if fit is not None:
+                    row["D_model"] = _num(fit, "D")
+                    row["sigma_D_model"] = _num(fit, "sigma_D")
+            elif model == "power_draw":
+                row["power"] = _num(g, "mean_power")
+                row["torque"] = _num(g, "mean_shaft_torque")
+    if case:
+        seglog = os.path.join(case, "segments.json")
+        segs = json.load(open(seglog)) if os.path.exists(seglog) else []
+        row["segments"] = len(segs)
+        row["wall_seconds"] = sum(s["wall_seconds"] for s in segs) if segs else float("nan")
+    if row.get("wall_seconds", float("nan")) > 0:
+        row["particle_steps_per_second"] = row["particles"] * row["steps"] / row["wall_seconds"]
+    return row
+
+
+def cmd_summarize(argv):
+    ap = argparse.ArgumentParser(prog="gmix_study.py summarize")
+    ap.add_argument("--case", required=True)
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--output", required=True)
+    a = ap.parse_args(argv)
+    st = json.load(open(a.study))
+    cid = os.path.basename(os.path.normpath(a.case))
+    c = next((c for c in st["cases"] if c["id"] == cid), None)
+    if c is None:
+        raise StudyError(f"case {cid} is not in {a.study}")
+    row = {"case": cid}
+    row.update({f"axis:{k}": v for k, v in c["axes"].items()})
+    row.update(summarize(os.path.join(a.case, "results.h5"), a.case))
+    with open(a.output + ".tmp", "w") as f:
+        json.dump(row, f, indent=1, sort_keys=True)
+    os.replace(a.output + ".tmp", a.output)
+    return 0
+
+
+# ---- the table -------------------------------------------------------------------------------
+
+ANSWERS = ["tm_z", "tm_xy", "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
+           "cycle_n", "cg_t_c", "D_einstein", "D_einstein_fixed_dt", "D_cycle", "D_model",
+           "D_confinement_bound", "power", "particles", "max_overlap", "wall_seconds",
+           "particle_steps_per_second"]
+SIGMA = {"tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy", "cycle_mean": "sigma_cycle_mean",
+         "D_einstein": "sigma_D_einstein", "D_einstein_fixed_dt": "sigma_D_einstein_fixed_dt",
+         "D_cycle": "sigma_D_cycle", "D_model": "sigma_D_model"}
+
+
+def is_seed_axis(name):
+    return name == "seed" or name.endswith(".seed")
+
+
+def fnum(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def group_rows(rows, axes):
+    keys = [k for k in axes if not is_seed_axis(k)]
+    groups = {}
+    for r in rows:
+        g = tuple(r[f"axis:{k}"] for k in keys)
+        groups.setdefault(g, []).append(r)
+    out = []
+    for g, rs in groups.items():
+        row = {f"axis:{k}": v for k, v in zip(keys, g)}
+        row["replicates"] = len(rs)
+        for a in ANSWERS:
+            vals = [fnum(r.get(a)) for r in rs]
+            vals = [v for v in vals if not math.isnan(v)]
+            n = len(vals)
+            row[a] = sum(vals) / n if n else float("nan")
+            row[f"n_{a}"] = n
+            if n >= 2:
+                m = row[a]
+                sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1))
+                row[f"se_{a}"] = sd / math.sqrt(n)
+            else:
+                row[f"se_{a}"] = float("nan")
+            if a in SIGMA:
+                sig = [fnum(r.get(SIGMA[a])) for r in rs]
+                sig = [s for s in sig if not math.isnan(s)]
+                row[f"mean_fit_sigma_{a}"] = sum(sig) / len(sig) if sig else float("nan")
+        for tag in ("z", "xy"):
+            st = sorted({str(r.get(f"status_{tag}", "")) for r in rs})
+            row[f"status_{tag}"] = "/".join(s for s in st if s)
+        out.append(row)
+    return out
+
+
+def ordered_columns(rows):
+    """case and axes first, then the answers with their errors, then the rest."""
+    seen = []
+    for r in rows:
+        for k in r:
+            if k not in seen:
+                seen.append(k)
+    first = [k for k in ("case", "replicates") if k in seen]
+    first += [k for k in seen if k.startswith("axis:")]
+    for a in ANSWERS:
+        for k in (a, f"se_{a}", f"mean_fit_sigma_{a}", SIGMA.get(a), f"n_{a}"):
+            if k and k in seen and k not in first:
+                first.append(k)
+    return first + [k for k in seen if k not in first]
+
+
+def write_csv(path, rows):
+    cols = ordered_columns(rows)
+    with open(path + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (fmt_value(v) if isinstance(v, float) else v) for k, v in r.items()})
+    os.replace(path + ".tmp", path)
+    return cols
+
+
+def write_h5(path, tables):
+    import h5py
+    import numpy as np
+    tmp = path + ".tmp"
+    with h5py.File(tmp, "w") as f:
+        for name, rows in tables.items():
+            g = f.create_group(name)
+            cols = ordered_columns(rows)
+            for k in cols:
+                vals = [r.get(k) for r in rows]
+                ds = k.replace("/", "_")
+                if all(isinstance(v, (int, float)) and not isinstance(v, bool) or v is None
+                       for v in vals):
+                    g.create_dataset(ds, data=np.array([fnum(v) for v in vals]))
+                else:
+                    g.create_dataset(ds, data=np.array(["" if v is None else str(v)
+                                                        for v in vals], dtype=h5py.string_dtype()))
+            g.attrs["columns"] = ",".join(cols)
+    os.replace(tmp, path)
+
+
+def cmd_table(argv):
+    ap = argparse.ArgumentParser(prog="gmix_study.py table")
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--out", required=True, help="folder for table.csv, groups.csv, table.h5")
+    ap.add_argument("summaries", nargs="+")
+    a = ap.parse_args(argv)
+    st = json.load(open(a.study))
+    rows = [json.load(open(s)) for s in a.summaries]
+    order = {c["id"]: i for i, c in enumerate(st["cases"])}
+    rows.sort(key=lambda r: order.get(r["case"], 1 << 30))
+    groups = group_rows(rows, st["axes"])
+    write_csv(os.path.join(a.out, "table.csv"), rows)
+    write_csv(os.path.join(a.out, "groups.csv"), groups)
+    write_h5(os.path.join(a.out, "table.h5"), {"cases": rows, "groups": groups})
+    return 0
+
+
+# ---- figures ---------------------------------------------------------------------------------
+
+FIGS = [("tm_z", "axial mixing time tm_z (s)"), ("tm_xy", "cross-section mixing time tm_xy (s)"),
+        ("cycle_mean", "cycle time, trajectories (s)"), ("cg_t_c", "cycle time, coarse-grained (s)"),
+        ("D_einstein", "axial dispersion D_z, Einstein (m^2/s)"),
+        ("D_cycle", "axial dispersion D_z, per cycle (m^2/s)"),
+        ("D_model", "axial dispersion D_z, diffusion model (m^2/s)"), ("power", "power draw (W)")]
+
+
+def trend(xs, ys, errs=None):
+    """Slope of y on x with its standard error. With an error for every point (seed s.e. or
+    fit sigma), a weighted fit with those errors as known (2 points suffice); otherwise an
+    unweighted fit whose error comes from the residuals (3 points or more). None if neither."""
+    known = errs is not None and all(e > 0 for e in errs)
+    pts = [(x, y, 1 / e ** 2 if known else 1.0) for x, y, e in
+           zip(xs, ys, errs or [1.0] * len(xs)) if not (math.isnan(x) or math.isnan(y))]
+    if len(pts) < (2 if known else 3):
+        return None
+    W = sum(p[2] for p in pts)
+    xm = sum(p[0] * p[2] for p in pts) / W
+    ym = sum(p[1] * p[2] for p in pts) / W
+    sxx = sum(p[2] * (p[0] - xm) ** 2 for p in pts)
+    if sxx <= 0:
+        return None
+    b = sum(p[2] * (p[0] - xm) * (p[1] - ym) for p in pts) / sxx
+    if known:
+        return b, math.sqrt(1 / sxx)
+    a0 = ym - b * xm
+    res = sum(p[2] * (p[1] - a0 - b * p[0]) ** 2 for p in pts)
+    return b, math.sqrt(res / (len(pts) - 2) / sxx)
+
+
+def cmd_figures(argv):
+    ap = argparse.ArgumentParser(prog="gmix_study.py figures")
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--table", required=True)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    st = json.load(open(a.study))
+    cfg = st.get("figures") or {}
+    axes = [k for k in st["axes"] if not is_seed_axis(k)]
+    x = cfg.get("x", axes[0] if axes else None)
+    grp = cfg.get("group", next((k for k in axes if k != x), None))
+    if x not in axes:
+        raise StudyError(f"figures.x = {x!r} is not an axis of the study ({', '.join(axes)})")
+    if grp is not None and grp not in axes:
+        raise StudyError(f"figures.group = {grp!r} is not an axis ({', '.join(axes)})")
+    rows = list(csv.DictReader(open(os.path.join(a.table, "groups.csv"))))
+    cases = list(csv.DictReader(open(os.path.join(a.table, "table.csv"))))
+    where = cfg.get("where") or {}  # plot only the groups with these axis values
+    for k, v in where.items():
+        if k not in axes:
+            raise StudyError(f"figures.where.{k} is not an axis ({', '.join(axes)})")
+        rows = [r for r in rows if fnum(r.get(f"axis:{k}")) == fnum(v) or
+                r.get(f"axis:{k}") == str(v)]
+    os.makedirs(a.out, exist_ok=True)
+    fr = cfg.get("froude")  # {radius: R_v (m), g: 9.81}: x is a speed in rpm
+    xs_all = [("", x, lambda v: v)]
+    if fr:
+        R = float(as_number(fr.get("radius", 0.067)))
+        g = float(as_number(fr.get("g", 9.81)))
+        om = lambda n: (2 * math.pi * n / 60) ** 2
+        xs_all += [("_Fr", "Fr = Omega^2 R/g", lambda n: om(n) * R / g),
+                   ("_Frpaper", "Fr_paper = Omega^2 D/g", lambda n: om(n) * 2 * R / g)]
+    pngs, trends = [], []
+    groups = sorted({r.get(f"axis:{grp}") for r in rows}, key=fnum) if grp else [None]
+    for key, label in FIGS:
+        if all(math.isnan(fnum(r.get(key))) for r in rows):
+            continue
+        for suffix, xlabel, xf in xs_all:
+            fig, ax = plt.subplots(figsize=(5.2, 3.8))
+            for gv in groups:
+                rs = [r for r in rows if grp is None or r.get(f"axis:{grp}") == gv]
+                rs.sort(key=lambda r: fnum(r[f"axis:{x}"]))
+                X = [xf(fnum(r[f"axis:{x}"])) for r in rs]
+                Y = [fnum(r.get(key)) for r in rs]
+                se = [fnum(r.get(f"se_{key}")) for r in rs]
+                fs = [fnum(r.get(f"mean_fit_sigma_{key}")) for r in rs]
+                E = [s if not math.isnan(s) else (f if not math.isnan(f) else 0.0)
+                     for s, f in zip(se, fs)]
+                lab = f"{grp} = {gv}" if grp else None
+                ax.errorbar(X, Y, yerr=E, marker="o", capsize=3, label=lab)
+                if suffix == "":
+                    t = trend(X, Y, E)
+                    if t:
+                        trends.append((label, gv, t[0], t[1], len([y for y in Y
+                                                                    if not math.isnan(y)])))
+            ax.set_xlabel(xlabel if suffix else x)
+            ax.set_ylabel(label)
+            if grp:
+                ax.legend(fontsize=8)
+            ax.set_title("error bars: s.e. over seeds (else the mean fit sigma)", fontsize=8)
+            fig.tight_layout()
+            name = f"{key}{suffix}.png"
+            fig.savefig(os.path.join(a.out, name), dpi=110)
+            plt.close(fig)
+            pngs.append(name)
+    # the HTML page
+    import html
+    h = [f"<html><head><meta charset='utf-8'><title>study {html.escape(st['study'])}</title>"
+         "<style>body{font-family:sans-serif}td,th{padding:2px 6px;border-bottom:1px solid #ddd}"
+         "</style></head><body>", f"<h1>Study {html.escape(st['study'])}</h1>",
+         f"<p>{html.escape(st.get('description', ''))}</p>",
+         f"<p>{len(cases)} cases, {len(rows)} groups over the axes "
+         f"{html.escape(', '.join(st['axes']))}; error bars are standard errors over seeds where "
+         "a group has two or more, else the mean fit sigma.</p>",
+         "<h2>Trends</h2><table><tr><th>answer</th><th>group</th><th>slope per unit of "
+         f"{html.escape(str(x))}</th><th>s.e.</th><th>points</th><th>sign</th></tr>"]
+    for label, gv, b, se, n in trends:
+        sig = "significant" if se > 0 and abs(b) > 2 * se else "not significant (|slope| < 2 s.e.)"
+        sign = "+" if b > 0 else "-"
+        h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(gv))}</td>"
+                 f"<td>{b:.4g}</td><td>{se:.2g}</td><td>{n}</td><td>{sign}, {sig}</td></tr>")
+    h.append("</table><h2>Figures</h2>")
+    for p in pngs:
+        h.append(f"<img src='{p}' style='max-width:48%'>")
+    h.append("<h2>Cases</h2><table><tr><th>case</th>" +
+             "".join(f"<th>{html.escape(k)}</th>" for k in
+                     ["tm_z", "tm_xy", "cycle_mean", "cg_t_c", "D_einstein", "power",
+                      "max_overlap", "wall_seconds"]) + "<th>report</th></tr>")
+    for c in cases:
+        rep = os.path.join("..", "cases", c["case"], "plots", "report.html")
+        link = f"<a href='{rep}'>report</a>" if os.path.exists(
+            os.path.join(a.out, rep)) else ""
+        h.append(f"<tr><td>{html.escape(c['case'])}</td>" + "".join(
+            f"<td>{fnum(c.get(k)):.4g}</td>" for k in
+            ["tm_z", "tm_xy", "cycle_mean", "cg_t_c", "D_einstein", "power", "max_overlap",
+             "wall_seconds"]) + f"<td>{link}</td></tr>")
+    h.append("</table></body></html>")
+    with open(os.path.join(a.out, "index.html.tmp"), "w") as f:
+        f.write("\n".join(h))
+    os.replace(os.path.join(a.out, "index.html.tmp"), os.path.join(a.out, "index.html"))
+    with open(os.path.join(a.out, "trends.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["answer", f"group ({grp})", f"slope per unit of {x}", "se", "points",
+                    "significant (|slope| > 2 se)"])
+        for label, gv, b, se, n in trends:
+            w.writerow([label, gv, repr(b), repr(se), n, "yes" if abs(b) > 2 * se else "no"])
+    return 0
+
+
+def main(argv):
+    sub = argv[0] if argv else ""
+    try:
+        if sub == "run-case":
+            return cmd_run_case(argv[1:])
+        if sub == "summarize":
+            return cmd_summarize(argv[1:])
+        if sub == "table":
+            return cmd_table(argv[1:])
+        if sub == "figures":
+            return cmd_figures(argv[1:])
+        if not argv or sub in ("-h", "--help"):
+            print(__doc__)
+            return 0 if argv else 2
+        return cmd_study(argv)
+    except StudyError as e:
+        die(str(e))
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

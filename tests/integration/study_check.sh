@@ -1,0 +1,202 @@
+#!/usr/bin/env bash
+# The study workflow end to end on configs/examples/study_tiny.yaml (2 fills x 2 speeds x 2
+# seeds of a small stirred bed), through Snakemake, nothing mocked:
+#  1. local: gmix study --cores 2 produces the table (8 cases, 4 groups with the seed spread),
+#     the figures page and a report per case;
+#  2. a second call reruns nothing; a changed override reruns only the cases whose config it
+#     changes;
+#  3. a case stopped by SIGTERM mid-run is retried by Snakemake and continues from its
+#     checkpoint; its results equal an uninterrupted run bitwise;
+#  4. Slurm (with slurm=1): a real single-node cluster (munge, slurmctld, slurmd from Debian,
+#     started here with a generated slurm.conf) runs the same study through the project's
+#     profile; one job is cancelled mid-run (scancel) and resumed from its checkpoint; the
+#     tables equal the local ones.
+# Usage: study_check.sh GMIX SOURCE_DIR WORK_DIR [slurm]
+set -uo pipefail
+gmix=$1 src=$2 d=$3 mode=${4:-local}
+py=/usr/bin/python3
+study="$src/configs/examples/study_tiny.yaml"
+rm -rf "$d" && mkdir -p "$d"
+pass=0 fail=0
+ok() { echo "ok: $1"; pass=$((pass + 1)); }
+bad() { echo "FAILED: $1"; fail=$((fail + 1)); }
+rows() { $py -c "import csv,sys; print(len(list(csv.DictReader(open(sys.argv[1])))))" "$1"; }
+finish() {
+  echo "$pass passed, $fail failed"
+  [ "$fail" -eq 0 ]
+  exit $?
+}
+command -v snakemake >/dev/null || { bad "snakemake is not installed (scripts/setup installs it)"; finish; }
+
+# wait (up to $2 s) until the gmix run of case $1 of study folder $3 is past its start, print its pid
+running_case() {
+  local case=$1 t=$2 dir=$3 pid=""
+  for _ in $(seq $((t * 20))); do
+    pid=$(pgrep -f "gmix run cases/$case/config.yaml" | head -1)
+    if [ -n "$pid" ] && grep -q "time step" "$dir/cases/$case/run.log" 2>/dev/null; then
+      echo "$pid"
+      return 0
+    fi
+    sleep 0.05
+  done
+  return 1
+}
+
+if [ "$mode" = local ]; then
+  # 1. local run
+  A="$d/A"
+  "$gmix" study "$study" --out "$A" --cores 2 >"$d/A.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && [ "$(rows "$A/table.csv")" = 8 ] && [ "$(rows "$A/groups.csv")" = 4 ] &&
+    [ -f "$A/table.h5" ] && [ -f "$A/figures/index.html" ] && [ -f "$A/figures/tm_xy.png" ] &&
+    [ "$(ls "$A"/cases/*/plots/report.html | wc -l)" = 8 ]; then
+    ok "local study: 8 cases, 4 groups, table.h5, figures, 8 reports"
+  else
+    bad "local study (rc $rc)"
+    tail -20 "$d/A.log"
+  fi
+  # the groups carry the seed spread: 2 replicates and a standard error per group
+  if $py - "$A/groups.csv" <<'EOF'; then ok "groups: 2 replicates each, s.e. of tm_xy over seeds > 0"; else bad "groups lack the seed spread"; fi
+import csv, math, sys
+g = list(csv.DictReader(open(sys.argv[1])))
+assert all(r["replicates"] == "2" for r in g), [r["replicates"] for r in g]
+assert all(float(r["se_tm_xy"]) > 0 and math.isfinite(float(r["se_tm_xy"])) for r in g)
+assert all(float(r["particles"]) > 0 for r in g)
+EOF
+  # the case table prints the cost of each case
+  if grep -q "predicted" "$d/A.log" && grep -q "fill0.5_rpm60_seed2" "$d/A.log"; then
+    ok "case table with particles, steps and predicted time"
+  else bad "case table missing"; fi
+
+  # 2. nothing reruns; a changed override reruns only the cases it changes
+  stamp() { stat -c %Y "$A"/cases/*/results.h5 | md5sum; }
+  before=$(stamp)
+  "$gmix" study "$study" --out "$A" --cores 2 >"$d/A2.log" 2>&1
+  if grep -q "Nothing to be done" "$d/A2.log" && [ "$(stamp)" = "$before" ]; then
+    ok "a second call reruns nothing"
+  else bad "a second call reran something"; tail -5 "$d/A2.log"; fi
+  # time.v_check = rpm / 60: 0.5 (unchanged) at 30 rpm, 1.0 at 60 rpm
+  mkdir -p "$d/changed"
+  cp "$src/configs/examples/study_tiny_scene.yaml" "$d/changed/"
+  sed 's|^  geometry.1.rpm: "{rpm}"|&\n  time.v_check: "{rpm} / 60"|' "$study" >"$d/changed/study.yaml"
+  m30=$(stat -c %Y "$A"/cases/*rpm30*/results.h5 | md5sum)
+  "$gmix" study "$d/changed/study.yaml" --out "$A" --cores 2 >"$d/A3.log" 2>&1
+  nrun=$(grep -c "^rule run:" "$d/A3.log")
+  if [ "$nrun" = 4 ] && [ "$(stat -c %Y "$A"/cases/*rpm30*/results.h5 | md5sum)" = "$m30" ]; then
+    ok "a changed override reran the 4 cases it changes (60 rpm) and kept the 30 rpm ones"
+  else bad "changed override: $nrun cases reran (expected 4)"; fi
+  "$gmix" study "$study" --out "$A" --cores 2 >"$d/A4.log" 2>&1 # back to the original
+
+  # 3. SIGTERM mid-run, retried by Snakemake from the checkpoint
+  c=fill0.5_rpm60_seed1
+  cp "$A/cases/$c/results.h5" "$d/ref_results.h5"
+  rm -rf "$A/cases/$c/results.h5" "$A/cases/$c/segments.json" "$A/cases/$c/summary.json" "$A/cases/$c/plots"
+  "$gmix" study "$study" --out "$A" --cores 2 >"$d/A5.log" 2>&1 &
+  spid=$!
+  if pid=$(running_case $c 60 "$A"); then
+    sleep 2
+    kill -TERM "$pid"
+  else bad "case $c did not start"; fi
+  wait $spid
+  rc=$?
+  if [ $rc -eq 0 ] && $py - "$A/cases/$c/segments.json" <<'EOF'; then ok "SIGTERM mid-run: exit 143, checkpoint, retried with --restart"; else bad "SIGTERM retry (rc $rc)"; cat "$A/cases/$c/segments.json"; tail -20 "$d/A5.log"; fi
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert len(s) == 2 and s[0]["exit"] == 143 and not s[0]["restart"], s
+assert s[1]["exit"] == 0 and s[1]["restart"], s
+EOF
+  if $py "$src/tests/integration/compare_h5.py" "$d/ref_results.h5" "$A/cases/$c/results.h5" \
+    --only /observers --only /final >"$d/cmp.log" 2>&1; then
+    ok "the resumed case equals the uninterrupted one bitwise (observers, final state)"
+  else bad "resumed case differs"; head -5 "$d/cmp.log"; fi
+  finish
+fi
+
+# 4. Slurm
+[ "$(id -u)" = 0 ] || { bad "the Slurm test starts munged, slurmctld and slurmd: run it as root"; finish; }
+for p in munged slurmctld slurmd sbatch; do
+  command -v $p >/dev/null || [ -x /usr/sbin/$p ] || { bad "$p is missing (scripts/setup installs Slurm)"; finish; }
+done
+S="$d/slurm"
+mkdir -p "$S/state" "$S/spool" "$S/log"
+host=$(hostname)
+cat >"$S/slurm.conf" <<EOF
+ClusterName=gmixtest
+SlurmctldHost=$host
+SlurmUser=root
+SlurmdUser=root
+SlurmctldPort=$((16000 + RANDOM % 2000))
+SlurmdPort=$((18000 + RANDOM % 2000))
+AuthType=auth/munge
+StateSaveLocation=$S/state
+SlurmdSpoolDir=$S/spool
+SlurmctldPidFile=$S/slurmctld.pid
+SlurmdPidFile=$S/slurmd.pid
+SlurmctldLogFile=$S/log/slurmctld.log
+SlurmdLogFile=$S/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+MpiDefault=none
+ReturnToService=2
+SchedulerType=sched/backfill
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+JobAcctGatherType=jobacct_gather/none
+KillWait=30
+MinJobAge=600
+NodeName=$host CPUs=$(nproc) RealMemory=4000 State=UNKNOWN
+PartitionName=gmixtest Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+EOF
+export SLURM_CONF="$S/slurm.conf"
+cleanup() {
+  scancel --partition=gmixtest >/dev/null 2>&1
+  [ -f "$S/slurmd.pid" ] && kill "$(cat "$S/slurmd.pid")" 2>/dev/null
+  [ -f "$S/slurmctld.pid" ] && kill "$(cat "$S/slurmctld.pid")" 2>/dev/null
+  [ -n "${mpid:-}" ] && kill "$mpid" 2>/dev/null
+}
+trap cleanup EXIT
+if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
+  [ -f /etc/munge/munge.key ] || /usr/sbin/mungekey --create 2>/dev/null || { bad "no munge key"; finish; }
+  mkdir -p /run/munge && chown munge:munge /run/munge /etc/munge/munge.key 2>/dev/null
+  su -s /bin/sh munge -c /usr/sbin/munged 2>/dev/null || /usr/sbin/munged --force
+  mpid=$(pgrep -x munged | head -1)
+  sleep 1
+fi
+munge -n | unmunge >/dev/null || { bad "munge does not work"; finish; }
+/usr/sbin/slurmctld || { bad "slurmctld did not start"; cat "$S/log/slurmctld.log"; finish; }
+/usr/sbin/slurmd || { bad "slurmd did not start"; cat "$S/log/slurmd.log"; finish; }
+for _ in $(seq 100); do sinfo -h -o %t 2>/dev/null | grep -q idle && break; sleep 0.2; done
+if sinfo -h -o %t | grep -q idle; then ok "single-node Slurm is up ($(sinfo -h -o '%P %D %c'))"
+else bad "the Slurm node is not idle"; sinfo; tail "$S/log/slurmd.log"; finish; fi
+
+L="$d/local" C="$d/cluster"
+"$gmix" study "$study" --out "$L" --cores 2 >"$d/local.log" 2>&1 || { bad "local reference run"; tail "$d/local.log"; }
+"$gmix" study "$study" --out "$C" --slurm >"$d/cluster.log" 2>&1 &
+spid=$!
+c=fill0.3_rpm30_seed2
+job=""
+for _ in $(seq 1200); do
+  job=$(squeue -h -t R -n "gmix-$c" -o %i 2>/dev/null | head -1)
+  [ -n "$job" ] && grep -q "time step" "$C/cases/$c/run.log" 2>/dev/null && break
+  job=""
+  sleep 0.1
+done
+if [ -n "$job" ]; then
+  sleep 2
+  scancel "$job" && ok "cancelled job $job (case $c) mid-run"
+else bad "the job of case $c never ran"; fi
+wait $spid
+rc=$?
+if [ $rc -eq 0 ] && [ "$(rows "$C/table.csv")" = 8 ]; then ok "Slurm study finished (8 cases)"
+else bad "Slurm study (rc $rc)"; tail -30 "$d/cluster.log"; fi
+if $py - "$C/cases/$c/segments.json" <<'EOF'; then ok "the cancelled case was resubmitted and continued from its checkpoint"; else bad "cancelled case"; cat "$C/cases/$c/segments.json"; fi
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert len(s) >= 2 and s[0]["exit"] != 0 and s[-1]["exit"] == 0 and s[-1]["restart"], s
+EOF
+if $py "$src/tests/integration/compare_tables.py" "$L" "$C" >"$d/cmp.log" 2>&1; then
+  ok "the Slurm tables equal the local ones ($(tail -1 "$d/cmp.log"))"
+else bad "Slurm and local tables differ"; cat "$d/cmp.log"; fi
+finish
