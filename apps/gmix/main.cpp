@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -37,10 +38,11 @@ commands:
                       (default out/<config name>): results.h5, resolved.yaml. --restart
                       continues a run from its checkpoint (bitwise exact); --stop-at writes a
                       checkpoint after STEP and stops. SIGINT/SIGTERM write one and stop.
-  analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR] [--set key.path=value]...
+  analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR] [--until T] [--set key.path=value]...
                       run the observers of ANALYSIS.yaml (species:, geometry:, observers:) on
                       the frames of a trajectory written by h5md_writer; results.h5 in DIR
-                      (default out/<analysis name>) as a run would write them
+                      (default out/<analysis name>) as a run would write them; --until T
+                      uses only the frames at t <= T s (a shorter run from the same frames)
   plot RESULTS.h5 [--trajectory TRAJECTORY.h5] [--out DIR] [--times t1,t2,...]
                       pictures: bed snapshots coloured by the axial and radial labels and a
                       one-page report with every observer's plot (Python + matplotlib)
@@ -74,6 +76,7 @@ struct Cli {
     int threads = 0;
     bool markdown = false;
     std::string restart, analysis, write_config;
+    double until = INFINITY;
     bool restart_force = false;
     std::int64_t stop_at = -1;
 };
@@ -121,7 +124,14 @@ Cli parse(int argc, char** argv) {
             c.restart_force = true;
         else if (a == "--write-config")
             c.write_config = value("--write-config");
-        else if (a == "--stop-at") {
+        else if (a == "--until") {
+            const std::string v = value("--until");
+            char* end = nullptr;
+            c.until = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(c.until >= 0))
+                throw ConfigError(
+                    fmt::format("--until expects a time in s (a number >= 0), got '{}'", v));
+        } else if (a == "--stop-at") {
             const std::string v = value("--stop-at");
             try {
                 c.stop_at = gmix::bench::whole_int("--stop-at", v, 1, INT64_MAX);
@@ -247,6 +257,9 @@ int cmd_run(const Cli& cli, bool check_only) {
     opt.stop_at = cli.stop_at;
     if (cli.restart_force && cli.restart.empty())
         throw ConfigError("--restart-force needs --restart CHECKPOINT");
+    if (std::isfinite(cli.until))
+        throw ConfigError("--until belongs to gmix analyze (the frames of a trajectory up to a "
+                          "time); a run ends at time.end");
     if (!cli.write_config.empty() && !check_only)
         throw ConfigError("--write-config belongs to gmix check (gmix check CONFIG --set ... "
                           "--write-config FILE)");
@@ -340,6 +353,7 @@ int cmd_analyze(const Cli& cli) {
     BuildOptions opt;
     opt.threads = cli.threads;
     opt.offline = &traj;
+    opt.analyze_until = cli.until;
     opt.out_dir =
         cli.out.empty() ? (fs::path("out") / fs::path(cli.analysis).stem()).string() : cli.out;
 #ifdef GMIX_HAVE_OPENMP

@@ -544,6 +544,15 @@ def summarize(results, case=None):
                 if fit is not None:
                     row["D_model"] = _num(fit, "D")
                     row["sigma_D_model"] = _num(fit, "sigma_D")
+                    row["tm_z_pred_model"] = _num(fit, "tm_pred")
+                # the axial mixing time the diffusion model predicts from each measured D
+                pred = g.get("predictions", {})
+                for d in pred:
+                    dm = _attr(obs[d], "model", "") if d in obs else ""
+                    tag = {"einstein_dispersion": "einstein",
+                           "cycle_dispersion": "cycle"}.get(dm, d)
+                    row[f"tm_z_pred_{tag}"] = _num(pred[d], "tm_pred")
+                    row[f"sigma_tm_z_pred_{tag}"] = _num(pred[d], "sigma_tm_pred")
             elif model == "power_draw":
                 row["power"] = _num(g, "mean_power")
                 row["torque"] = _num(g, "mean_shaft_torque")
@@ -579,11 +588,14 @@ def cmd_summarize(argv):
 
 # ---- the table -------------------------------------------------------------------------------
 
-ANSWERS = ["tm_z", "tm_xy", "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
+ANSWERS = ["tm_z", "tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model", "tm_xy",
+           "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
            "cycle_n", "cg_t_c", "D_einstein", "D_einstein_fixed_dt", "D_cycle", "D_model",
            "D_confinement_bound", "power", "particles", "max_overlap", "wall_seconds",
            "particle_steps_per_second"]
-SIGMA = {"tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy", "cycle_mean": "sigma_cycle_mean",
+SIGMA = {"tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy",
+         "tm_z_pred_einstein": "sigma_tm_z_pred_einstein",
+         "tm_z_pred_cycle": "sigma_tm_z_pred_cycle", "cycle_mean": "sigma_cycle_mean",
          "D_einstein": "sigma_D_einstein", "D_einstein_fixed_dt": "sigma_D_einstein_fixed_dt",
          "D_cycle": "sigma_D_cycle", "D_model": "sigma_D_model"}
 

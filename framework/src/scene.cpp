@@ -274,6 +274,15 @@ Real Scene::contact_potential_energy() const {
 }
 
 namespace {
+/// Frames of an offline analysis: those at t <= until (the frames are in time order).
+std::size_t analyzed_frames(const TrajectoryReader& tr, Real until) {
+    std::size_t n = 0;
+    while (n < tr.frames() && tr.times()[n] <= until) ++n;
+    return n;
+}
+} // namespace
+
+namespace {
 std::string slots_text(unsigned s) {
     std::string out;
     const char* names[] = {"normal", "damping", "tangential", "rolling"};
@@ -326,7 +335,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     Params D = T.child("dt", "time step: a value (s) or {rayleigh_fraction: f}");
     if (off) {
         m->dt = off->dt();
-        m->steps_request = off->frames() ? off->steps().back() : 0;
+        const std::size_t used = analyzed_frames(*off, opt.analyze_until);
+        m->steps_request = used ? off->steps()[used - 1] : 0;
     } else if (D.is_map()) {
         m->rayleigh_fraction =
             D.get<Real>("rayleigh_fraction", 0.2, in_range_open_lo(0, 1),
@@ -1085,8 +1095,14 @@ RunSummary Scene::analyze() {
     const TrajectoryReader* tr = m.opt.offline;
     if (!tr) throw Error("Scene::analyze needs BuildOptions::offline");
     const auto t0 = clock::now();
-    const std::size_t F = tr->frames();
-    if (F == 0) throw ConfigError(fmt::format("trajectory '{}' has no frames", tr->path()));
+    const std::size_t F = analyzed_frames(*tr, m.opt.analyze_until);
+    if (F == 0)
+        throw ConfigError(
+            tr->frames() == 0
+                ? fmt::format("trajectory '{}' has no frames", tr->path())
+                : fmt::format("trajectory '{}' has no frame at or before --until {} s (the first "
+                              "is at {} s)",
+                              tr->path(), m.opt.analyze_until, tr->times().front()));
     // every observer must find a frame at each of its sample steps
     std::int64_t cadence = 0;
     for (std::size_t k = 1; k < F; ++k)

@@ -22,6 +22,19 @@ if $py "$src/tests/integration/compare_h5.py" "$d/run/results.h5" "$d/off/result
 else bad "offline results differ from the in-situ ones"; fi
 n=$($py -c "import h5py,sys; print(len(h5py.File(sys.argv[1],'r')['observers/lacey_axial/M']))" "$d/off/results.h5")
 [ "$n" -ge 10 ] && ok "offline Lacey has $n samples" || bad "offline Lacey has $n samples"
+# --until: the same analysis on the frames up to a time is the prefix of the full one
+"$gmix" analyze "$d/run/trajectory.h5" --config "$cfg" --out "$d/until" --until 0.2 >"$d/until.log" 2>&1
+if $py - "$d/off/results.h5" "$d/until/results.h5" 0.2 <<'EOF2'; then ok "--until 0.2: the frames up to 0.2 s, Lacey samples a prefix of the full analysis"; else bad "--until"; tail -3 "$d/until.log"; fi
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+ta, tb = a["observers/lacey_axial/t"][()], b["observers/lacey_axial/t"][()]
+Ma, Mb = a["observers/lacey_axial/M"][()], b["observers/lacey_axial/M"][()]
+until = float(sys.argv[3])
+assert 0 < len(tb) < len(ta), (len(ta), len(tb))
+assert b["run"].attrs["t_end"] <= until < a["run"].attrs["t_end"]
+n = len(tb)
+assert np.array_equal(ta[:n], tb) and np.array_equal(Ma[:n], Mb)
+EOF2
 # errors
 expect() { # expect WHAT PATTERN ARGS...
   local what=$1 pat=$2
@@ -39,5 +52,7 @@ expect "particles: in an analysis" "particles from the trajectory" analyze "$d/r
 expect "missing trajectory" "does not exist" analyze "$d/none.h5" --config "$cfg" --out "$d/e3"
 expect "not a trajectory" "not an H5MD trajectory" analyze "$d/run/results.h5" --config "$cfg" \
   --out "$d/e4"
+expect "--until not a number" "expects a time in s" analyze "$d/run/trajectory.h5" --config "$cfg" \
+  --out "$d/e6" --until soon
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

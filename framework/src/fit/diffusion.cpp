@@ -115,6 +115,36 @@ Real diffusion_lacey_late(const DiffusionModel& m, Real t, Real D) {
     return 1 - pre * std::exp(-2 * pi * pi * D * t / (m.L * m.L));
 }
 
+DiffusionPrediction predict_mixing(const DiffusionModel& m, Real D, Real threshold) {
+    DiffusionPrediction p;
+    if (!(D > 0) || !std::isfinite(D) || !(threshold > 0 && threshold < 1)) return p;
+    // t99 by doubling then bisection (M rises monotonically from 0 towards 1)
+    Real lo = 0, hi = 0.01 * m.L * m.L / D;
+    for (int k = 0; k < 200 && diffusion_lacey(m, hi, D) < threshold; ++k) {
+        lo = hi;
+        hi *= 2;
+    }
+    if (diffusion_lacey(m, hi, D) < threshold) return p;
+    for (int k = 0; k < 100 && hi - lo > 1e-12 * hi; ++k) {
+        const Real mid = 0.5 * (lo + hi);
+        (diffusion_lacey(m, mid, D) < threshold ? lo : hi) = mid;
+    }
+    p.t99 = hi;
+    constexpr int N = 1000;
+    std::vector<Real> t(N), M(N);
+    for (int k = 0; k < N; ++k) {
+        t[k] = p.t99 * static_cast<Real>(k) / (N - 1);
+        M[k] = diffusion_lacey(m, t[k], D);
+    }
+    MixingFitOptions o;
+    o.threshold = threshold;
+    const MixingFit f = fit_mixing(t, M, o);
+    p.status = f.status;
+    p.tm = f.tm;
+    p.t0 = f.t0;
+    return p;
+}
+
 Real diffusion_rms(const DiffusionModel& m, const std::vector<Real>& t, const std::vector<Real>& M,
                    Real D) {
     Real ss = 0;

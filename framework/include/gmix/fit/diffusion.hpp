@@ -45,6 +45,15 @@ GMIX_API DiffusionFit fit_diffusion(const DiffusionModel& m, const std::vector<R
 GMIX_API Real diffusion_rms(const DiffusionModel& m, const std::vector<Real>& t,
                             const std::vector<Real>& M, Real D);
 
+/// The mixing time the model predicts for D, to compare with a measured curve's fit: the model
+/// curve M(t; D) is sampled at 1000 points from t = 0 to the time it reaches threshold (t99),
+/// and fitted with M = 1 - exp(-(t - t0) / tm) like a measured index. All three scale as L^2/D.
+struct DiffusionPrediction {
+    Status status = Status::failed;
+    Real tm = NAN, t0 = NAN, t99 = NAN; // s
+};
+GMIX_API DiffusionPrediction predict_mixing(const DiffusionModel& m, Real D, Real threshold = 0.99);
+
 /// Mean-squared displacement of bounded 1-D diffusion with a uniform start (reflecting ends):
 /// L^2/6 - 16 L^2/pi^4 sum_{n odd} n^-4 exp(-n^2 pi^2 D dt / L^2).
 GMIX_API Real confined_msd(Real dt, Real D, Real L);

@@ -67,6 +67,8 @@ struct BuildOptions {
     /// Offline analysis (gmix analyze): the scene has no time:, particles: or contact: block;
     /// its particles, times and time step come from this trajectory, see Scene::analyze.
     const TrajectoryReader* offline = nullptr;
+    /// Offline analysis: use only the frames at t <= this (s); the last of them ends the run.
+    Real analyze_until = kInf;
 };
 
 class GMIX_API Scene {

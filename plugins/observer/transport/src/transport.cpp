@@ -662,6 +662,17 @@ private:
 
 /// Uses, in finish(), the results of the axial lacey observer and of dispersion observers that
 /// finished before it (list it after them).
+/// The mixing time the diffusion model predicts for D (tm of the exponential fit to the model
+/// curve, t99 of the model), with sigma_tm = tm sigma_D / D (the model scales as L^2 / D).
+void put_prediction(ResultSink& out, const std::string& g, const fit::DiffusionModel& m, Real D,
+                    Real sigma_D) {
+    const fit::DiffusionPrediction p = fit::predict_mixing(m, D);
+    out.attr(g, "tm_pred", p.tm);
+    out.attr(g, "sigma_tm_pred", p.tm * sigma_D / D);
+    out.attr(g, "t0_pred", p.t0);
+    out.attr(g, "t99_pred", p.t99);
+}
+
 class DiffusionModelObs final : public Observer {
 public:
     explicit DiffusionModelObs(Params& p) {
@@ -787,6 +798,8 @@ public:
             cols.push_back(c);
             out.attr("predictions/" + d, "D", D);
             out.attr("predictions/" + d, "rms", fit::diffusion_rms(m, t, M, D));
+            const Real sD = out.has(g, "sigma_D") ? out.read_attr_real(g, "sigma_D") : NAN;
+            put_prediction(out, "predictions/" + d, m, D, sD);
         }
         if (do_fit_) {
             const fit::DiffusionFit f = fit::fit_diffusion(m, t, M);
@@ -794,6 +807,7 @@ public:
             out.attr("fit", "message", f.message);
             out.attr("fit", "D", f.D);
             out.attr("fit", "sigma_D", f.sigma_D);
+            put_prediction(out, "fit", m, f.D, f.sigma_D);
             out.attr("fit", "s2", f.s2);
             out.attr("fit", "rms", f.rms);
             out.attr("fit", "R2", f.r2);

@@ -485,6 +485,41 @@ TEST_CASE("mixing-time fit of the diffusion-model curve: tm = 0.95 L^2/(2 pi^2 D
     CHECK(std::fabs(f.tm - 108.5) < 1.0);
 }
 
+TEST_CASE("predicted mixing time: t99 on the model curve, tm of its fit, both scale as L^2/D") {
+    fit::DiffusionModel m; // L = 0.15 m, 10 bins, half red
+    const Real D = 1e-5;
+    const fit::DiffusionPrediction p = fit::predict_mixing(m, D);
+    REQUIRE(p.status == fit::Status::converged);
+    // t99 is where the model reaches 0.99
+    CHECK(fit::diffusion_lacey(m, p.t99, D) == doctest::Approx(0.99).epsilon(1e-9));
+    CHECK(fit::diffusion_lacey(m, 0.999 * p.t99, D) < 0.99);
+    // the same fit on an independent, finer grid over [0, t99]: grid-converged to 0.2 %
+    std::vector<Real> t, M;
+    for (int k = 0; k <= 3000; ++k) {
+        t.push_back(p.t99 * k / 3000.0);
+        M.push_back(fit::diffusion_lacey(m, t.back(), D));
+    }
+    const fit::MixingFit f = fit::fit_mixing(t, M);
+    CHECK(p.tm == doctest::Approx(f.tm).epsilon(2e-3));
+    // near the one-mode time L^2 / (2 pi^2 D) = 114 s (0.95 of it over a long window)
+    const Real tau = m.L * m.L / (2 * std::numbers::pi * std::numbers::pi * D);
+    CHECK(p.tm > 0.85 * tau);
+    CHECK(p.tm < 1.05 * tau);
+    // the model depends on D t / L^2 only
+    const fit::DiffusionPrediction q = fit::predict_mixing(m, 4 * D);
+    CHECK(q.tm == doctest::Approx(p.tm / 4).epsilon(1e-6));
+    CHECK(q.t99 == doctest::Approx(p.t99 / 4).epsilon(1e-9));
+    fit::DiffusionModel m2 = m;
+    m2.L = 0.3;
+    CHECK(fit::predict_mixing(m2, D).tm == doctest::Approx(4 * p.tm).epsilon(1e-6));
+    // no prediction without a positive D
+    CHECK(fit::predict_mixing(m, 0).status == fit::Status::failed);
+    CHECK(std::isnan(fit::predict_mixing(m, NAN).tm));
+    MESSAGE(fmt::format("D = 1e-5 m^2/s, L = 0.15 m: tm = {:.2f} s, t99 = {:.1f} s, L^2/(2 pi^2 D) "
+                        "= {:.1f} s",
+                        p.tm, p.t99, tau));
+}
+
 #include <gmix/io/result_sink.hpp>
 #include <gmix/testing/harness.hpp>
 
