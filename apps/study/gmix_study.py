@@ -207,8 +207,29 @@ def load_study(path):
         "throughput": {"particle_steps_per_second": float(pss),
                        "source": str(tp.get("source", "gmix's default planning value"))},
         "slurm": slurm, "figures": S.get("figures") or {}, "reports": bool(S.get("reports", True)),
-        "protocol": S.get("protocol") or {},
+        "protocol": check_protocol(S.get("protocol") or {}, axes, path),
     }
+
+
+def check_protocol(P, axes, path):
+    if not isinstance(P, dict):
+        raise StudyError(f"{path}: 'protocol' must be a mapping (windows:, where:)")
+    for k in P:
+        if k not in ("windows", "where"):
+            raise StudyError(f"{path}: unknown key protocol.{k} (windows, where)")
+    if not P:
+        return {}
+    w = P.get("windows")
+    if not isinstance(w, list) or not w or not all(
+            isinstance(as_number(x), (int, float)) and as_number(x) > 0 for x in w):
+        raise StudyError(f"{path}: protocol.windows must list production windows in s, e.g. "
+                         f"[10, 20, 40]")
+    where = P.get("where") or {}
+    for k in where:
+        if k not in axes:
+            raise StudyError(f"{path}: protocol.where.{k} is not an axis ({', '.join(axes)})")
+    return {"windows": [float(as_number(x)) for x in w],
+            "where": {k: as_number(v) for k, v in where.items()}}
 
 
 def expand_cases(S, where):
@@ -344,7 +365,9 @@ def cmd_study(argv):
         "retries": max(c["allocations"] for c in cases) + 2,
         "slurm_extra": " ".join(extra), "axes": list(S["axes"]),
         "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
-        "cases": cases,
+        "cases": cases, "protocol": S["protocol"],
+        "protocol_cases": [c["id"] for c in cases if S["protocol"] and all(
+            c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())],
     }
     text = json.dumps(state, indent=1, sort_keys=True) + "\n"
     sj = os.path.join(out, "study.json")
@@ -853,6 +876,152 @@ def cmd_figures(argv):
     return 0
 
 
+# ---- the short-run protocol: the same observers on the first T seconds of a trajectory --------
+
+def yaml_scalar(v):
+    if isinstance(v, str) and (v == "" or re.search(r"[,\[\]{}:#&*!|>'\"%@`]", v) or
+                               v != v.strip()):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return str(v)
+
+
+def yaml_flow(v):
+    """YAML flow text of a structure of strings (as read by yaml.BaseLoader), scalars kept as
+    written in the config (1.0e-3 stays 1.0e-3)."""
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {yaml_flow(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "[" + ", ".join(yaml_flow(x) for x in v) + "]"
+    return yaml_scalar(v)
+
+
+SHORT_MODELS = ("lacey", "einstein_dispersion", "cycle_dispersion", "diffusion_model")
+
+
+def short_analysis(cfg, frame_dt):
+    """The analysis config of the short-run protocol from a case config: its axial Lacey, the
+    dispersion observers and the diffusion model, sampling at multiples of the frame interval."""
+    keep = []
+    for o in cfg.get("observers", []):
+        m = o.get("model")
+        if m not in SHORT_MODELS or (m == "lacey" and o.get("mode", "axial") != "axial"):
+            continue
+        o = dict(o)
+        if "interval" in o or m != "diffusion_model":
+            iv = float(o.get("interval", frame_dt))
+            k = max(1, math.ceil(iv / frame_dt - 1e-3))  # gmix rounds intervals to steps
+            o["interval"] = repr(k * frame_dt)
+        keep.append(o)
+    names = {o.get("name", o.get("model")) for o in keep}
+    for o in keep:  # the diffusion model may only name observers that are kept
+        if o.get("model") == "diffusion_model":
+            d = o.get("dispersion", [])
+            o["dispersion"] = [x for x in (d if isinstance(d, list) else [d]) if x in names]
+    out = {"name": str(cfg.get("name", "case")) + "_short"}
+    for k in ("species", "geometry", "plugins"):
+        if k in cfg:
+            out[k] = cfg[k]
+    out["observers"] = keep
+    return "\n".join(f"{k}: {yaml_flow(v)}" for k, v in out.items()) + "\n"
+
+
+def cmd_short(argv):
+    ap = argparse.ArgumentParser(prog="gmix_study.py short")
+    ap.add_argument("--gmix", required=True)
+    ap.add_argument("--case", required=True)
+    ap.add_argument("--windows", required=True, help="production windows T (s), comma-separated")
+    ap.add_argument("--output", required=True)
+    a = ap.parse_args(argv)
+    import h5py
+    import yaml
+    cfg = yaml.load(open(os.path.join(a.case, "config.yaml")), Loader=yaml.BaseLoader)
+    obs = cfg.get("observers", [])
+    lac = [o for o in obs if o.get("model") == "lacey" and o.get("mode", "axial") == "axial"]
+    writer = [o for o in obs if o.get("model") == "h5md_writer"]
+    if not lac or not writer:
+        raise StudyError(f"{a.case}: the short-run protocol needs an axial lacey observer and "
+                         f"an h5md_writer trajectory in the case config")
+    t_label = float(lac[0].get("t_label", 0))
+    traj = os.path.join(a.case, writer[0].get("file", "trajectory.h5"))
+    with h5py.File(traj, "r") as f:
+        times = f["particles/all/position/time"][()]
+    if len(times) < 3:
+        raise StudyError(f"{traj}: too few frames for the short-run protocol")
+    frame_dt = float(times[1] - times[0])
+    d = os.path.join(a.case, "short")
+    os.makedirs(d, exist_ok=True)
+    acfg = os.path.join(d, "analysis.yaml")
+    with open(acfg, "w") as f:
+        f.write(short_analysis(cfg, frame_dt))
+    windows = [float(w) for w in a.windows.split(",") if w.strip()]
+    res = {"t_label": t_label, "frame_interval": frame_dt, "t_end": float(times[-1]),
+           "windows": {}}
+    for T in windows + [float("inf")]:
+        tag = "all" if math.isinf(T) else f"T{fmt_value(T)}"
+        out = os.path.join(d, tag)
+        cmd = [a.gmix, "analyze", traj, "--config", acfg, "--out", out]
+        if not math.isinf(T):
+            if t_label + T > times[-1] + 1e-9:
+                print(f"gmix study: window {T} s ends after the trajectory ({times[-1]} s); "
+                      f"skipped", flush=True)
+                continue
+            cmd += ["--until", repr(t_label + T)]
+        print(" ".join(cmd), flush=True)
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise StudyError(f"{a.case}: gmix analyze for T = {T} s failed: "
+                             f"{(r.stderr.strip().splitlines() or ['?'])[-1]}")
+        row = summarize(os.path.join(out, "results.h5"))
+        row["window"] = T
+        res["windows"][tag] = row
+    with open(a.output + ".tmp", "w") as f:
+        json.dump(res, f, indent=1, sort_keys=True)
+    os.replace(a.output + ".tmp", a.output)
+    return 0
+
+
+PROTOCOL_COLS = ["tm_z", "sigma_tm_z", "status_z", "tm_z_pred_einstein",
+                 "sigma_tm_z_pred_einstein", "tm_z_pred_cycle", "sigma_tm_z_pred_cycle",
+                 "tm_z_pred_model", "D_einstein", "sigma_D_einstein", "D_cycle", "D_model"]
+
+
+def cmd_protocol(argv):
+    """protocol.csv: per case and window the answers of the short analysis, with the full
+    run's in-situ tm_z and the fraction of the production time the window costs."""
+    ap = argparse.ArgumentParser(prog="gmix_study.py protocol")
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("shorts", nargs="+")
+    a = ap.parse_args(argv)
+    rows = []
+    for sj in a.shorts:
+        case_dir = os.path.dirname(sj)
+        cid = os.path.basename(case_dir)
+        full = json.load(open(os.path.join(case_dir, "summary.json")))
+        s = json.load(open(sj))
+        prod = s["t_end"] - s["t_label"]
+        for tag, w in sorted(s["windows"].items(), key=lambda kv: fnum(kv[1]["window"])):
+            T = w["window"] if not math.isinf(fnum(w["window"])) else prod
+            r = {"case": cid, "window": tag, "production_s": T,
+                 "cost_fraction": (s["t_label"] + T) / s["t_end"],
+                 "tm_z_full_run": full.get("tm_z"), "sigma_tm_z_full_run": full.get("sigma_tm_z")}
+            for k in PROTOCOL_COLS:
+                r[k] = w.get(k)
+            for k in ("tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model", "tm_z"):
+                ref = fnum(full.get("tm_z"))
+                r[f"{k}_over_full"] = fnum(w.get(k)) / ref if ref > 0 else float("nan")
+            rows.append(r)
+    path = os.path.join(a.out, "protocol.csv")
+    cols = list(rows[0]) if rows else ["case"]
+    with open(path + ".tmp", "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=cols)
+        wr.writeheader()
+        for r in rows:
+            wr.writerow({k: (fmt_value(v) if isinstance(v, float) else v) for k, v in r.items()})
+    os.replace(path + ".tmp", path)
+    return 0
+
+
 def main(argv):
     sub = argv[0] if argv else ""
     try:
@@ -864,6 +1033,10 @@ def main(argv):
             return cmd_table(argv[1:])
         if sub == "figures":
             return cmd_figures(argv[1:])
+        if sub == "short":
+            return cmd_short(argv[1:])
+        if sub == "protocol":
+            return cmd_protocol(argv[1:])
         if not argv or sub in ("-h", "--help"):
             print(__doc__)
             return 0 if argv else 2

@@ -26,12 +26,15 @@ geometry:
      vessel_radius: 0.03, length: 0.04, tip_clearance: 0.009, end_gap: 0.001, blade_widths: [0.018, 0.018],
      blade_thickness: 0.003}
 observers:
-  - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, t_label: 0.4, interval: 0.05}
-  - {model: lacey, name: lacey_radial, mode: cross_section, label_source: radial_split, t_label: 0.4, interval: 0.05, bins: 16}
+  - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, t_label: 0.4, interval: 0.05, bins: 4, split_range: [0, 0.04]}
+  - {model: lacey, name: lacey_radial, mode: cross_section, label_source: radial_split, t_label: 0.4, interval: 0.05, bins: 16, split_range: [0, 0.04]}
   - {model: cycle_time, name: cycle_time, t_label: 0.4, interval: 0.01, d_large: 0.004}
-  - {model: einstein_dispersion, name: einstein, t_label: 0.4, interval: 0.01, d_large: 0.004, einstein_dt: 0.2, alpha_range: [0.05, 0.5]}
+  - {model: cycle_dispersion, name: cycle_dispersion, t_label: 0.4, interval: 0.01, d_large: 0.004}
+  - {model: einstein_dispersion, name: einstein, t_label: 0.4, interval: 0.01, d_large: 0.004, einstein_dt: 0.2, alpha_range: [0.05, 0.5], length: 0.04}
+  - {model: diffusion_model, name: diffusion_model, lacey: lacey_axial, dispersion: [einstein, cycle_dispersion], length: 0.04}
   - {model: cg_angular_velocity, name: cg, t_label: 0.4, interval: 0.05, radius: 0.03, length: 0.04, r_exclude: 0.005, cells: 20}
   - {model: power_draw, interval: 0.01, average_from: 0.4}
+  - {model: h5md_writer, interval: 0.05, fields: [position, velocity, radius, species, id], label_time: 0.4}
 checkpoint: {wall_minutes: 1, at_end: false}
 checks:
   abort_overlap: 3.0

@@ -1109,7 +1109,8 @@ RunSummary Scene::analyze() {
         cadence = std::gcd(cadence, tr->steps()[k] - tr->steps()[k - 1]);
     const std::int64_t first = tr->steps().front();
     for (const auto& o : m.observers) {
-        if (F > 1 && (o.every % cadence != 0 || first % cadence != 0))
+        // an observer that samples only at the start or the end (diffusion_model) fits any frames
+        if (F > 1 && o.every <= m.total && (o.every % cadence != 0 || first % cadence != 0))
             throw ConfigError(fmt::format(
                 "{}: observer '{}' samples every {} steps ({:.6g} s) but the trajectory '{}' has "
                 "frames every {} steps ({:.6g} s): give it an interval that is a multiple of the "

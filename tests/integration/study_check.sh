@@ -63,6 +63,18 @@ assert all(r["replicates"] == "2" for r in g), [r["replicates"] for r in g]
 assert all(float(r["se_tm_xy"]) > 0 and math.isfinite(float(r["se_tm_xy"])) for r in g)
 assert all(float(r["particles"]) > 0 for r in g)
 EOF
+  # the short-run protocol: the observers again on the first 0.3 and 0.6 s of the 60 rpm cases;
+  # over the whole trajectory the offline Lacey fit equals the in-situ one exactly
+  if [ -f "$A/protocol.csv" ] && $py - "$A/protocol.csv" <<'EOF'; then ok "protocol.csv: 4 cases x 3 windows, the whole-trajectory tm_z equals the in-situ one"; else bad "protocol.csv"; fi
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 12, len(rows)
+assert sorted({r["window"] for r in rows}) == ["T0.3", "T0.6", "all"]
+full = [r for r in rows if r["window"] == "all"]
+assert all(r["tm_z"] == r["tm_z_full_run"] and math.isfinite(float(r["tm_z"])) for r in full)
+assert all(float(r["cost_fraction"]) < 1 for r in rows if r["window"] != "all")
+assert all(math.isfinite(float(r["tm_z_pred_einstein"])) for r in rows)
+EOF
   # the case table prints the cost of each case
   if grep -q "predicted" "$d/A.log" && grep -q "fill0.5_rpm60_seed2" "$d/A.log"; then
     ok "case table with particles, steps and predicted time"
