@@ -9,7 +9,7 @@ axes:
   seed: [1, 2]
 set:
   particles.0.mass: "{fill} * 1.131e-4 * 368.0"   # kg = fill x V_v x rho_b
-  geometry.1.rpm: "{rpm}"
+  geometry.agitator.rpm: "{rpm}"
 threads: 1
 throughput: {particle_steps_per_second: 3.0e6, source: "study_tiny_scene on one core of the development machine, 2026-12-16"}
 slurm: {time_factor: 3, min_minutes: 2}

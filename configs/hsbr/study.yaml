@@ -12,7 +12,7 @@ axes:
   seed: [1, 2, 3]
 set:
   particles.0.mass: "{fill} * 2.11539e-3 * 368.0"   # kg = fill x V_v x rho_b
-  geometry.1.rpm: "{rpm}"
+  geometry.agitator.rpm: "{rpm}"
 threads: 2
 throughput: {particle_steps_per_second: 5.8e6, source: "the HSBR demo (12 832 particles) on the 2 cores of the development machine, 2026-12-16"}
 slurm: {time_factor: 1.5, max_minutes: 1440}

@@ -11,18 +11,18 @@ axes:
   fill: [0.25, 0.40, 0.55, 0.70]
   rpm: [10, 40, 60]
   time.end: [31.3, 61.3]              # s = t_L (1.3 s) + 30 or 60 s of production
-  observers.9.interval: [1.0, 0.1]    # s between trajectory frames
+  observers.h5md_writer.interval: [1.0, 0.1]    # s between trajectory frames
   seed: [1, 2, 3, 4]
 matrix:
-  - {fill: [0.40], rpm: [10, 40, 60], time.end: [31.3], observers.9.interval: [1.0], seed: [1]}
-  - {fill: [0.25, 0.55, 0.70], rpm: [40], time.end: [31.3], observers.9.interval: [1.0], seed: [1]}
-  - {fill: [0.40], rpm: [40], time.end: [31.3], observers.9.interval: [1.0], seed: [2, 3]}
-  - {fill: [0.40], rpm: [40], time.end: [61.3], observers.9.interval: [0.1], seed: [4]}
+  - {fill: [0.40], rpm: [10, 40, 60], time.end: [31.3], observers.h5md_writer.interval: [1.0], seed: [1]}
+  - {fill: [0.25, 0.55, 0.70], rpm: [40], time.end: [31.3], observers.h5md_writer.interval: [1.0], seed: [1]}
+  - {fill: [0.40], rpm: [40], time.end: [31.3], observers.h5md_writer.interval: [1.0], seed: [2, 3]}
+  - {fill: [0.40], rpm: [40], time.end: [61.3], observers.h5md_writer.interval: [0.1], seed: [4]}
 set:
   particles.0.mass: "{fill} * 2.11539e-3 * 368.0"   # kg = fill x V_v x rho_b
-  geometry.1.rpm: "{rpm}"
-  observers.4.einstein_dt: 5.0                      # s: Einstein window for a 30 s run
-  observers.4.alpha_range: [1.0, 10.0]
+  geometry.agitator.rpm: "{rpm}"
+  observers.einstein.einstein_dt: 5.0                      # s: Einstein window for a 30 s run
+  observers.einstein.alpha_range: [1.0, 10.0]
   checkpoint.wall_minutes: 10
 threads: 1
 throughput: {particle_steps_per_second: 3.6e6, source: "the HSBR demo on one core of the development machine, 2026-12-14"}

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -830,6 +831,56 @@ std::string Params::source_text() const {
     return impl_->doc->text;
 }
 
+namespace {
+/// The entry of a list addressed by one --set path component: an index, or the entry whose
+/// name: (else, if unique, whose model:) equals it.
+std::size_t list_entry(const YAML::Node& list, const std::string& part, const std::string& arg,
+                       const std::string& where) {
+    const bool digits = !part.empty() && std::all_of(part.begin(), part.end(),
+                                                     [](char c) { return c >= '0' && c <= '9'; });
+    if (digits) {
+        std::size_t idx = 0;
+        try {
+            idx = std::stoul(part);
+        } catch (...) {
+            idx = std::numeric_limits<std::size_t>::max();
+        }
+        if (idx >= list.size())
+            throw ConfigError(fmt::format("--set '{}': {} has {} entries (0 to {}), there is no "
+                                          "entry {}",
+                                          arg, where, list.size(),
+                                          list.size() ? list.size() - 1 : 0, part));
+        return idx;
+    }
+    std::vector<std::size_t> by_name, by_model;
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const YAML::Node e = list[k];
+        if (!e.IsMap()) continue;
+        std::string n, m;
+        try {
+            if (e["name"] && e["name"].IsScalar()) n = e["name"].as<std::string>();
+            if (e["model"] && e["model"].IsScalar()) m = e["model"].as<std::string>();
+        } catch (const YAML::Exception&) {
+        }
+        if (!n.empty()) names.push_back(n);
+        if (n == part) by_name.push_back(k);
+        if (m == part) by_model.push_back(k);
+    }
+    if (by_name.size() == 1) return by_name[0];
+    if (by_name.empty() && by_model.size() == 1) return by_model[0];
+    if (by_name.size() > 1 || by_model.size() > 1)
+        throw ConfigError(fmt::format("--set '{}': {} has {} entries named or of model '{}'; "
+                                      "address it by its index",
+                                      arg, where, std::max(by_name.size(), by_model.size()), part));
+    throw ConfigError(fmt::format("--set '{}': {} is a list; give an index (0 to {}){}", arg, where,
+                                  list.size() ? list.size() - 1 : 0,
+                                  names.empty()
+                                      ? std::string(" or a model name")
+                                      : fmt::format(" or a name ({})", fmt::join(names, ", "))));
+}
+} // namespace
+
 void Params::set_override(const std::string& assignment) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -841,39 +892,57 @@ void Params::set_override(const std::string& assignment) {
         val = YAML::Load(value);
     } catch (const YAML::Exception& e) {
         throw ConfigError(
-            fmt::format("--set '{}': value is not valid YAML: {}", assignment, e.msg));
+            fmt::format("--set '{}': the value is not valid YAML ({})", assignment, e.msg));
     }
     std::vector<std::string> parts;
     std::stringstream ss(key);
     for (std::string s; std::getline(ss, s, '.');) parts.push_back(s);
-    for (YAML::Node root : {impl_->doc->root, impl_->doc->resolved}) {
-        std::vector<YAML::Node> chain{root};
-        for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
-            YAML::Node cur = chain.back();
-            const std::string& p = parts[k];
-            if (cur.IsSequence()) {
-                std::size_t idx = 0;
-                try {
-                    idx = std::stoul(p);
-                } catch (...) {
-                    throw ConfigError(fmt::format("--set '{}': '{}' is a list; use an index", key,
-                                                  parts[k > 0 ? k - 1 : 0]));
-                }
-                if (idx >= cur.size())
-                    throw ConfigError(fmt::format("--set '{}': index {} out of range", key, idx));
-                chain.push_back(cur[idx]);
+    for (const auto& p : parts)
+        if (p.empty())
+            throw ConfigError(
+                fmt::format("--set '{}': empty component in the key path '{}'", assignment, key));
+    // resolve list entries once, in the document as given (names do not change)
+    std::vector<std::string> path;
+    {
+        YAML::Node cur = YAML::Clone(impl_->doc->root);
+        std::string where = "the top level";
+        for (std::size_t k = 0; k < parts.size(); ++k) {
+            std::string p = parts[k];
+            if (cur && cur.IsSequence()) {
+                p = std::to_string(list_entry(cur, parts[k], assignment, where));
+                cur.reset(cur[std::stoul(p)]);
+            } else if (cur && cur.IsMap()) {
+                const YAML::Node next = cur[p];
+                cur.reset(next);
+            } else if (cur && !cur.IsNull() && k < parts.size()) {
+                throw ConfigError(fmt::format("--set '{}': {} is a value, not a block; '{}' "
+                                              "cannot be set inside it",
+                                              assignment, where, parts[k]));
             } else {
-                chain.push_back(cur[p]);
+                cur.reset(YAML::Node());
+            }
+            path.push_back(p);
+            where = "'" + fmt::format("{}", fmt::join(path, ".")) + "'";
+        }
+    }
+    for (YAML::Node root : {impl_->doc->root, impl_->doc->resolved}) {
+        YAML::Node cur = root;
+        for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+            if (cur.IsSequence()) {
+                const std::size_t idx = std::stoul(path[k]);
+                if (idx >= cur.size()) break; // resolved document not built yet
+                YAML::Node next = cur[idx];
+                cur.reset(next);
+            } else {
+                YAML::Node next = cur[path[k]];
+                cur.reset(next);
             }
         }
-        YAML::Node last = chain.back();
-        if (last.IsSequence()) {
-            std::size_t idx = std::stoul(parts.back());
-            if (idx >= last.size())
-                throw ConfigError(fmt::format("--set '{}': index out of range", key));
-            last[idx] = YAML::Clone(val);
+        if (cur.IsSequence()) {
+            const std::size_t idx = std::stoul(path.back());
+            if (idx < cur.size()) cur[idx] = YAML::Clone(val);
         } else {
-            last[parts.back()] = YAML::Clone(val);
+            cur[path.back()] = YAML::Clone(val);
         }
     }
 }

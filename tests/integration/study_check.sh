@@ -90,7 +90,7 @@ EOF
   # time.v_check = rpm / 60: 0.5 (unchanged) at 30 rpm, 1.0 at 60 rpm
   mkdir -p "$d/changed"
   cp "$src/configs/examples/study_tiny_scene.yaml" "$d/changed/"
-  sed 's|^  geometry.1.rpm: "{rpm}"|&\n  time.v_check: "{rpm} / 60"|' "$study" >"$d/changed/study.yaml"
+  sed 's|^  geometry.agitator.rpm: "{rpm}"|&\n  time.v_check: "{rpm} / 60"|' "$study" >"$d/changed/study.yaml"
   m30=$(stat -c %Y "$A"/cases/*rpm30*/results.h5 | md5sum)
   "$gmix" study "$d/changed/study.yaml" --out "$A" --cores 2 >"$d/A3.log" 2>&1
   nrun=$(grep -c "^rule run:" "$d/A3.log")

@@ -117,6 +117,36 @@ TEST_CASE("overrides replace values before parsing") {
           std::string::npos);
 }
 
+TEST_CASE("overrides address list entries by index, name or model, with errors naming --set") {
+    Params root =
+        Params::from_string("seed: 1\ngeometry:\n  - {model: cylinder_shell, name: vessel}\n"
+                            "  - {model: hsbr_agitator, name: agitator, rpm: 40}\n"
+                            "observers:\n  - {model: lacey, name: a}\n"
+                            "  - {model: lacey, name: b}\n  - {model: progress}\n",
+                            "n.yaml");
+    root.set_override("geometry.agitator.rpm=60");
+    root.set_override("geometry.1.blade_thickness=0.004");
+    root.set_override("observers.b.bins=7");
+    root.set_override("observers.progress.every=9");
+    CHECK(root.list("geometry")[1].get<Real>("rpm", 0.0) == 60);
+    CHECK(root.list("geometry")[1].get<Real>("blade_thickness", 0.0) == 0.004);
+    CHECK(root.list("observers")[1].get<int>("bins", 0) == 7);
+    CHECK(root.list("observers")[0].get<int>("bins", 0) == 0);
+    CHECK(root.list("observers")[2].get<int>("every", 0) == 9);
+    const auto err = [&](const char* a) { return error_of([&] { root.set_override(a); }); };
+    CHECK(err("observers.lacey.bins=3")
+              .find("--set 'observers.lacey.bins=3': 'observers' has 2 "
+                    "entries named or of model 'lacey'") == 0);
+    CHECK(err("geometry.shaft.rpm=1")
+              .find("give an index (0 to 1) or a name (vessel, "
+                    "agitator)") != std::string::npos);
+    CHECK(err("geometry.5.rpm=1").find("'geometry' has 2 entries (0 to 1), there is no entry 5") !=
+          std::string::npos);
+    CHECK(err("seed.x=1").find("--set 'seed.x=1': 'seed' is a value, not a block") == 0);
+    CHECK(err("time..end=1").find("empty component") != std::string::npos);
+    CHECK(err("seed=[1").find("--set 'seed=[1': the value is not valid YAML") == 0);
+}
+
 TEST_CASE("describe mode records keys, defaults and docs without a document") {
     Params p = Params::describe_mode("demo");
     p.get<Real>("mu_s", 0.5, ge(0), "friction");
