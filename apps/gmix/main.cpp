@@ -386,14 +386,16 @@ int cmd_analyze(const Cli& cli) {
     if (script.empty())
         throw ConfigError(fmt::format("gmix {}: cannot find {} (install share/gmix/{})", what,
                                       fs::path(rel_source).filename().string(), rel_install));
-    std::vector<std::string> args{"/usr/bin/python3", script};
+    // Debian's python3 (with python3-h5py, -matplotlib, snakemake); GMIX_PYTHON picks another
+    const char* py = std::getenv("GMIX_PYTHON");
+    std::vector<std::string> args{py && *py ? py : "/usr/bin/python3", script};
     for (int k = 2; k < argc; ++k) args.emplace_back(argv[k]);
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());
     cargs.push_back(nullptr);
     setenv("GMIX_EXE", exe.c_str(), 1);
     std::fflush(stdout);
-    execv(cargs[0], cargs.data());
+    execvp(cargs[0], cargs.data());
     throw ConfigError(fmt::format("gmix {}: cannot run {}: {} ({})", what, cargs[0],
                                   std::strerror(errno), needs));
 }
