@@ -109,6 +109,13 @@ struct ObserverEntry {
     std::string name, model;
     std::int64_t every = 1;
     Schedule sched;
+    /// The one rule for every sampling path (run, offline analysis, timed advance): every
+    /// `every` steps; the first sample (step 0 of a run, not of a restart) only if at_start;
+    /// the last step of the run always if at_end.
+    bool due(std::int64_t step, bool start, bool end) const {
+        if (start) return sched.at_start || (end && sched.at_end);
+        return step % every == 0 || (end && sched.at_end);
+    }
 };
 
 struct Scene::Impl {
@@ -1165,10 +1172,7 @@ RunSummary Scene::analyze() {
         info.t = m.t;
         info.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
         for (auto& o : m.observers) {
-            bool due = (m.step % o.every) == 0;
-            if (m.step == 0) due = o.sched.at_start;
-            if (k + 1 == F && o.sched.at_end) due = true;
-            if (due) o.obs->sample(view, info);
+            if (o.due(m.step, m.step == 0, k + 1 == F)) o.obs->sample(view, info);
         }
     }
     RunSummary S;
@@ -1455,7 +1459,7 @@ RunSummary Scene::advance_timed(std::int64_t n) {
         info.step = m.step;
         info.t = m.t;
         for (auto& o : m.observers)
-            if (m.step % o.every == 0) o.obs->sample(view, info);
+            if (o.due(m.step, false, m.step == m.total)) o.obs->sample(view, info);
         ph[static_cast<std::size_t>(Phase::observe)] +=
             std::chrono::duration<double>(clock::now() - c8).count();
         if (m.step % m.check_every == 0) m.run_checks();
@@ -1495,10 +1499,7 @@ RunSummary Scene::run() {
         info.t = m.t;
         info.wall_seconds = secs(t_start, clock::now());
         for (auto& o : m.observers) {
-            bool due = (m.step % o.every) == 0;
-            if (start) due = o.sched.at_start;
-            if (end && o.sched.at_end) due = true;
-            if (due) o.obs->sample(view, info);
+            if (o.due(m.step, start, end)) o.obs->sample(view, info);
         }
     };
     const bool restarted = m.first_step > 0 || !m.restarted_from.empty();
