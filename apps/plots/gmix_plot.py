@@ -34,6 +34,12 @@ from matplotlib.collections import EllipseCollection, PolyCollection  # noqa: E4
 RED, BLUE = "#d62728", "#1f77b4"
 
 
+def fail(msg):
+    """Bad input: one line on stderr, exit code 2 (as gmix run and analyze)."""
+    print(msg, file=sys.stderr)
+    sys.exit(2)
+
+
 def attr(obj, key, default=None):
     v = obj.attrs.get(key, default)
     if isinstance(v, bytes):
@@ -340,11 +346,11 @@ def main(argv):
     ap.add_argument("--times", help="snapshot times in s, comma-separated")
     a = ap.parse_args(argv)
     if not os.path.exists(a.results):
-        sys.exit(f"gmix plot: error: '{a.results}' does not exist")
+        fail(f"gmix plot: error: '{a.results}' does not exist")
     try:
         h5py.File(a.results, "r").close()
     except OSError:
-        sys.exit(f"gmix plot: error: '{a.results}' is not a readable HDF5 file")
+        fail(f"gmix plot: error: '{a.results}' is not a readable HDF5 file")
     out = a.out or os.path.join(os.path.dirname(os.path.abspath(a.results)), "plots")
     os.makedirs(out, exist_ok=True)
     traj = a.trajectory or os.path.join(os.path.dirname(os.path.abspath(a.results)), "trajectory.h5")
@@ -353,12 +359,12 @@ def main(argv):
         try:
             times = [float(v) for v in a.times.split(",")]
         except ValueError:
-            sys.exit(f"gmix plot: error: --times expects numbers in s, got '{a.times}'")
+            fail(f"gmix plot: error: --times expects numbers in s, got '{a.times}'")
     snaps = []
     if os.path.exists(traj):
         snaps = snapshots(traj, a.results, out, times)
     elif a.trajectory:
-        sys.exit(f"gmix plot: error: trajectory '{traj}' does not exist")
+        fail(f"gmix plot: error: trajectory '{traj}' does not exist")
     png = report(a.results, out, snaps)
     print(f"gmix plot: {png}, {os.path.join(out, 'report.html')}, {len(snaps)} snapshots in {out}")
 

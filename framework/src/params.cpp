@@ -95,6 +95,8 @@ struct Document {
     YAML::Node root;
     YAML::Node resolved;
     std::vector<KeyDoc> docs;
+    /// values put in by --set, with their assignment: errors name the --set, not the file
+    std::vector<std::pair<YAML::Node, std::string>> overrides;
 };
 
 struct Params::Impl {
@@ -288,6 +290,14 @@ void Params::fail(std::string_view msg) const {
 void Params::fail_key(std::string_view key, std::string_view msg) const {
     YAML::Node v = lookup(impl_->node, key);
     YAML::Mark m = v.IsDefined() ? v.Mark() : impl_->mark;
+    if (v.IsDefined())
+        for (const auto& [node, assignment] : impl_->doc->overrides)
+            if (node.is(v)) {
+                std::string s = impl_->path.empty() ? std::string("the top level") : impl_->path;
+                if (!impl_->component.empty()) s += " (" + impl_->component + ")";
+                throw ConfigError(
+                    fmt::format("'{}' in {} from --set '{}': {}", key, s, assignment, msg));
+            }
     throw ConfigError(fmt::format("'{}' in {}: {}", key, where_of(*impl_, m), msg));
 }
 
@@ -938,12 +948,14 @@ void Params::set_override(const std::string& assignment) {
                 cur.reset(next);
             }
         }
+        const YAML::Node v = YAML::Clone(val);
         if (cur.IsSequence()) {
             const std::size_t idx = std::stoul(path.back());
-            if (idx < cur.size()) cur[idx] = YAML::Clone(val);
+            if (idx < cur.size()) cur[idx] = v;
         } else {
-            cur[path.back()] = YAML::Clone(val);
+            cur[path.back()] = v;
         }
+        if (root.is(impl_->doc->root)) impl_->doc->overrides.emplace_back(v, assignment);
     }
 }
 

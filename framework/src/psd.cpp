@@ -81,8 +81,10 @@ Psd Psd::from_classes(const std::vector<Real>& d, const std::vector<Real>& v, Re
         throw ConfigError("psd classes: diameter and volume_fraction need the same length");
     Real tot = 0;
     for (Real x : v) tot += x;
-    if (!(tot > 0))
-        throw ConfigError("psd classes: volume fractions must add up to a positive number");
+    if (!(std::fabs(tot - 1) <= 1e-3))
+        throw ConfigError(fmt::format("psd classes: the volume fractions add up to {}; give "
+                                      "fractions of the solid volume that add up to 1",
+                                      tot));
     Psd p;
     for (std::size_t k = 0; k < d.size(); ++k)
         if (v[k] > 0) p.classes.push_back({d[k] * s, d[k] * s, v[k] / tot, 0});

@@ -438,6 +438,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         s.set_component("species");
         Species sp;
         sp.name = s.get<std::string>("name", any(), "species name");
+        if (sp.name.empty()) s.fail_key("name", "a species needs a non-empty name");
         sp.density = s.get<Real>("density", gt(0), "particle density (kg/m^3)");
         for (const auto& o : m->species)
             if (o.name == sp.name)
@@ -482,6 +483,13 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
         const std::string model = gp.get<std::string>("model", any(), "geometry plugin name");
         const std::string nm = gp.get<std::string>("name", model, any(), "name in results");
+        if (nm.empty()) gp.fail_key("name", "a geometry needs a non-empty name");
+        for (const auto& other : m->geom_names)
+            if (other == nm)
+                gp.fail_key("name", fmt::format("two geometries named '{}': give one a "
+                                                "different name: (observers and the run "
+                                                "summary refer to geometries by name)",
+                                                nm));
         const std::string sp = gp.get<std::string>("species", m->species.front().name, any(),
                                                    "wall material (a species name)");
         int sid = -1;

@@ -1,0 +1,2 @@
+name: xÿþ
+time: {dt: 1e-5, end: 1}

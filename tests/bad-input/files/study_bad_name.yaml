@@ -1,0 +1,3 @@
+study: "bad name"
+base: x.yaml
+axes: {rpm: [10]}

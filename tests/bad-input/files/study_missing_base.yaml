@@ -1,0 +1,3 @@
+study: bad
+base: nothere.yaml
+axes: {rpm: [10]}

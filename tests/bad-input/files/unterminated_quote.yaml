@@ -1,0 +1,2 @@
+name: x
+time: {dt: 1e-5, end: "1}
