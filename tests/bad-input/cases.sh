@@ -126,3 +126,17 @@ bad study_bad_value 2 'case rpm-5' study {files}/study_bad_value.yaml --table-on
 bad study_bad_name 2 "'study' must be a name" study {files}/study_bad_name.yaml --table-only --out {tmp}/s
 bad study_code_injection 2 "rpm" study {files}/study_code_injection.yaml --table-only --out {tmp}/s
 bad study_cores_zero 2 '--cores 0' study {files}/study_unknown_key.yaml --cores 0
+
+# ---- data files (placement: file) -------------------------------------------------------------
+bad data_negative_diameter 2 'diameter -0.003 m of atom 1' check {files}/data_scene.yaml
+bad data_zero_diameter 2 'diameter 0 m of atom 1' check {files}/data_scene.yaml --set particles.0.file=zero_diameter.data
+bad data_tiny_diameter 2 'at least 1e-7 m' check {files}/data_scene.yaml --set particles.0.file=tiny_diameter.data
+bad data_duplicate_id 2 'atom id 1 appears twice (also on line 7)' check {files}/data_scene.yaml --set particles.0.file=duplicate_id.data
+bad data_header_count 2 'the header says 5 atoms, the Atoms section has 2 rows' check {files}/data_scene.yaml --set particles.0.file=header_count.data
+bad data_wrong_density 2 'differs from the species density' check {files}/data_scene.yaml --set particles.0.file=wrong_density.data
+bad data_nan_position 2 "nan_position.data:7: expected 'id type diameter density x y z'" check {files}/data_scene.yaml --set particles.0.file=nan_position.data
+bad data_short_row 2 "expected 'id type diameter density x y z'" check {files}/data_scene.yaml --set particles.0.file=short_row.data
+bad data_unknown_velocity 2 'velocity of unknown atom id 7' check {files}/data_scene.yaml --set particles.0.file=unknown_velocity.data
+bad data_no_atoms 2 "no 'Atoms' rows" check {files}/data_scene.yaml --set particles.0.file=no_atoms.data
+bad data_missing_file 2 'cannot open data file' check {files}/data_scene.yaml --set particles.0.file=nothere.data
+bad data_is_directory 2 'not a regular file' check {files}/data_scene.yaml --set particles.0.file=.
