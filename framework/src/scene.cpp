@@ -482,14 +482,21 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     // geometry
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
         const std::string model = gp.get<std::string>("model", any(), "geometry plugin name");
-        const std::string nm = gp.get<std::string>("name", model, any(), "name in results");
+        // unnamed geometries of one model: plane, plane_1, plane_2, ...
+        std::string def = model;
+        for (int k = 1;
+             std::find(m->geom_names.begin(), m->geom_names.end(), def) != m->geom_names.end(); ++k)
+            def = fmt::format("{}_{}", model, k);
+        const bool named = gp.has("name");
+        const std::string nm = gp.get<std::string>(
+            "name", def, any(), "name in results (default: the model, then model_1, ...)");
         if (nm.empty()) gp.fail_key("name", "a geometry needs a non-empty name");
-        for (const auto& other : m->geom_names)
-            if (other == nm)
-                gp.fail_key("name", fmt::format("two geometries named '{}': give one a "
-                                                "different name: (observers and the run "
-                                                "summary refer to geometries by name)",
-                                                nm));
+        if (named &&
+            std::find(m->geom_names.begin(), m->geom_names.end(), nm) != m->geom_names.end())
+            gp.fail_key("name", fmt::format("two geometries named '{}': give one a different "
+                                            "name: (observers and the run summary refer to "
+                                            "geometries by name)",
+                                            nm));
         const std::string sp = gp.get<std::string>("species", m->species.front().name, any(),
                                                    "wall material (a species name)");
         int sid = -1;
@@ -775,6 +782,16 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
             e.every = std::max<std::int64_t>(1, std::llround(e.sched.every_time / m->dt));
         else
             e.every = 1;
+        if (e.sched.every_time > 0 && e.sched.every_time < 0.5 * m->dt)
+            throw ConfigError(fmt::format(
+                "{}: observer '{}' has interval {} s, shorter than the time step dt = {:.4g} s: "
+                "give an interval of at least dt (or every: 1 for every step)",
+                R.file(), e.name, e.sched.every_time, m->dt));
+        if (e.sched.from > 0 && e.sched.from >= m->t_end)
+            throw ConfigError(fmt::format(
+                "{}: observer '{}' has {} = {} s, at or after the end of the run (t_end = {:.6g} "
+                "s): it would measure nothing; lower {} or raise time.end",
+                R.file(), e.name, e.sched.from_key, e.sched.from, m->t_end, e.sched.from_key));
     }
     for (Geometry* g : m->geoms)
         if (g->max_surface_speed() > 0) m->moving.push_back(g);

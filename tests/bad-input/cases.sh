@@ -140,3 +140,13 @@ bad data_unknown_velocity 2 'velocity of unknown atom id 7' check {files}/data_s
 bad data_no_atoms 2 "no 'Atoms' rows" check {files}/data_scene.yaml --set particles.0.file=no_atoms.data
 bad data_missing_file 2 'cannot open data file' check {files}/data_scene.yaml --set particles.0.file=nothere.data
 bad data_is_directory 2 'not a regular file' check {files}/data_scene.yaml --set particles.0.file=.
+
+# ---- schedules and sizes ----------------------------------------------------------------------
+bad t_label_after_end 2 "has t_label = 100 s, at or after the end of the run" check {base} --set observers.lacey_axial.t_label=100
+bad t_label_after_end_cg 2 "observer 'cg' has t_label = 2 s" check {base} --set observers.cg.t_label=2
+bad t_label_after_end_tracked 2 "observer 'einstein' has t_label = 9 s" check {base} --set observers.einstein.t_label=9
+bad average_from_after_end 2 "has average_from = 100 s" check {base} --set observers.power_draw.average_from=100
+bad interval_below_dt 2 "shorter than the time step" check {base} --set observers.lacey_axial.interval=1e-9
+bad cg_cells_huge 2 "'cells'" check {base} --set observers.cg.cells=100000
+bad lacey_axial_bins_huge 2 "'bins'" check {base} --set observers.lacey_axial.bins=1000000000
+bad count_and_mass 2 'give exactly one of count, mass' check {base} --set particles.0.count=100

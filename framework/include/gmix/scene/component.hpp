@@ -198,6 +198,10 @@ struct Schedule {
     Real every_time = 0;          // s; 0 and every_steps 0: every step
     bool at_start = true;         // sample the initial state
     bool at_end = true;           // sample the final state
+    /// The observer measures from this time on (t_label, average_from; s). A run that ends at or
+    /// before it is an error at gmix check naming from_key.
+    Real from = 0;
+    const char* from_key = "t_label";
 };
 
 struct StepInfo {

@@ -59,6 +59,7 @@ public:
             "frozen";
         t_label_ = p.get<Real>("t_label", 0.0, ge(0),
                                "labelling time t_L (s): samples from t_L on, time t' = t - t_L");
+        sched_.from = t_label_;
         do_fit_ = p.get<bool>("fit", true, any(), "fit the mixing time in finish()");
         fopt_.threshold =
             p.get<Real>("fit_threshold", 0.99, in_range_open_lo(0, 1), "threshold for t99");

@@ -19,6 +19,8 @@ public:
                                        "geometry name; default: the first rotating geometry");
         t_from_ = p.get<Real>("average_from", 0.0, ge(0),
                               "time from which the mean torque and power are taken (s)");
+        sched_.from = t_from_;
+        sched_.from_key = "average_from";
         where_ = p.where();
     }
     Schedule schedule() const override { return sched_; }

@@ -43,6 +43,7 @@ public:
         sched_.at_end = false; // keep the samples evenly spaced
         t_label_ = p.get<Real>("t_label", 0.0, ge(0),
                                "labelling time t_L (s): samples from t_L on, t' = t - t_L");
+        sched_.from = t_label_;
         size_class_ = p.choice("size_class", "large", {"large", "all"},
                                "tracked particles: large (d > d_large) or all");
         if (auto d = p.maybe<Real>("d_large", gt(0),
@@ -497,13 +498,15 @@ public:
         sched_.every_time = p.get<Real>("interval", 0.1, gt(0), "snapshot interval snap_dt (s)");
         sched_.at_end = false;
         t_label_ = p.get<Real>("t_label", 0.0, ge(0), "labelling time t_L (s): t' = t - t_L");
+        sched_.from = t_label_;
         window_ = p.get<std::vector<Real>>("window", {0.0, 120.0}, any(),
                                            "time-average window [t'_start, t'_end] (s)");
         if (auto w = p.maybe<Real>("width", gt(0),
                                    "kernel width w (m); default: number-mean "
                                    "particle radius at the first snapshot"))
             width_ = *w;
-        cells_ = p.get<int>("cells", 50, gt(1), "grid cells per direction");
+        cells_ = p.get<int>("cells", 50, in_range(2, 2000),
+                            "grid cells per direction (at most 2000: 4e6 cells)");
         R_ = p.get<Real>("radius", 0.067, gt(0), "half-width of the grid: vessel radius R_v (m)");
         L_ = p.get<Real>("length", 0.15, gt(0), "bed length L (m): fields are per unit length");
         r_ex_ =
