@@ -69,6 +69,32 @@ Exit codes: 0 success, 1 I/O error (e.g. disk full), 2 bad input (config, plugin
 checkpoint), 3 the run became unstable, 128+N stopped by signal N (checkpoint written).
 )";
 
+/// The part of the usage text about one command (its lines up to the next command).
+std::string command_usage(const std::string& cmd) {
+    const std::string u = kUsage;
+    const std::string head = "\n  " + cmd + " ";
+    auto a = u.find(head);
+    if (a == std::string::npos) a = u.find("\n  " + cmd + "\n");
+    if (a == std::string::npos) return u;
+    std::string out = "usage: gmix";
+    std::size_t pos = a + 1;
+    bool first = true;
+    while (pos < u.size()) {
+        const auto e = u.find('\n', pos);
+        const std::string line = u.substr(pos, e - pos);
+        // a new command starts at two spaces and a lower-case letter
+        if (!first && line.size() > 2 && line[0] == ' ' && line[1] == ' ' && line[2] != ' ' &&
+            line.rfind("  " + cmd + " ", 0) != 0)
+            break;
+        if (line.empty()) break;
+        out += first ? line.substr(1) + "\n" : line + "\n";
+        first = false;
+        if (e == std::string::npos) break;
+        pos = e + 1;
+    }
+    return out;
+}
+
 struct Cli {
     std::string command, config;
     std::vector<std::string> sets;
@@ -92,6 +118,10 @@ Cli parse(int argc, char** argv) {
     c.command = argv[1];
     for (int k = 2; k < argc; ++k) {
         std::string a = argv[k];
+        if (a == "--help" || a == "-h") {
+            std::fputs(command_usage(c.command).c_str(), stdout);
+            std::exit(0);
+        }
         auto value = [&](const char* opt) {
             if (k + 1 >= argc) throw ConfigError(fmt::format("option {} needs a value", opt));
             return std::string(argv[++k]);
@@ -409,6 +439,11 @@ int main(int argc, char** argv) {
         if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
                           !std::strcmp(argv[1], "help"))) {
             std::fputs(kUsage, stdout);
+            return 0;
+        }
+        if (argc >= 3 && !std::strcmp(argv[1], "bench") &&
+            (!std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h"))) {
+            std::fputs(command_usage("bench").c_str(), stdout);
             return 0;
         }
         if (argc >= 2 && !std::strcmp(argv[1], "bench")) {

@@ -116,6 +116,21 @@ TEST_CASE("gmix plugins lists the six first plugins; gmix describe prints keys")
     CHECK(sh(run_gmix("describe boxx")).out.find("did you mean 'box'") != std::string::npos);
 }
 
+TEST_CASE("each command's --help prints that command's usage and exits 0") {
+    for (const auto& [cmd, first] : std::vector<std::pair<std::string, std::string>>{
+             {"run", "usage: gmix run CONFIG"},
+             {"check", "usage: gmix check CONFIG"},
+             {"analyze", "usage: gmix analyze TRAJECTORY.h5"},
+             {"describe", "usage: gmix describe NAME"},
+             {"bench", "usage: gmix bench accuracy"}}) {
+        const Result r = sh(run_gmix(cmd + " --help"));
+        CHECK(r.code == 0);
+        CHECK(r.out.rfind(first, 0) == 0);
+        CHECK(r.out.find("  plugins ") == std::string::npos); // not the whole usage
+    }
+    CHECK(sh(run_gmix("bench --help")).out.find("bench scenes") != std::string::npos);
+}
+
 TEST_CASE("gmix does not link any plugin library") {
     const Result r = sh("ldd " + std::string(GMIX_TEST_BIN));
     REQUIRE(r.code == 0);
