@@ -138,6 +138,9 @@ struct Scene::Impl {
     std::vector<HistorySpec> history;
     Real dt = 0, t_end = 0, t = 0;
     std::int64_t step = 0, total = 0;
+    // t = t_origin + (step - origin_step) dt: (0, 0) unless a run continued with another dt
+    Real t_origin = 0;
+    std::int64_t origin_step = 0;
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
     std::string dt_check = "error";
@@ -969,7 +972,7 @@ void Scene::Impl::step_once(PhaseTimes* ph) {
     const Real t0 = t;
     for (Geometry* g : moving) g->advance(t0, dt);
     ++step;
-    t = static_cast<Real>(step) * dt;
+    t = t_origin + static_cast<Real>(step - origin_step) * dt;
     lap(Phase::move_geometry);
     compute_forces(true, ph); // times neighbor .. assemble itself
     if (!models.empty()) record_overlaps();
@@ -1264,6 +1267,10 @@ StateMap Scene::Impl::state_map() const {
     w.put_int("scene/step", step);
     w.put_int("scene/total_steps", total);
     w.put_real("scene/t", t);
+    if (origin_step != 0 || t_origin != 0) {
+        w.put_real("scene/t_origin", t_origin);
+        w.put_int("scene/origin_step", origin_step);
+    }
     w.put_real("scene/dt", dt);
     {
         std::ostringstream os;
@@ -1368,6 +1375,17 @@ void Scene::load_checkpoint(const std::string& path, bool force) {
                                           "{:.17g} s; add --restart-force to continue anyway",
                                           path, dt, m.dt));
         const std::int64_t step = r.integer("scene/step");
+        if (dt != m.dt || r.has("scene/origin_step")) {
+            // a forced continuation with another time step: time goes on from the checkpoint's
+            // t (or from the origin of an earlier such continuation), the run ends at t_end
+            m.t_origin = dt != m.dt ? r.real("scene/t") : r.real("scene/t_origin");
+            m.origin_step = dt != m.dt ? step : r.integer("scene/origin_step");
+            const Real target = m.t_end;
+            m.total = m.origin_step +
+                      std::max<std::int64_t>(
+                          1, static_cast<std::int64_t>(std::llround((target - m.t_origin) / m.dt)));
+            m.t_end = m.t_origin + static_cast<Real>(m.total - m.origin_step) * m.dt;
+        }
         if (step >= m.total)
             throw ConfigError(fmt::format(
                 "checkpoint '{}' is at step {} (t = {:.6g} s), at or past the end of this run "

@@ -166,5 +166,16 @@ if [ $rc -ne 0 ] && grep -q "cannot write checkpoint.*previous checkpoint" "$d/G
   ok "a failed checkpoint write: '$(grep -o 'cannot write checkpoint.*' "$d/G1.log" | cut -c1-90)...'; the previous one restarts"
 else bad "failed checkpoint write: exit $rc"; tail -3 "$d/G1.log"; fi
 
+# --restart-force with another time step: time goes on from the checkpoint's t to time.end
+run --out "$d/H" --set time.end=0.2 >"$d/H1.log" 2>&1
+run --out "$d/H" --set time.end=0.25 --set time.dt=2.5e-5 --restart "$d/H/checkpoint.h5" \
+  --restart-force >"$d/H2.log" 2>&1
+if $py - "$d/H/results.h5" <<'PY'; then ok "--restart-force with dt / 2: t goes on from 0.2 s to 0.25 s (2000 steps of 2.5e-5 s)"; else bad "--restart-force with another dt"; tail -3 "$d/H2.log"; fi
+import sys, h5py
+a = h5py.File(sys.argv[1], "r")["run"].attrs
+assert abs(a["t_end"] - 0.25) < 1e-9, a["t_end"]
+assert a["steps"] == 2000 and a["first_step"] == 4000, (a["steps"], a["first_step"])
+PY
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
