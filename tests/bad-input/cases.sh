@@ -150,3 +150,18 @@ bad interval_below_dt 2 "shorter than the time step" check {base} --set observer
 bad cg_cells_huge 2 "'cells'" check {base} --set observers.cg.cells=100000
 bad lacey_axial_bins_huge 2 "'bins'" check {base} --set observers.lacey_axial.bins=1000000000
 bad count_and_mass 2 'give exactly one of count, mass' check {base} --set particles.0.count=100
+
+# ---- checkpoints written here -----------------------------------------------------------------
+ck="$work/ckpt"
+"$gmix" run "$base" --set time.end=0.45 --set checkpoint.at_end=true --out "$ck" --threads 1 >"$work/ckpt.log" 2>&1
+head -c 2000 "$ck/checkpoint.h5" >"$work/truncated.h5"
+cp "$ck/results.h5" "$work/results_as_checkpoint.h5"
+bad restart_truncated 2 'truncated.h5' run {base} --out {tmp}/o --restart "$work/truncated.h5"
+bad restart_results_file 2 'is not a gmix checkpoint' run {base} --out {tmp}/o --restart "$work/results_as_checkpoint.h5"
+bad restart_other_config 2 'written with another configuration' run {base} --out {tmp}/o --set seed=2 --restart "$ck/checkpoint.h5"
+bad restart_other_dt 2 'add --restart-force' run {base} --out {tmp}/o --set time.dt=2e-5 --restart "$ck/checkpoint.h5"
+bad restart_past_end 2 'at or past the end of this run' run {base} --out {tmp}/o --set time.end=0.42 --restart "$ck/checkpoint.h5"
+bad restart_directory 2 "$ck" run {base} --out {tmp}/o --restart "$ck"
+bad analyze_results_file 2 'not an H5MD trajectory' analyze "$ck/results.h5" --config {base}
+bad analyze_truncated 2 'truncated.h5' analyze "$work/truncated.h5" --config {base}
+bad plot_checkpoint 2 'gmix plot' plot "$work/truncated.h5"
