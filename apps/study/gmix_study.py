@@ -33,6 +33,10 @@ class StudyError(Exception):
     pass
 
 
+class StudyMathError(StudyError):
+    """An arithmetic override that parses but cannot be evaluated (e.g. a division by zero)."""
+
+
 def die(msg, code=2):
     print(f"gmix study: error: {msg}", file=sys.stderr)
     sys.exit(code)
@@ -73,7 +77,10 @@ def arith(expr, names, where):
         tree = ast.parse(expr, mode="eval")
     except SyntaxError:
         raise StudyError(f"{where}: '{expr}' is not a valid expression")
-    return ev(tree)
+    try:
+        return ev(tree)
+    except (ZeroDivisionError, OverflowError, ValueError, TypeError) as e:
+        raise StudyMathError(f"{where}: '{expr}' cannot be evaluated ({e})")
 
 
 def as_number(v):
@@ -117,6 +124,8 @@ def substitute(value, names, where):
         text = text.replace("{" + k + "}", fmt_value(v))
     try:
         return arith(text, {}, where)
+    except StudyMathError:
+        raise
     except StudyError:
         return text
 

@@ -165,3 +165,14 @@ bad restart_directory 2 "$ck" run {base} --out {tmp}/o --restart "$ck"
 bad analyze_results_file 2 'not an H5MD trajectory' analyze "$ck/results.h5" --config {base}
 bad analyze_truncated 2 'truncated.h5' analyze "$work/truncated.h5" --config {base}
 bad plot_checkpoint 2 'gmix plot' plot "$work/truncated.h5"
+bad study_threads_zero 2 "'threads' must be a whole number >= 1" study {files}/study_threads_zero.yaml --table-only --out {tmp}/s
+bad study_slurm_unknown 2 'unknown key slurm.queue' study {files}/study_slurm_unknown.yaml --table-only --out {tmp}/s
+bad study_protocol_windows 2 'protocol.windows must list production windows' study {files}/study_protocol_windows.yaml --table-only --out {tmp}/s
+bad study_protocol_where 2 'protocol.where.fill is not an axis' study {files}/study_protocol_where.yaml --table-only --out {tmp}/s
+bad study_matrix_axis 2 'matrix[0].fill is not an axis' study {files}/study_matrix_axis.yaml --table-only --out {tmp}/s
+bad study_throughput_zero 2 'throughput.particle_steps_per_second must be > 0' study {files}/study_throughput_zero.yaml --table-only --out {tmp}/s
+bad study_no_axes 2 "'axes' must map each axis name" study {files}/study_no_axes.yaml --table-only --out {tmp}/s
+bad study_div_zero 2 "'10 / 0' cannot be evaluated (division by zero)" study {files}/study_div_zero.yaml --table-only --out {tmp}/s
+bad study_bad_yaml 2 'not valid YAML' study {files}/study_bad_yaml.yaml --table-only --out {tmp}/s
+bad study_slurm_and_profile 2 'not both' study {files}/study_unknown_key.yaml --slurm --profile x
+bad plot_bad_times 2 '--times expects numbers' plot "$ck/results.h5" --times soon --out {tmp}/p

@@ -1,0 +1,3 @@
+study: bad
+base: ../../../configs/examples/study_tiny_scene.yaml
+axes: {}
