@@ -712,8 +712,13 @@ void check_text(const std::string& text, const std::string& file) {
     }
 }
 
-/// Refuse duplicate keys in any map (YAML forbids them; yaml-cpp would keep the first).
-void check_duplicates(const YAML::Node& n, const std::string& file) {
+/// Refuse duplicate keys in any map (YAML forbids them; yaml-cpp would keep the first). A node
+/// reached again through an alias is checked once (nodes are told apart by their position in
+/// the text), so alias bombs cost their size in the file, not their expansion.
+void check_duplicates(const YAML::Node& n, const std::string& file,
+                      std::set<std::pair<int, int>>& done) {
+    if (!n.IsMap() && !n.IsSequence()) return;
+    if (!done.insert({n.Mark().line, n.Mark().column}).second) return;
     if (n.IsMap()) {
         std::vector<std::pair<std::string, YAML::Mark>> seen;
         for (const auto& kv : n) {
@@ -728,10 +733,10 @@ void check_duplicates(const YAML::Node& n, const std::string& file) {
                             m.line + 1));
                 seen.push_back({k, kv.first.Mark()});
             }
-            check_duplicates(kv.second, file);
+            check_duplicates(kv.second, file, done);
         }
-    } else if (n.IsSequence()) {
-        for (const auto& v : n) check_duplicates(v, file);
+    } else {
+        for (const auto& v : n) check_duplicates(v, file, done);
     }
 }
 } // namespace
@@ -749,7 +754,8 @@ Params Params::from_string(const std::string& text, const std::string& file) {
                                           "in its own file",
                                           file, docs[1].Mark().line + 1));
         d->root = docs.empty() ? YAML::Node() : docs.front();
-        check_duplicates(d->root, file);
+        std::set<std::pair<int, int>> done;
+        check_duplicates(d->root, file, done);
     } catch (const YAML::Exception& e) {
         throw ConfigError(yaml_error(file, e));
     }

@@ -176,3 +176,14 @@ bad study_div_zero 2 "'10 / 0' cannot be evaluated (division by zero)" study {fi
 bad study_bad_yaml 2 'not valid YAML' study {files}/study_bad_yaml.yaml --table-only --out {tmp}/s
 bad study_slurm_and_profile 2 'not both' study {files}/study_unknown_key.yaml --slurm --profile x
 bad plot_bad_times 2 '--times expects numbers' plot "$ck/results.h5" --times soon --out {tmp}/p
+
+# ---- resource bombs and plugin files ----------------------------------------------------------
+head -c 17000000 /dev/zero | tr '\0' ' ' >"$work/huge.yaml"
+{ echo 'a: &a ["x","x","x","x","x","x","x","x","x"]'; for k in b c d e f g h i; do echo "$k: &$k [*a,*a,*a,*a,*a,*a,*a,*a,*a]" | sed "s/\*a/*$(echo abcdefgh | cut -c$(( $(echo bcdefghi | grep -bo $k | cut -d: -f1) + 1 )))/g"; done; echo 'time: {dt: 1e-5, end: 1}'; } >"$work/alias_bomb.yaml"
+{ for k in $(seq 2000); do printf '['; done; for k in $(seq 2000); do printf ']'; done; echo; } >"$work/deep.yaml"
+bad config_too_large 2 'MiB' check "$work/huge.yaml"
+bad config_alias_bomb 2 'alias_bomb.yaml' check "$work/alias_bomb.yaml"
+bad config_deep_nesting 2 'deep.yaml' check "$work/deep.yaml"
+bad plugin_missing 2 'nothere.so' check {base} --set 'plugins=[nothere.so]'
+bad plugin_not_elf 2 'garbage.so' check {base} --set 'plugins=[{files}/garbage.so]'
+bad plugins_not_list 2 "plugin file" check {base} --set 'plugins=3'
