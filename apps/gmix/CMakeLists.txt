@@ -1,6 +1,6 @@
 add_executable(gmix_cli main.cpp ../bench/accuracy.cpp ../bench/scenes.cpp)
 set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
-target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt)
+target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11)
 # gmix bench scenes reads configs/bench from the source tree
 target_compile_definitions(gmix_cli PRIVATE GMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(OpenMP_CXX_FOUND)

@@ -6,7 +6,11 @@
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/scene.hpp>
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <functional>
 
 #include <cmath>
 #include <csignal>
@@ -69,32 +73,6 @@ Exit codes: 0 success, 1 I/O error (e.g. disk full), 2 bad input (config, plugin
 checkpoint), 3 the run became unstable, 128+N stopped by signal N (checkpoint written).
 )";
 
-/// The part of the usage text about one command (its lines up to the next command).
-std::string command_usage(const std::string& cmd) {
-    const std::string u = kUsage;
-    const std::string head = "\n  " + cmd + " ";
-    auto a = u.find(head);
-    if (a == std::string::npos) a = u.find("\n  " + cmd + "\n");
-    if (a == std::string::npos) return u;
-    std::string out = "usage: gmix";
-    std::size_t pos = a + 1;
-    bool first = true;
-    while (pos < u.size()) {
-        const auto e = u.find('\n', pos);
-        const std::string line = u.substr(pos, e - pos);
-        // a new command starts at two spaces and a lower-case letter
-        if (!first && line.size() > 2 && line[0] == ' ' && line[1] == ' ' && line[2] != ' ' &&
-            line.rfind("  " + cmd + " ", 0) != 0)
-            break;
-        if (line.empty()) break;
-        out += first ? line.substr(1) + "\n" : line + "\n";
-        first = false;
-        if (e == std::string::npos) break;
-        pos = e + 1;
-    }
-    return out;
-}
-
 struct Cli {
     std::string command, config;
     std::vector<std::string> sets;
@@ -105,6 +83,7 @@ struct Cli {
     double until = INFINITY;
     bool restart_force = false;
     std::int64_t stop_at = -1;
+    std::vector<std::string> bench_args; // everything after 'gmix bench accuracy|scenes'
 };
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -112,72 +91,255 @@ extern "C" void on_stop_signal(int sig) {
     if (g_stop == 0) g_stop = sig; // later signals are ignored: the checkpoint is finished
 }
 
-Cli parse(int argc, char** argv) {
-    Cli c;
-    if (argc < 2) throw ConfigError("no command given; try 'gmix --help'");
-    c.command = argv[1];
-    for (int k = 2; k < argc; ++k) {
-        std::string a = argv[k];
-        if (a == "--help" || a == "-h") {
-            std::fputs(command_usage(c.command).c_str(), stdout);
-            std::exit(0);
+/// A CLI11 check that returns our own one-line message (empty when the value is good).
+CLI::Validator check_with(std::string what, std::function<std::string(const std::string&)> f) {
+    return CLI::Validator([f = std::move(f)](std::string& v) { return f(v); }, std::move(what));
+}
+
+/// A path option must not be empty ('--out ""' would silently mean the default).
+CLI::Validator non_empty(std::string opt) {
+    return check_with("", [opt](const std::string& v) -> std::string {
+        return v.empty() ? fmt::format("{} needs a path, got ''", opt) : "";
+    });
+}
+
+int hardware_threads() {
+#ifdef GMIX_HAVE_OPENMP
+    return std::max(1, omp_get_num_procs());
+#else
+    return std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+#endif
+}
+
+CLI::Validator threads_check() {
+    return check_with("1..4xCPUs", [](const std::string& v) -> std::string {
+        std::int64_t t = 0;
+        try {
+            t = gmix::bench::whole_int("--threads", v, 1, std::int64_t{1} << 30);
+        } catch (const ConfigError&) {
+            return fmt::format("--threads expects a positive integer, got '{}'", v);
         }
-        auto value = [&](const char* opt) {
-            if (k + 1 >= argc) throw ConfigError(fmt::format("option {} needs a value", opt));
-            return std::string(argv[++k]);
-        };
-        if (a == "--set")
-            c.sets.push_back(value("--set"));
-        else if (a.rfind("--set=", 0) == 0)
-            c.sets.push_back(a.substr(6));
-        else if (a == "--out")
-            c.out = value("--out");
-        else if (a == "--threads") {
-            const std::string v = value("--threads");
-            const int hw = std::max(1, omp_get_num_procs());
-            std::int64_t t = 0;
-            try {
-                t = gmix::bench::whole_int("--threads", v, 1, std::int64_t{1} << 30);
-            } catch (const ConfigError&) {
-                throw ConfigError(fmt::format("--threads expects a positive integer, got '{}'", v));
-            }
-            if (t > 4 * hw)
-                throw ConfigError(fmt::format("--threads {} is more than 4 x the {} processors of "
-                                              "this machine; use --threads {} or fewer",
-                                              t, hw, 4 * hw));
-            c.threads = static_cast<int>(t);
-        } else if (a == "--config")
-            c.analysis = value("--config");
-        else if (a == "--restart")
-            c.restart = value("--restart");
-        else if (a == "--restart-force")
-            c.restart_force = true;
-        else if (a == "--write-config")
-            c.write_config = value("--write-config");
-        else if (a == "--until") {
-            const std::string v = value("--until");
-            char* end = nullptr;
-            c.until = std::strtod(v.c_str(), &end);
-            if (v.empty() || *end != '\0' || !(c.until >= 0))
-                throw ConfigError(
-                    fmt::format("--until expects a time in s (a number >= 0), got '{}'", v));
-        } else if (a == "--stop-at") {
-            const std::string v = value("--stop-at");
-            try {
-                c.stop_at = gmix::bench::whole_int("--stop-at", v, 1, INT64_MAX);
-            } catch (const ConfigError&) {
-                throw ConfigError(fmt::format("--stop-at expects a step number >= 1, got '{}'", v));
-            }
-        } else if (a == "--markdown")
-            c.markdown = true;
-        else if (!a.empty() && a[0] == '-')
-            throw ConfigError(fmt::format("unknown option '{}'; try 'gmix --help'", a));
-        else if (c.config.empty())
-            c.config = a;
-        else
-            throw ConfigError(fmt::format("unexpected argument '{}'", a));
+        const int hw = hardware_threads();
+        if (t > 4 * hw)
+            return fmt::format("--threads {} is more than 4 x the {} processors of this machine; "
+                               "use --threads {} or fewer",
+                               t, hw, 4 * hw);
+        return "";
+    });
+}
+
+/// The gmix command line (CLI11): one subcommand per command, each with its own options and
+/// --help. Unknown options are collected (allow_extras) so that the error can name the command
+/// that owns them or the nearest option of this one.
+struct CommandLine {
+    CLI::App app{"gmix: discrete element simulation of granular flow and mixing", "gmix"};
+    Cli cli;
+    std::string threads_text, stop_at_text, until_text;
+
+    void common(CLI::App* sub, bool sets, bool out, bool threads) {
+        sub->allow_extras();
+        if (sets)
+            sub->add_option("--set", cli.sets,
+                            "override a config key (key.path=value; list entries by index, "
+                            "name or model)")
+                ->type_name("KEY=VALUE")
+                ->expected(1)
+                ->allow_extra_args(false)
+                ->take_all();
+        if (out)
+            sub->add_option("--out", cli.out, "output folder (default out/<config name>)")
+                ->type_name("DIR")
+                ->check(non_empty("--out"));
+        if (threads)
+            sub->add_option("--threads", threads_text,
+                            "OpenMP threads (results do not depend on it)")
+                ->type_name("N")
+                ->check(threads_check());
     }
-    return c;
+
+    CommandLine() {
+        app.require_subcommand(1);
+        app.set_version_flag("--version", std::string("gmix ") + GMIX_VERSION_STRING + " (" +
+                                              GMIX_BUILD_ID + ")");
+        auto* run = app.add_subcommand(
+            "run", "build the scene from CONFIG (YAML) and run it; results.h5 and resolved.yaml "
+                   "go to --out. SIGINT/SIGTERM write a checkpoint and stop (exit 128+signal).");
+        run->add_option("config", cli.config, "the scene (YAML)")->required()->type_name("CONFIG");
+        common(run, true, true, true);
+        run->add_option("--restart", cli.restart, "continue from this checkpoint (bitwise exact)")
+            ->type_name("CHECKPOINT")
+            ->check(non_empty("--restart"));
+        run->add_flag("--restart-force", cli.restart_force,
+                      "continue from a checkpoint of another time step (time goes on)");
+        run->add_option("--stop-at", stop_at_text, "write a checkpoint after this step and stop")
+            ->type_name("STEP")
+            ->check(check_with("STEP>=1", [](const std::string& v) -> std::string {
+                try {
+                    gmix::bench::whole_int("--stop-at", v, 1, INT64_MAX);
+                } catch (const ConfigError&) {
+                    return fmt::format("--stop-at expects a step number >= 1, got '{}'", v);
+                }
+                return "";
+            }));
+        auto* check = app.add_subcommand(
+            "check", "validate everything (plugins, keys, placement, gaps, time step), run "
+                     "nothing");
+        check->add_option("config", cli.config, "the scene (YAML)")
+            ->required()
+            ->type_name("CONFIG");
+        common(check, true, true, true);
+        check
+            ->add_option("--write-config", cli.write_config,
+                         "write CONFIG with the overrides applied (untouched when it already "
+                         "holds the same text)")
+            ->type_name("FILE")
+            ->check(non_empty("--write-config"));
+        auto* analyze = app.add_subcommand(
+            "analyze", "run the observers of --config on the frames of a trajectory written by "
+                       "h5md_writer; results.h5 as a run would write them");
+        analyze->alias("analyse");
+        analyze->add_option("trajectory", cli.config, "H5MD trajectory")
+            ->required()
+            ->type_name("TRAJECTORY.h5");
+        analyze
+            ->add_option("--config", cli.analysis, "analysis config (species, geometry, observers)")
+            ->required()
+            ->type_name("ANALYSIS.yaml");
+        common(analyze, true, true, true);
+        analyze->add_option("--until", until_text, "use only the frames at t <= T s")
+            ->type_name("T")
+            ->check(check_with("T>=0", [](const std::string& v) -> std::string {
+                char* end = nullptr;
+                const double t = std::strtod(v.c_str(), &end);
+                if (v.empty() || *end != '\0' || !(t >= 0))
+                    return fmt::format("--until expects a time in s (a number >= 0), got '{}'", v);
+                return "";
+            }));
+        auto* plugins = app.add_subcommand(
+            "plugins", "list every loaded component: kind, name, version, file, summary");
+        plugins->allow_extras();
+        auto* describe = app.add_subcommand(
+            "describe", "the YAML keys of component NAME: type, default, constraint, meaning");
+        describe->add_option("name", cli.config, "component name ('gmix plugins' lists them)")
+            ->required()
+            ->type_name("NAME");
+        describe->add_flag("--markdown", cli.markdown, "a Markdown table");
+        describe->allow_extras();
+        auto* version = app.add_subcommand("version", "print the version and build id");
+        version->allow_extras();
+        auto* bench = app.add_subcommand("bench", "benchmarks: accuracy, scenes");
+        bench->require_subcommand(1);
+        bench->allow_extras();
+        bench
+            ->add_subcommand("accuracy",
+                             "time step and stiffness sweep of Hertz impacts: errors and cost")
+            ->prefix_command()
+            ->footer("options: [--out DIR] [--quick]\n");
+        bench->add_subcommand("scenes", "throughput of the peers' scenes (medians, ratios)")
+            ->prefix_command()
+            ->footer("options: [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--steps "
+                     "2000] [--warm 200]\n  [--variant NAME:key=v;key=v]... [--set key=v] [--data "
+                     "DIR] [--peers liggghts,lammps] [--quick] [--out DIR]\n");
+        app.footer("Plugins are searched in GMIX_PLUGIN_PATH and in lib/gmix/plugins next to the "
+                   "gmix library.\nExit codes: 0 success, 1 I/O error, 2 bad input, 3 unstable "
+                   "run, 128+N stopped by signal N.\n");
+    }
+
+    /// The subcommand that was given (bench: its benchmark), after a successful parse.
+    CLI::App* chosen() const {
+        auto subs = app.get_subcommands();
+        return subs.empty() ? nullptr : subs.front();
+    }
+
+    /// An extra argument as one clear error: an option of another command, a misspelt option,
+    /// or a second positional argument.
+    [[noreturn]] static void reject_extra(const CLI::App& app, const CLI::App& sub,
+                                          const std::string& a) {
+        const std::string cmd = sub.get_name();
+        if (a.size() > 1 && a[0] == '-') {
+            const std::string opt = a.substr(0, a.find('='));
+            for (const CLI::App* other : app.get_subcommands({}))
+                if (other != &sub && other->get_option_no_throw(opt))
+                    throw ConfigError(fmt::format("{} belongs to gmix {}, not gmix {}; see 'gmix "
+                                                  "{} --help'",
+                                                  opt, other->get_name(), cmd, cmd));
+            std::vector<std::string> names;
+            for (const CLI::Option* o : sub.get_options())
+                for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+            const std::string n = nearest(opt, names);
+            throw ConfigError(
+                fmt::format("unknown option '{}' for gmix {}{}; try 'gmix {} --help'", opt, cmd,
+                            n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n), cmd));
+        }
+        throw ConfigError(
+            fmt::format("unexpected argument '{}' for gmix {}; try 'gmix {} --help'", a, cmd, cmd));
+    }
+
+    /// Parse argv into cli; help and version print and return their exit code in `done`.
+    bool parse(int argc, char** argv, int& done) {
+        try {
+            app.parse(argc, argv);
+        } catch (const CLI::Success& e) {
+            done = app.exit(e);
+            return false;
+        } catch (const CLI::ParseError& e) {
+            const CLI::App* sub = chosen();
+            const std::string cmd = sub ? sub->get_name() : "";
+            const std::string help = sub ? fmt::format("gmix {} --help", cmd) : "gmix --help";
+            std::string msg = e.what();
+            if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+                // "--out: 1 required TEXT missing" -> our wording
+                const auto colon = msg.find(':');
+                msg = fmt::format("option {} needs a value",
+                                  colon == std::string::npos ? msg : msg.substr(0, colon));
+            } else if (dynamic_cast<const CLI::RequiredError*>(&e) && sub &&
+                       sub->get_subcommands().empty() && !sub->get_subcommands({}).empty()) {
+                std::vector<std::string> names;
+                for (const CLI::App* k : sub->get_subcommands({})) names.push_back(k->get_name());
+                const auto extra = sub->remaining();
+                msg = extra.empty()
+                          ? fmt::format("usage: gmix {} {} [options]", cmd, fmt::join(names, "|"))
+                          : fmt::format("unknown benchmark '{}'; available: {}", extra.front(),
+                                        fmt::join(names, ", "));
+            } else if (dynamic_cast<const CLI::RequiredError*>(&e) && sub) {
+                std::string usage;
+                for (const CLI::Option* o : sub->get_options())
+                    if (o->get_required())
+                        usage +=
+                            " " + (o->get_positional() ? o->get_type_name()
+                                                       : o->get_name() + " " + o->get_type_name());
+                msg = fmt::format("usage: gmix {}{} [options]", cmd, usage);
+            } else if (dynamic_cast<const CLI::ValidationError*>(&e)) {
+                // "--threads: <our message>" -> our message, which says what to give
+                const auto p = msg.find(": ");
+                if (p != std::string::npos && msg.rfind("--", 0) == 0) msg = msg.substr(p + 2);
+                throw ConfigError(msg);
+            }
+            throw ConfigError(fmt::format("{}; see '{}'", msg, help));
+        }
+        CLI::App* sub = chosen();
+        cli.command = sub->get_name();
+        if (cli.command == "bench") {
+            CLI::App* which = sub->get_subcommands().front();
+            cli.config = which->get_name();
+            cli.bench_args = which->remaining();
+        } else {
+            for (const auto& a : sub->remaining()) reject_extra(app, *sub, a);
+        }
+        if (!threads_text.empty()) cli.threads = static_cast<int>(std::stol(threads_text));
+        if (!stop_at_text.empty()) cli.stop_at = std::stoll(stop_at_text);
+        if (!until_text.empty()) cli.until = std::strtod(until_text.c_str(), nullptr);
+        return true;
+    }
+};
+
+/// The output folder may exist (a rerun) but must not be a file.
+void check_out_dir(const std::string& dir) {
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+        throw ConfigError(fmt::format("--out {}: this is a file, not a folder; give a folder "
+                                      "(it is created if missing)",
+                                      dir));
 }
 
 void load_plugins(PluginRegistry& reg) {
@@ -253,6 +415,9 @@ void write_config(const std::string& path, const std::string& text) {
     }
     const fs::path p(path);
     std::error_code ec;
+    if (fs::is_directory(p, ec))
+        throw ConfigError(
+            fmt::format("--write-config {}: this is a folder; give a file name", path));
     if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
     const std::string tmp = path + ".tmp";
     {
@@ -264,9 +429,12 @@ void write_config(const std::string& path, const std::string& text) {
                                           std::strerror(errno)));
     }
     fs::rename(tmp, p, ec);
-    if (ec)
+    if (ec) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
         throw ConfigError(fmt::format("--write-config {}: cannot rename '{}' into place ({})", path,
                                       tmp, ec.message()));
+    }
 }
 
 int cmd_run(const Cli& cli, bool check_only) {
@@ -283,16 +451,11 @@ int cmd_run(const Cli& cli, bool check_only) {
     // writes nothing
     opt.out_dir =
         cli.out.empty() ? (fs::path("out") / fs::path(cli.config).stem()).string() : cli.out;
+    check_out_dir(opt.out_dir);
     opt.stop_flag = &g_stop;
     opt.stop_at = cli.stop_at;
     if (cli.restart_force && cli.restart.empty())
         throw ConfigError("--restart-force needs --restart CHECKPOINT");
-    if (std::isfinite(cli.until))
-        throw ConfigError("--until belongs to gmix analyze (the frames of a trajectory up to a "
-                          "time); a run ends at time.end");
-    if (!cli.write_config.empty() && !check_only)
-        throw ConfigError("--write-config belongs to gmix check (gmix check CONFIG --set ... "
-                          "--write-config FILE)");
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
@@ -386,6 +549,7 @@ int cmd_analyze(const Cli& cli) {
     opt.analyze_until = cli.until;
     opt.out_dir =
         cli.out.empty() ? (fs::path("out") / fs::path(cli.analysis).stem()).string() : cli.out;
+    check_out_dir(opt.out_dir);
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
@@ -441,39 +605,43 @@ int main(int argc, char** argv) {
             std::fputs(kUsage, stdout);
             return 0;
         }
-        if (argc >= 3 && !std::strcmp(argv[1], "bench") &&
-            (!std::strcmp(argv[2], "--help") || !std::strcmp(argv[2], "-h"))) {
-            std::fputs(command_usage("bench").c_str(), stdout);
-            return 0;
-        }
-        if (argc >= 2 && !std::strcmp(argv[1], "bench")) {
-            std::vector<std::string> rest(argv + std::min(argc, 3), argv + argc);
-            const std::string what = argc >= 3 ? argv[2] : "";
-            if (what == "accuracy") return bench::accuracy(rest);
-            if (what == "scenes") return bench::scenes(rest);
-            throw ConfigError(
-                fmt::format("unknown benchmark '{}'; available: accuracy, scenes", what));
-        }
+        if (argc < 2) throw ConfigError("no command given; try 'gmix --help'");
         if (argc >= 2 && !std::strcmp(argv[1], "plot"))
             exec_python_tool("plot", "plots/gmix_plot.py", "apps/plots/gmix_plot.py", argc, argv,
                              "install python3-matplotlib and python3-h5py");
         if (argc >= 2 && !std::strcmp(argv[1], "study"))
             exec_python_tool("study", "study/gmix_study.py", "apps/study/gmix_study.py", argc, argv,
                              "install snakemake, python3-h5py and python3-matplotlib");
-        const Cli cli = parse(argc, argv);
-        if (cli.command == "analyze" || cli.command == "analyse") return cmd_analyze(cli);
+        {
+            const std::string c = argv[1];
+            const std::vector<std::string> known{"run",   "check",  "analyze", "analyse",
+                                                 "plot",  "study",  "plugins", "describe",
+                                                 "bench", "version"};
+            if (c.empty() ||
+                (c[0] != '-' && std::find(known.begin(), known.end(), c) == known.end())) {
+                const std::string n = nearest(c, known);
+                throw ConfigError(
+                    fmt::format("unknown command '{}'{}; try 'gmix --help'", c,
+                                n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
+            }
+        }
+        CommandLine line;
+        int done = 0;
+        if (!line.parse(argc, argv, done)) return done;
+        const Cli& cli = line.cli;
+        if (cli.command == "analyze") return cmd_analyze(cli);
         if (cli.command == "run") return cmd_run(cli, false);
         if (cli.command == "check") return cmd_run(cli, true);
         if (cli.command == "plugins") return cmd_plugins();
         if (cli.command == "describe") return cmd_describe(cli);
-        if (cli.command == "version" || cli.command == "--version") {
+        if (cli.command == "version") {
             fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
             return 0;
         }
-        const std::string n = nearest(cli.command, {"run", "check", "analyze", "plot", "study",
-                                                    "plugins", "describe", "version"});
-        throw ConfigError(fmt::format("unknown command '{}'{}; try 'gmix --help'", cli.command,
-                                      n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n)));
+        if (cli.command == "bench")
+            return cli.config == "accuracy" ? bench::accuracy(cli.bench_args)
+                                            : bench::scenes(cli.bench_args);
+        throw ConfigError(fmt::format("unknown command '{}'; try 'gmix --help'", cli.command));
     } catch (const ConfigError& e) {
         fmt::print(stderr, "gmix: error: {}\n", e.what());
         return 2;

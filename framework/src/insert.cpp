@@ -74,6 +74,10 @@ void read_data_file(const std::string& path, Real rho, Inserter::Group& g) {
             if (!(rs >> r.id >> type >> d >> dens >> r.x.x() >> r.x.y() >> r.x.z()))
                 throw ConfigError(
                     fmt::format("{}:{}: expected 'id type diameter density x y z'", path, lineno));
+            if (r.id < 1 || type < 1)
+                throw ConfigError(fmt::format("{}:{}: atom id {} and type {} must be positive "
+                                              "integers (LAMMPS numbering starts at 1)",
+                                              path, lineno, r.id, type));
             if (std::fabs(dens - rho) > 1e-9 * rho)
                 throw ConfigError(fmt::format("{}:{}: density {} differs from the species "
                                               "density {} kg/m^3",
@@ -116,6 +120,7 @@ void read_data_file(const std::string& path, Real rho, Inserter::Group& g) {
                                       "rows",
                                       path, header_line, header_atoms, rows.size()));
     for (const auto& [id, k] : by_id) {
+        g.file_ids.push_back(id);
         g.positions.push_back(rows[k].x);
         g.velocities.push_back(rows[k].v);
         g.omegas.push_back(rows[k].w);
@@ -202,6 +207,25 @@ Real cylinder_fill_level(Real f, Real R) {
 
 void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& species,
                      std::mt19937_64& rng) {
+    double planned_total = 0;
+    // n: the number of particles group p asks for, known before any is sampled
+    auto guard = [&](Params& p, double n, const char* how) {
+        if (!(n <= limits.max_particles))
+            p.fail(fmt::format("{} gives about {:.3g} particles, more than the {:.3g} a run "
+                               "can hold; lower it",
+                               how, n, limits.max_particles));
+        planned_total += n;
+        const double need = planned_total * limits.bytes_per_particle;
+        if (limits.available_bytes > 0 && need > limits.available_bytes) {
+            const std::string msg = fmt::format(
+                "{} gives about {:.3g} particles ({:.3g} in all), which need about {:.3g} GiB, "
+                "more than the {:.3g} GiB of memory available here; lower it{}",
+                how, n, planned_total, need / 1073741824.0, limits.available_bytes / 1073741824.0,
+                limits.memory_error ? " or set checks.memory: warn" : "");
+            if (limits.memory_error) p.fail(msg);
+            if (limits.warnings) limits.warnings->push_back(msg);
+        }
+    };
     for (auto& p : groups) {
         p.set_component("particles");
         Group g{};
@@ -229,6 +253,7 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
         // how many: count, mass or solid_volume (explicit: the positions)
         std::optional<std::int64_t> count;
         std::optional<Real> volume;
+        std::string amount = "count";
         if (g.placement == "explicit") {
             g.positions =
                 p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
@@ -240,6 +265,7 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                 p.fail_key("velocities", fmt::format("has {} entries for {} positions",
                                                      g.velocities.size(), g.positions.size()));
             count = static_cast<std::int64_t>(g.positions.size());
+            guard(p, static_cast<double>(*count), "positions");
             p.consume("count");
         } else if (g.placement == "file") {
             std::string f = p.get<std::string>(
@@ -257,6 +283,7 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                 }
             }
             count = static_cast<std::int64_t>(g.positions.size());
+            guard(p, static_cast<double>(*count), "the data file");
             p.consume("count");
         } else {
             count = p.maybe<std::int64_t>("count", gt(0), "number of particles");
@@ -268,6 +295,8 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                 p.fail("give exactly one of count, mass (kg) or solid_volume (m^3)");
             if (mass) volume = *mass / rho;
             if (sv) volume = *sv;
+            if (mass) amount = fmt::format("mass {:.4g} kg", *mass);
+            if (sv) amount = fmt::format("solid_volume {:.4g} m^3", *sv);
         }
         // radius: a number, {uniform: [r_min, r_max]}, {psd: {...}} or {classes: {...}}
         if (g.placement == "file") {
@@ -287,13 +316,12 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
             };
             if (rp.is_scalar()) {
                 const Real r = p.get<Real>("radius", gt(0), "radius (m)");
-                std::size_t n = 0;
-                if (count)
-                    n = static_cast<std::size_t>(*count);
-                else
-                    n = static_cast<std::size_t>(std::max<Real>(
-                        1, std::llround(*volume / (4.0 / 3.0 * std::numbers::pi * r * r * r))));
-                g.radii.assign(n, r);
+                const double nd =
+                    count ? static_cast<double>(*count)
+                          : std::max(1.0, std::round(*volume /
+                                                     (4.0 / 3.0 * std::numbers::pi * r * r * r)));
+                guard(p, nd, amount.c_str());
+                g.radii.assign(static_cast<std::size_t>(nd), r);
                 g.r_min_bound = r;
             } else if (rp.has("uniform")) {
                 const std::vector<Real> u = rp.get<std::vector<Real>>(
@@ -302,6 +330,7 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                     rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
                 std::uniform_real_distribution<Real> dist(u[0], u[1]);
                 const std::size_t n = fixed_count();
+                guard(p, static_cast<double>(n), "count");
                 for (std::size_t k = 0; k < n; ++k) g.radii.push_back(dist(rng));
                 g.r_min_bound = u[0];
             } else if (rp.has("psd") || rp.has("classes")) {
@@ -339,6 +368,8 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                         q.fail(e.what());
                     }
                 }
+                guard(p, count ? static_cast<double>(*count) : *volume / g.psd->mean_volume(),
+                      amount.c_str());
                 std::vector<Real> dia = count ? g.psd->sample(static_cast<std::size_t>(*count), rng)
                                               : g.psd->sample_volume(*volume, rng);
                 for (Real x : dia) g.radii.push_back(0.5 * x);
@@ -348,6 +379,12 @@ void Inserter::parse(std::vector<Params>& groups, const std::vector<Species>& sp
                     "radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
                     "{classes: {diameter, volume_fraction}}");
             }
+            // the same floor as for data files: below 0.1 um, contact forces other than the
+            // ones gmix models dominate, and the time step would be absurdly small
+            if (!p.describing() && g.r_min_bound < 0.5e-7)
+                p.fail_key("radius", fmt::format("the smallest diameter is {:.3g} m; gmix models "
+                                                 "particles of at least 1e-7 m",
+                                                 2 * g.r_min_bound));
         }
         if (g.placement != "explicit" && g.placement != "file") {
             Params reg = p.child("region", "box to fill (random, lattice)");
@@ -427,6 +464,47 @@ struct Sampler {
 };
 } // namespace
 
+/// Given positions (a data file, explicit) must have their centres in front of every wall
+/// element and overlap no wall by more than abort_overlap R: a particle outside the vessel or
+/// deep in a wall would be shot out at the first step.
+static void check_given_positions(const Inserter::Group& g, const std::vector<Geometry*>& geoms,
+                                  Real abort_overlap) {
+    const std::size_t n = g.positions.size();
+    const std::vector<Index> el0(n, 0);
+    std::vector<Index> el(n);
+    std::vector<Real> d(n);
+    std::vector<Vec3> nrm(n), vel(n);
+    for (const Geometry* geo : geoms)
+        for (int e = 0; e < geo->elements(); ++e) {
+            std::fill(el.begin(), el.end(), static_cast<Index>(e));
+            SphereBatch b;
+            b.n = n;
+            b.x = g.positions.data();
+            b.radius = g.radii.data();
+            b.element = el.data();
+            SurfaceHits h{d.data(), nrm.data(), vel.data()};
+            if (n) geo->query(b, h);
+            for (std::size_t k = 0; k < n; ++k) {
+                const Real r = g.radii[k], overlap = r - d[k];
+                if (d[k] >= 0 && overlap <= abort_overlap * r) continue;
+                const Vec3& x = g.positions[k];
+                const std::string who = g.file_ids.empty()
+                                            ? fmt::format("position {}", k)
+                                            : fmt::format("atom id {}", g.file_ids[k]);
+                g.p.fail(d[k] < 0
+                             ? fmt::format("{} at ({:.4g}, {:.4g}, {:.4g}) m lies behind a "
+                                           "wall ({}) by {:.3g} m, outside the space the "
+                                           "walls enclose; move it or fix the geometry",
+                                           who, x.x(), x.y(), x.z(), geo->element_name(e), -d[k])
+                             : fmt::format("{} at ({:.4g}, {:.4g}, {:.4g}) m overlaps a wall "
+                                           "({}) by {:.3g} R, more than checks.abort_overlap "
+                                           "= {}; move it or fix the geometry",
+                                           who, x.x(), x.y(), x.z(), geo->element_name(e),
+                                           overlap / r, abort_overlap));
+            }
+        }
+}
+
 void Inserter::place_initial(const std::vector<Geometry*>& geoms, ParticleStore& P,
                              const std::vector<Species>& species, std::mt19937_64& rng) {
     Real rmax_all = 0;
@@ -443,6 +521,7 @@ void Inserter::place_initial(const std::vector<Geometry*>& geoms, ParticleStore&
         std::vector<Vec3> pos;
         if (g.placement == "explicit" || g.placement == "file") {
             pos = g.positions; // given as is: overlapping states are the user's choice
+            check_given_positions(g, geoms, limits.abort_overlap);
         } else if (g.placement == "lattice") {
             const Real a = g.spacing > 0 ? g.spacing : 2.02 * radii.front();
             const Real r0 = radii.front();

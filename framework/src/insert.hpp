@@ -21,6 +21,7 @@ public:
         Vec3 lo, hi, vel;
         Real spread = 0;
         std::vector<Vec3> positions, velocities, omegas;
+        std::vector<std::int64_t> file_ids; // placement file: the atom ids, in order
         std::int64_t attempts = 2000;
         Real spacing = 0;
         Real cyl_radius = 0; // > 0: the region is also inside this cylinder about the z axis
@@ -36,6 +37,18 @@ public:
         Real next_time = 0, inserted_solid = 0, last_time = -1;
         std::size_t events = 0;
     };
+
+    /// Bounds checked before any particle is sampled: a hard ceiling on the number of
+    /// particles, and the memory a run of that many would need against what the machine has.
+    struct Limits {
+        double max_particles = 1e9;
+        double bytes_per_particle = 2560; // measured resident size of a stirred-bed run
+        double available_bytes = 0;       // 0: unknown (no check)
+        bool memory_error = true;         // false: only warn
+        std::vector<std::string>* warnings = nullptr;
+        double abort_overlap = 0.5; // given positions may overlap a wall by at most this x R
+    };
+    Limits limits;
 
     void parse(std::vector<Params>& groups, const std::vector<Species>& species,
                std::mt19937_64& rng);

@@ -269,10 +269,24 @@ void Params::set_component(std::string_view name) {
     impl_->component = std::string(name);
 }
 
-static std::string where_of(const Params::Impl& im, const YAML::Mark& m) {
+/// The --set assignment that put node n (or a node inside its value) into the document.
+static const std::string* set_of(const Document& d, const YAML::Node& n) {
+    if (!n.IsDefined()) return nullptr;
+    for (const auto& [node, assignment] : d.overrides)
+        if (node.is(n)) return &assignment;
+    return nullptr;
+}
+
+/// "path (component) at file:line:col", or "... from --set '...'" for a value from --set
+/// (its marks count within the --set text, not the file).
+static std::string where_of(const Params::Impl& im, const YAML::Mark& m, const YAML::Node& n) {
     std::string s = im.path.empty() ? std::string("the top level") : im.path;
     if (!im.component.empty()) s += " (" + im.component + ")";
-    if (m.line >= 0)
+    const std::string* a = set_of(*im.doc, n);
+    if (!a) a = set_of(*im.doc, im.node);
+    if (a)
+        s += fmt::format(" from --set '{}'", *a);
+    else if (m.line >= 0)
         s += fmt::format(" at {}:{}:{}", im.doc->file, m.line + 1, m.column + 1);
     else
         s += fmt::format(" in {}", im.doc->file);
@@ -280,7 +294,7 @@ static std::string where_of(const Params::Impl& im, const YAML::Mark& m) {
 }
 
 std::string Params::where() const {
-    return where_of(*impl_, impl_->mark);
+    return where_of(*impl_, impl_->mark, impl_->node);
 }
 
 void Params::fail(std::string_view msg) const {
@@ -290,15 +304,12 @@ void Params::fail(std::string_view msg) const {
 void Params::fail_key(std::string_view key, std::string_view msg) const {
     YAML::Node v = lookup(impl_->node, key);
     YAML::Mark m = v.IsDefined() ? v.Mark() : impl_->mark;
-    if (v.IsDefined())
-        for (const auto& [node, assignment] : impl_->doc->overrides)
-            if (node.is(v)) {
-                std::string s = impl_->path.empty() ? std::string("the top level") : impl_->path;
-                if (!impl_->component.empty()) s += " (" + impl_->component + ")";
-                throw ConfigError(
-                    fmt::format("'{}' in {} from --set '{}': {}", key, s, assignment, msg));
-            }
-    throw ConfigError(fmt::format("'{}' in {}: {}", key, where_of(*impl_, m), msg));
+    if (const std::string* a = set_of(*impl_->doc, v)) {
+        std::string s = impl_->path.empty() ? std::string("the top level") : impl_->path;
+        if (!impl_->component.empty()) s += " (" + impl_->component + ")";
+        throw ConfigError(fmt::format("'{}' in {} from --set '{}': {}", key, s, *a, msg));
+    }
+    throw ConfigError(fmt::format("'{}' in {}: {}", key, where_of(*impl_, m, v), msg));
 }
 
 bool Params::has(std::string_view key) const {
@@ -644,8 +655,8 @@ void Params::finish() const {
                 for (const auto& s : known) all += (all.empty() ? "" : ", ") + s;
                 hint = "; valid keys: " + all;
             }
-            throw ConfigError(
-                fmt::format("unknown key '{}' in {}{}", k, where_of(im, it->first.Mark()), hint));
+            throw ConfigError(fmt::format("unknown key '{}' in {}{}", k,
+                                          where_of(im, it->first.Mark(), it->first), hint));
         }
     }
     for (const auto& c : im.children) Params(c).finish();
@@ -897,6 +908,23 @@ std::size_t list_entry(const YAML::Node& list, const std::string& part, const st
 }
 } // namespace
 
+/// Record node v of a --set value and every node inside it (keys included); at most 10^5
+/// nodes (a --set value with aliases could otherwise expand without bound).
+static void remember_override(std::vector<std::pair<YAML::Node, std::string>>& out,
+                              const YAML::Node& v, const std::string& assignment,
+                              std::size_t& budget) {
+    if (budget == 0) return;
+    --budget;
+    out.emplace_back(v, assignment);
+    if (v.IsMap())
+        for (const auto& kv : v) {
+            out.emplace_back(kv.first, assignment);
+            remember_override(out, kv.second, assignment, budget);
+        }
+    else if (v.IsSequence())
+        for (const auto& e : v) remember_override(out, e, assignment, budget);
+}
+
 void Params::set_override(const std::string& assignment) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -961,7 +989,10 @@ void Params::set_override(const std::string& assignment) {
         } else {
             cur[path.back()] = v;
         }
-        if (root.is(impl_->doc->root)) impl_->doc->overrides.emplace_back(v, assignment);
+        if (root.is(impl_->doc->root)) {
+            std::size_t budget = 100000;
+            remember_override(impl_->doc->overrides, v, assignment, budget);
+        }
     }
 }
 

@@ -310,6 +310,111 @@ int lowest_slot(unsigned s) {
 }
 } // namespace
 
+/// Signed distances (m) of the points x to element e of geometry g (negative: behind its
+/// surface, inside its solid).
+static std::vector<Real> distances_to(const Geometry& g, int e, const std::vector<Vec3>& x,
+                                      const std::vector<Real>& r) {
+    const std::vector<Index> el(x.size(), static_cast<Index>(e));
+    std::vector<Real> d(x.size(), 0);
+    std::vector<Vec3> n(x.size(), Vec3::Zero()), v(x.size(), Vec3::Zero());
+    SphereBatch b;
+    b.n = x.size();
+    b.x = x.data();
+    b.radius = r.data();
+    b.element = el.data();
+    SurfaceHits h{d.data(), n.data(), v.data()};
+    if (b.n) g.query(b, h);
+    return d;
+}
+
+/// No geometry may reach into another at the start (e.g. blades beyond the shell, a shaft
+/// longer than the vessel): every vertex of a geometry's surface mesh must lie in front of
+/// every element of the other geometries, within 1 um.
+static void check_geometry_overlap(const std::vector<Geometry*>& geoms,
+                                   const std::vector<std::string>& names,
+                                   std::vector<Params>& params) {
+    for (std::size_t a = 0; a < geoms.size(); ++a) {
+        Mesh mesh;
+        if (!geoms[a]->surface_mesh(mesh) || mesh.vertices.empty()) continue;
+        const std::vector<Real> zero(mesh.vertices.size(), 0);
+        for (std::size_t b = 0; b < geoms.size(); ++b) {
+            if (b == a) continue;
+            for (int e = 0; e < geoms[b]->elements(); ++e) {
+                const std::vector<Real> d = distances_to(*geoms[b], e, mesh.vertices, zero);
+                const auto worst = std::min_element(d.begin(), d.end());
+                if (worst == d.end() || *worst > -1e-6) continue;
+                const Vec3& x = mesh.vertices[static_cast<std::size_t>(worst - d.begin())];
+                params[a].fail(fmt::format(
+                    "geometry '{}' reaches {:.4g} m into geometry '{}' ({}) at ({:.4g}, {:.4g}, "
+                    "{:.4g}) m at the start; the two must not overlap: check their sizes (radius, "
+                    "length, vessel_radius, ...)",
+                    names[a], -*worst, names[b], geoms[b]->element_name(e), x.x(), x.y(), x.z()));
+            }
+        }
+    }
+}
+
+/// A checkpoint's particles and contacts must make sense before the run uses them as indices
+/// or divides by them: a damaged or hand-edited file is refused with the record it breaks.
+static void validate_loaded(const StateReader& r, const ParticleStore& P, std::size_t n_species,
+                            const ContactStore& pp, const ContactStore& pw,
+                            const std::vector<Geometry*>& geoms) {
+    const std::size_t n = P.size();
+    auto finite3 = [](const Vec3& a) { return std::isfinite(a.x() + a.y() + a.z()); };
+    std::vector<std::int64_t> ids(P.id.begin(), P.id.end());
+    std::sort(ids.begin(), ids.end());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+        r.fail("particles/id", "a particle id appears twice (file damaged?)");
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!finite3(P.x[k]) || !finite3(P.v[k]) || !finite3(P.f[k]))
+            r.fail("particles/x", fmt::format("particle id {} has a non-finite position, velocity "
+                                              "or force (file damaged?)",
+                                              P.id[k]));
+        if (!(P.radius[k] > 0) || !std::isfinite(P.radius[k]) || !(P.mass[k] > 0) ||
+            !std::isfinite(P.mass[k]) || !std::isfinite(P.inv_mass[k]))
+            r.fail("particles/radius", fmt::format("particle id {} has radius {} m and mass {} kg "
+                                                   "(must be positive; file damaged?)",
+                                                   P.id[k], P.radius[k], P.mass[k]));
+        if (P.species[k] < 0 || static_cast<std::size_t>(P.species[k]) >= n_species)
+            r.fail("particles/species",
+                   fmt::format("particle id {} has species {}, the config has {} species", P.id[k],
+                               P.species[k], n_species));
+        if (!P.omega.empty() && (!finite3(P.omega[k]) || !finite3(P.torque[k])))
+            r.fail(
+                "particles/omega",
+                fmt::format("particle id {} has a non-finite angular velocity or torque", P.id[k]));
+    }
+    for (std::size_t c = 0; c < pp.size(); ++c)
+        if (pp.i[c] < 0 || pp.j[c] < 0 || static_cast<std::size_t>(pp.i[c]) >= n ||
+            static_cast<std::size_t>(pp.j[c]) >= n || pp.i[c] == pp.j[c])
+            r.fail("contacts/pp/i", fmt::format("contact {} joins particles {} and {} of {} "
+                                                "(file damaged?)",
+                                                c, pp.i[c], pp.j[c], n));
+    for (std::size_t c = 0; c < pw.size(); ++c) {
+        const bool ok = pw.i[c] >= 0 && static_cast<std::size_t>(pw.i[c]) < n && pw.j[c] >= 0 &&
+                        static_cast<std::size_t>(pw.j[c]) < geoms.size() && !pw.element.empty() &&
+                        pw.element[c] >= 0 &&
+                        pw.element[c] < geoms[static_cast<std::size_t>(pw.j[c])]->elements();
+        if (!ok)
+            r.fail("contacts/pw/i",
+                   fmt::format("wall contact {} names particle {}, geometry {} "
+                               "and element {}, which do not exist (file "
+                               "damaged?)",
+                               c, pw.i[c], pw.j[c], pw.element.empty() ? -1 : pw.element[c]));
+    }
+}
+
+/// Memory the machine can give a new run (MemAvailable, bytes); 0 when unknown.
+static double available_memory_bytes() {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    double kb = 0;
+    std::string unit;
+    while (in >> key >> kb >> unit)
+        if (key == "MemAvailable:") return kb * 1024.0;
+    return 0;
+}
+
 std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const BuildOptions& opt) {
     auto m = std::make_unique<Impl>();
     m->root = root;
@@ -331,6 +436,8 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         }
     }
     m->name = R.get<std::string>("name", fs::path(R.file()).stem().string(), any(), "run name");
+    if (m->name.empty() && !R.describing())
+        R.fail_key("name", "the run name must not be empty (leave it out for the file's name)");
     m->seed = static_cast<std::uint64_t>(
         R.get<std::int64_t>("seed", 1, ge(0), "random seed (placement and any sampling)"));
     m->rng.seed(m->seed);
@@ -384,6 +491,13 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         m->max_speed_factor = K.get<Real>("max_speed_factor", 20.0, gt(1),
                                           "stop when a particle is faster than this multiple of "
                                           "max(v_check, fastest wall speed)");
+        m->ins.limits.memory_error =
+            K.choice("memory", "error", {"error", "warn"},
+                     "a run that would need more memory than the machine has available "
+                     "(about 2.5 KiB per particle): stop at check (error) or only warn") == "error";
+        m->ins.limits.available_bytes = available_memory_bytes();
+        m->ins.limits.warnings = &m->warnings;
+        m->ins.limits.abort_overlap = m->abort_overlap;
         m->eng.deep_ratio = K.get<Real>(
             "count_above", 0.3, gt(0),
             "count the contacts (once each) whose overlap / R* ever exceeds this, per phase");
@@ -483,7 +597,9 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         "locality (0: never); results depend on it only through summation order");
 
     // geometry
+    std::vector<Params> geo_params;
     for (Params gp : R.list("geometry", "walls and moving bodies")) {
+        geo_params.push_back(gp);
         const std::string model = gp.get<std::string>("model", any(), "geometry plugin name");
         // unnamed geometries of one model: plane, plane_1, plane_2, ...
         std::string def = model;
@@ -514,6 +630,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         m->owned.push_back(std::move(c));
     }
     if (m->geoms.size() > 255) R.fail("more than 255 geometries");
+    check_geometry_overlap(m->geoms, m->geom_names, geo_params);
 
     if (off && R.has("contact"))
         R.fail_key("contact", "offline analysis has no contacts (the trajectory holds only "
@@ -558,6 +675,9 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
         ObserverEntry e;
         e.model = op.get<std::string>("model", any(), "observer plugin name");
         e.name = op.get<std::string>("name", e.model, any(), "group name in results.h5");
+        if (e.name.empty() || e.name.find('/') != std::string::npos)
+            op.fail_key("name", "an observer needs a non-empty name without '/' (its group in "
+                                "results.h5)");
         for (const auto& o : m->observers)
             if (o.name == e.name)
                 op.fail_key("name", fmt::format("two observers named '{}': give one a different "
@@ -1425,6 +1545,7 @@ void Scene::load_checkpoint(const std::string& path, bool force) {
         m.P.load(r.sub("particles"));
         m.pp.load(r.sub("contacts/pp"));
         m.pw.load(r.sub("contacts/pw"));
+        validate_loaded(r, m.P, m.species.size(), m.pp, m.pw, m.geoms);
         m.eng.load(r.sub("engine"), m.P, m.geoms.size(), m.pp, m.pw);
         m.ins.load(r.sub("inserter"));
         auto comp = [&](Component* c, const std::string& group, const std::string& what) {

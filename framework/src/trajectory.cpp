@@ -90,6 +90,37 @@ TrajectoryReader::TrajectoryReader(const std::string& path, const std::string& g
                                           "fields [position, radius, species, id, ...] to "
                                           "analyse it offline",
                                           path, need));
+    // every field: one row per frame of position, the same particle rows, the right rank
+    if (times_.empty() || times_.size() != steps_.size())
+        throw ConfigError(fmt::format("'{}': {}/position has no frames (or step and time differ "
+                                      "in length)",
+                                      path, g));
+    for (std::size_t k = 0; k < times_.size(); ++k)
+        if (!std::isfinite(times_[k]) || (k > 0 && !(times_[k] > times_[k - 1])))
+            throw ConfigError(fmt::format("'{}': frame times must increase; frame {} has t = {} s "
+                                          "after {} s (file damaged?)",
+                                          path, k, times_[k], k ? times_[k - 1] : 0.0));
+    for (const char* field :
+         {"position", "id", "radius", "species", "velocity", "angular_velocity"}) {
+        if (!has(field)) continue;
+        const std::string ds_path = g + "/" + field + "/value";
+        hid_t ds = H5Dopen2(impl_->file, ds_path.c_str(), H5P_DEFAULT);
+        hid_t fs = ds >= 0 ? H5Dget_space(ds) : -1;
+        const int rank = fs >= 0 ? H5Sget_simple_extent_ndims(fs) : -1;
+        hsize_t dims[3] = {0, 0, 0};
+        if (rank >= 1 && rank <= 3) H5Sget_simple_extent_dims(fs, dims, nullptr);
+        if (fs >= 0) H5Sclose(fs);
+        if (ds >= 0) H5Dclose(ds);
+        const bool vec = std::string(field) == "position" || std::string(field) == "velocity" ||
+                         std::string(field) == "angular_velocity";
+        if (rank != (vec ? 3 : 2) || dims[0] != times_.size() || dims[1] != rows_ ||
+            (vec && dims[2] != 3))
+            throw ConfigError(fmt::format("'{}': {} has shape [{}, {}{}], expected [{} frames, {} "
+                                          "particles{}] (file damaged?)",
+                                          path, ds_path, dims[0], dims[1],
+                                          rank == 3 ? fmt::format(", {}", dims[2]) : "",
+                                          times_.size(), rows_, vec ? ", 3" : ""));
+    }
     if (!impl_->exists("/parameters"))
         throw ConfigError(fmt::format("'{}' has no /parameters (written by an older gmix): the "
                                       "time step is unknown",
@@ -150,6 +181,12 @@ void TrajectoryReader::read(std::size_t k, TrajectoryFrame& f) const {
     f.species.clear();
     for (std::size_t q = 0; q < rows_; ++q) {
         if (id[q] < 0) continue;
+        if (!std::isfinite(x[3 * q] + x[3 * q + 1] + x[3 * q + 2]) || !(r[q] > 0) ||
+            !std::isfinite(r[q]))
+            throw ConfigError(fmt::format("'{}': frame {} (t = {} s): particle id {} has position "
+                                          "({}, {}, {}) m and radius {} m (file damaged?)",
+                                          path_, k, times_[k], id[q], x[3 * q], x[3 * q + 1],
+                                          x[3 * q + 2], r[q]));
         f.id.push_back(id[q]);
         f.x.emplace_back(x[3 * q], x[3 * q + 1], x[3 * q + 2]);
         if (hv) f.v.emplace_back(v[3 * q], v[3 * q + 1], v[3 * q + 2]);

@@ -5,10 +5,10 @@
 # no crash (signal) and no hang (20 s per case). Cases are in cases.sh, one per line:
 #   bad NAME EXIT 'MESSAGE FRAGMENT' GMIX-ARGUMENTS...
 # with {base} = a small valid stirred-bed scene, {files} = tests/bad-input/files, {tmp} = a
-# fresh folder of the case.
-# Usage: run.sh GMIX SOURCE_DIR WORK_DIR
+# fresh folder of the case, {abi} = the deliberately broken plugins of tests/plugin-abi.
+# Usage: run.sh GMIX SOURCE_DIR WORK_DIR ABI_DIR
 set -uo pipefail
-gmix=$(realpath "$1") src=$(realpath "$2") work=$3
+gmix=$(realpath "$1") src=$(realpath "$2") work=$3 abi=$(realpath "$4")
 files="$src/tests/bad-input/files"
 base="$src/configs/examples/study_tiny_scene.yaml"
 rm -rf "$work" && mkdir -p "$work"
@@ -24,6 +24,7 @@ bad() {
     a=${a//\{base\}/$base}
     a=${a//\{files\}/$files}
     a=${a//\{tmp\}/$tmp}
+    a=${a//\{abi\}/$abi}
     args+=("$a")
   done
   (cd "$tmp" && timeout -s KILL 20 "$gmix" "${args[@]}" >"$tmp/out" 2>"$tmp/err" </dev/null)
@@ -44,7 +45,16 @@ bad() {
     sed 's/^/    /' "$tmp/err" | tail -3
   fi
 }
+# no case may leave a file next to its inputs (a temporary of a failed write, a stray output)
+inputs() { find "$src/tests/bad-input" "$src/configs" -type f | sort; }
+inputs >"$work/inputs.before"
 # shellcheck source=cases.sh
 source "$src/tests/bad-input/cases.sh"
+inputs >"$work/inputs.after"
+if ! diff "$work/inputs.before" "$work/inputs.after" >"$work/inputs.diff"; then
+  fail=$((fail + 1))
+  echo "FAILED: files appeared or vanished among the inputs:"
+  sed 's/^/    /' "$work/inputs.diff"
+fi
 echo "$pass passed, $fail failed ($n cases)"
 [ $fail -eq 0 ]

@@ -62,5 +62,6 @@ add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_check.s
 set_tests_properties(study_local study_slurm PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 # the bad-input catalogue: each case one clear line with the right exit code, no crash, no hang
 add_test(NAME bad_input COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bad-input/run.sh
-  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bad_input)
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bad_input
+  ${PROJECT_BINARY_DIR}/tests/plugin-abi)
 set_tests_properties(bad_input PROPERTIES TIMEOUT 900)

@@ -116,19 +116,23 @@ TEST_CASE("gmix plugins lists the six first plugins; gmix describe prints keys")
     CHECK(sh(run_gmix("describe boxx")).out.find("did you mean 'box'") != std::string::npos);
 }
 
-TEST_CASE("each command's --help prints that command's usage and exits 0") {
-    for (const auto& [cmd, first] : std::vector<std::pair<std::string, std::string>>{
-             {"run", "usage: gmix run CONFIG"},
-             {"check", "usage: gmix check CONFIG"},
-             {"analyze", "usage: gmix analyze TRAJECTORY.h5"},
-             {"describe", "usage: gmix describe NAME"},
-             {"bench", "usage: gmix bench accuracy"}}) {
+TEST_CASE("each command's --help prints that command's usage and options and exits 0") {
+    for (const auto& [cmd, option] :
+         std::vector<std::pair<std::string, std::string>>{{"run", "--restart"},
+                                                          {"check", "--write-config"},
+                                                          {"analyze", "--until"},
+                                                          {"describe", "--markdown"},
+                                                          {"bench", "scenes"}}) {
         const Result r = sh(run_gmix(cmd + " --help"));
         CHECK(r.code == 0);
-        CHECK(r.out.rfind(first, 0) == 0);
+        CHECK(r.out.find("Usage: gmix " + cmd) != std::string::npos);
+        CHECK(r.out.find(option) != std::string::npos);
         CHECK(r.out.find("  plugins ") == std::string::npos); // not the whole usage
     }
-    CHECK(sh(run_gmix("bench --help")).out.find("bench scenes") != std::string::npos);
+    // an option of another command is named as such
+    const Result r = sh(run_gmix("run x.yaml --until 3"));
+    CHECK(r.code == 2);
+    CHECK(r.out.find("--until belongs to gmix analyze") != std::string::npos);
 }
 
 TEST_CASE("gmix does not link any plugin library") {

@@ -44,8 +44,11 @@ public:
     explicit H5mdWriter(Params& p) : sched_(parse_schedule(p, 1000)) {
         file_ = p.get<std::string>("file", "trajectory.h5", any(),
                                    "trajectory file, relative to the output folder");
-        if (!p.describing() && (file_.empty() || file_.back() == '/'))
-            p.fail_key("file", "expected a file name, e.g. trajectory.h5");
+        if (!p.describing()) {
+            const std::string last = std::filesystem::path(file_).filename().string();
+            if (file_.empty() || last.empty() || last == "." || last == "..")
+                p.fail_key("file", "expected a file name, e.g. trajectory.h5");
+        }
         fields_ = p.get<std::vector<std::string>>(
             "fields", {"position", "velocity", "radius", "species", "id"}, any(),
             "per-particle fields: position, velocity, angular_velocity, force, radius, species, "
@@ -60,6 +63,8 @@ public:
             d_large_ = *d;
         level_ = p.get<int>("compression", 4, in_range(0, 9), "gzip level (0: none)");
         group_ = p.get<std::string>("group", "all", any(), "H5MD particle group name");
+        if (!p.describing() && (group_.empty() || group_.find('/') != std::string::npos))
+            p.fail_key("group", "expected a non-empty HDF5 group name without '/'");
         xdmf_ = p.get<bool>("xdmf", true, any(), "write the XDMF sidecar for ParaView");
         geometry_ = p.get<bool>("geometry", true, any(),
                                 "write the geometries' surface triangles at every frame "
@@ -72,6 +77,8 @@ public:
                                           "label_split_range), 'mass_median' or a coordinate (m)");
         label_range_ = p.get<std::vector<Real>>("label_split_range", {0.0, 0.15}, any(),
                                                 "labels: [z_min, z_max] of the vessel (m)");
+        if (!p.describing() && (label_range_.size() != 2 || !(label_range_[0] < label_range_[1])))
+            p.fail_key("label_split_range", "expected [z_min, z_max] in m with z_min < z_max");
         if (p.describing()) return;
         for (const auto& f : fields_)
             if (std::find(kFields.begin(), kFields.end(), f) == kFields.end())

@@ -10,6 +10,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdlib>
+
 namespace {
 using namespace gmix;
 
@@ -38,6 +41,19 @@ public:
         split_range_ =
             p.get<std::vector<Real>>("split_range", {0.0, 0.15}, any(),
                                      "axial_split midplane: [z_min, z_max] of the vessel (m)");
+        if (!p.describing()) {
+            if (split_range_.size() != 2 || !(split_range_[0] < split_range_[1]))
+                p.fail_key("split_range", "expected [z_min, z_max] in m with z_min < z_max");
+            if (split_ != "midplane" && split_ != "mass_median") {
+                char* end = nullptr;
+                const double v = std::strtod(split_.c_str(), &end);
+                if (end != split_.c_str() && *end == '\0' && std::isfinite(v) &&
+                    (v <= split_range_[0] || v >= split_range_[1]))
+                    p.fail_key("split", fmt::format("split = {} m lies outside split_range [{}, "
+                                                    "{}] m: every particle would get one label",
+                                                    v, split_range_[0], split_range_[1]));
+            }
+        }
         red_species_ = p.get<std::string>("red_species", "", any(),
                                           "label_source species: the red species name");
         column_ = p.get<std::string>("label_column", "", any(),

@@ -38,6 +38,10 @@ public:
                 "power_draw at {}: no {} geometry (geometries: {}); set 'geometry' to one of them",
                 where_, geometry_.empty() ? "rotating" : "'" + geometry_ + "'",
                 names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+        if ((*ctx.geometries)[static_cast<std::size_t>(g_)]->max_surface_speed() <= 0)
+            throw ConfigError(fmt::format("power_draw at {}: geometry '{}' does not move, so it "
+                                          "draws no power; name a rotating geometry",
+                                          where_, names[static_cast<std::size_t>(g_)]));
     }
     void sample(const SceneView& s, const StepInfo& info) override {
         const Vec3 w = s.geometries()[static_cast<std::size_t>(g_)]->angular_velocity();

@@ -62,8 +62,16 @@ public:
                                ? d_large_
                                : volume_quantile_diameter(*ctx.planned_radius, 0.75);
             planned_tracked_ = 0;
-            for (Real r : *ctx.planned_radius)
+            Real d_max = 0;
+            for (Real r : *ctx.planned_radius) {
                 if (size_class_ == "all" || 2 * r > d) ++planned_tracked_;
+                d_max = std::max(d_max, 2 * r);
+            }
+            if (planned_ > 0 && planned_tracked_ == 0)
+                throw ConfigError(fmt::format("{}: d_large = {:.4g} m, but no particle of the run "
+                                              "is larger (the largest: {:.4g} m); lower d_large "
+                                              "or track size_class: all",
+                                              where_, d, d_max));
         }
         t_end_ = ctx.t_end;
     }
@@ -327,6 +335,18 @@ public:
 
 class EinsteinDispersion final : public Tracked {
 public:
+    void bind(const BindContext& ctx) override {
+        Tracked::bind(ctx);
+        const Real record = ctx.t_end - t_label_ - t_skip_;
+        // a warning, not an error: a shortened trial run of a production config is common;
+        // the result then holds D = NaN with this reason
+        if (std::isfinite(ctx.t_end) && ctx.t_end > 0 && lag_s_ > record)
+            fmt::print(stderr,
+                       "gmix: warning: {}: einstein_dt = {} s is longer than the record of "
+                       "{:.4g} s (end - t_label - t_skip): D will be NaN; lower einstein_dt or "
+                       "run longer\n",
+                       where_, lag_s_, record);
+    }
     explicit EinsteinDispersion(Params& p) : Tracked(p, 0.02, "track_dt") {
         t_skip_ = p.get<Real>("t_skip", 0.0, ge(0), "windows start at t_label + t_skip (s)");
         lag_s_ = p.get<Real>("einstein_dt", 50.0, gt(0), "the reported window Delta t (s)");
@@ -519,6 +539,10 @@ public:
                               "expected sense of rotation for the sign check (none: no check)");
         if (!p.describing() && (window_.size() != 2 || window_[0] > window_[1]))
             p.fail_key("window", "expected [start, end] in s with start <= end");
+        if (!p.describing() && r_ex_ >= R_)
+            p.fail_key("r_exclude", fmt::format("r_exclude = {} m leaves no cell inside the grid "
+                                                "radius {} m; use the shaft radius",
+                                                r_ex_, R_));
         where_ = p.where();
     }
     Schedule schedule() const override { return sched_; }
