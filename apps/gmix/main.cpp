@@ -469,14 +469,6 @@ int cmd_run(const Cli& cli, bool check_only) {
         if (!cli.write_config.empty()) write_config(cli.write_config, root.config_yaml());
         return 0;
     }
-    // SIGINT/SIGTERM: finish the step, write a checkpoint, stop; repeated signals do not
-    // interrupt the checkpoint (SIGKILL still does).
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
     const RunSummary s = scene->run();
     if (s.stopped) {
         const std::string why = s.stop_signal ? fmt::format("by signal {} ({})", s.stop_signal,
@@ -599,6 +591,17 @@ int cmd_analyze(const Cli& cli) {
 int main(int argc, char** argv) {
     // a size-limited file (ulimit -f) then fails a write with EFBIG instead of killing gmix
     std::signal(SIGXFSZ, SIG_IGN);
+    if (argc >= 2 && !std::strcmp(argv[1], "run")) {
+        // SIGINT/SIGTERM: finish the step, write a checkpoint, stop; repeated signals do not
+        // interrupt the checkpoint (SIGKILL still does). Installed first, so that a signal
+        // during start-up (plugins, placement) still ends with a checkpoint after step 1.
+        struct sigaction sa {};
+        sa.sa_handler = on_stop_signal;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = 0;
+        sigaction(SIGINT, &sa, nullptr);
+        sigaction(SIGTERM, &sa, nullptr);
+    }
     try {
         if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
                           !std::strcmp(argv[1], "help"))) {

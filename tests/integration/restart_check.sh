@@ -71,6 +71,22 @@ elif [ $rc -eq 0 ]; then
   bad "the run ended before SIGTERM arrived (machine too fast for the test?)"
 else bad "SIGTERM: exit $rc"; cat "$d/C1.log"; fi
 
+# 1b'. SIGTERM during start-up (as 'timeout -s TERM 1 gmix run' sends it): still exit 143
+# with a complete checkpoint, written after the first step; every one of 4 tries (0.2-0.5 s)
+early=0
+for k in 1 2 3 4; do
+  "$gmix" run "$cfg" --threads 1 --out "$d/E$k" >"$d/E$k.log" 2>&1 &
+  pid=$!
+  sleep "0.$((k + 1))"
+  kill -TERM $pid; kill -TERM $pid 2>/dev/null
+  wait $pid
+  rc=$?
+  if [ $rc -eq 143 ] && [ -f "$d/E$k/checkpoint.h5" ]; then early=$((early + 1))
+  else echo "  early SIGTERM try $k: exit $rc, checkpoint: $(ls "$d/E$k" 2>/dev/null | tr '\n' ' ')"; fi
+done
+[ $early -eq 4 ] && ok "SIGTERM during start-up: exit 143 with a checkpoint, 4 of 4 tries" ||
+  bad "SIGTERM during start-up: only $early of 4 tries ended with exit 143 and a checkpoint"
+
 # 1c. wall-clock checkpoints: every 0.1 s of wall time (no checkpoint at the end)
 run --out "$d/W" --set checkpoint.at_end=false --set checkpoint.wall_minutes=0.0017 >"$d/W.log" 2>&1
 wstep=$($py -c "import h5py,sys; print(h5py.File(sys.argv[1],'r')['state/scene/step'][0])" "$d/W/checkpoint.h5" 2>/dev/null)
