@@ -4,6 +4,8 @@ add_dependencies(test_cli gmix_cli gmix_linear_spring_dashpot gmix_box gmix_plan
 set_tests_properties(test_cli PROPERTIES TIMEOUT 600)
 add_test(NAME install_layout COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_layout.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_layout PROPERTIES TIMEOUT 900)
+# the public headers may change only with a plugin ABI bump (framework/abi.lock)
+add_test(NAME abi_lock COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/abi-hash --check ${PROJECT_SOURCE_DIR})
 # docs/reference.md is generated from the parse code: it must be current
 add_test(NAME reference_docs_current COMMAND bash -c
   "${PROJECT_SOURCE_DIR}/scripts/gen-reference ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/reference.md >/dev/null && diff -u ${PROJECT_SOURCE_DIR}/docs/reference.md ${PROJECT_BINARY_DIR}/reference.md && echo '1 passed, 0 failed'")

@@ -12,6 +12,9 @@
 namespace gmix {
 
 using Real = double;
+/// sizeof(Real), for the build id (a preprocessor constant); checked against the type below.
+#define GMIX_REAL_BYTES 8
+static_assert(sizeof(Real) == GMIX_REAL_BYTES, "GMIX_REAL_BYTES must be sizeof(Real)");
 using Vec3 = Eigen::Vector3d;
 using Index = std::int32_t;
 
