@@ -187,11 +187,11 @@ int scenes(const std::vector<std::string>& args) {
         write_quick_bed(cache / "quick_bed.data");
     } else {
         if (data.empty()) {
-            if (const char* e = std::getenv("GMIX_PEERS_DIR"))
-                data = e;
-            else
-                data = (src / ".." / "shared" / "peers").string();
+            if (const char* e = std::getenv("GMIX_PEERS_DIR")) data = e;
         }
+        if (data.empty())
+            throw ConfigError("gmix bench scenes: give the peers' folder with --data DIR (or set "
+                              "GMIX_PEERS_DIR), or use --quick");
         if (!fs::exists(fs::path(data) / "common" / "bed_static.data.gz"))
             throw ConfigError(fmt::format(
                 "gmix bench scenes: no peer start states in '{}' (common/bed_static.data.gz, "

@@ -1,4 +1,4 @@
-# Benchmark scene 'hsbr' (gmix bench scenes): the peers' HSBR scene of shared/peers/README.md,
+# Benchmark scene 'hsbr' (gmix bench scenes): the peers' HSBR scene (the peers' folder, --data),
 # 84 460 spheres at 40 % fill, 40 rpm, started from the peers' state data/spun_hsbr.data.gz (0.1 s
 # after the start of rotation; the agitator angle then is 24 deg, data/spun_hsbr.angle). Shaft
 # r = 10 mm, 14 blades (common/blades.txt angles + 24 deg: radial 9-63 mm, 3 mm thick), vessel R = 67 mm,

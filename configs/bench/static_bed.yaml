@@ -1,4 +1,4 @@
-# Benchmark scene 'static_bed' (gmix bench scenes): the peers' micro-scene of shared/peers/README.md,
+# Benchmark scene 'static_bed' (gmix bench scenes): the peers' micro-scene (the peers' folder, --data),
 # a settled bed of 84 460 spheres (5 size classes, 1.518-4.035 mm) in a static horizontal
 # cylinder, no agitator. The start state is the peers' file common/bed_static.data.gz (the bench
 # command unpacks it and sets particles.0.file). Same contact law (Hertz E 1.325e6 Pa, nu 0.25,

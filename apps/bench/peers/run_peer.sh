@@ -4,12 +4,12 @@
 # usage: run_peer.sh CODE SCENE NP STATE_DIR   (CODE: liggghts | lammps; SCENE: static_bed | hsbr)
 # STATE_DIR holds bed_static.data and spun_hsbr.data (gmix bench scenes unpacks them there).
 # Installs the Debian package when missing (apt-get; root or sudo). The peers' own inputs come
-# from GMIX_PEERS_DIR (default ../shared/peers next to the source tree), copied to a writable
+# from GMIX_PEERS_DIR (the peers' folder, which gmix bench scenes sets from --data), copied to a writable
 # folder; NWARM / NMEAS (untimed / timed steps) are passed through.
 set -euo pipefail
 code=$1 scene=$2 np=$3 state=$4
-here=$(cd "$(dirname "$0")" && pwd)
-peers=${GMIX_PEERS_DIR:-$here/../../../../shared/peers}
+peers=${GMIX_PEERS_DIR:-}
+[ -n "$peers" ] || { echo "run_peer: set GMIX_PEERS_DIR to the peers' folder (gmix bench scenes --data DIR does)" >&2; exit 2; }
 [ -d "$peers/$code" ] || { echo "run_peer: no peer inputs in $peers/$code" >&2; exit 2; }
 bin=$([ "$code" = liggghts ] && echo liggghts || echo lmp)
 if ! command -v "$bin" >/dev/null 2>&1 || ! command -v mpirun >/dev/null 2>&1; then
