@@ -61,6 +61,7 @@ bad set_inside_value 2 "'seed' is a value, not a block" check {base} --set seed.
 bad set_inside_name 2 "is a value, not a block" check {base} --set species.0.name.x=1
 bad set_empty_component 2 'empty component' check {base} --set time..end=1
 bad set_unknown_key 2 "unknown key 'frobnicate'" check {base} --set time.frobnicate=1
+bad set_list_by_key 2 "'species' is a list; give an index (0 to 0) or a name (pp)" check {base} --set species.name=x
 
 # ---- the config file --------------------------------------------------------------------------
 bad yaml_unterminated_quote 2 'unterminated_quote.yaml' check {files}/unterminated_quote.yaml

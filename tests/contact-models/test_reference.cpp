@@ -38,14 +38,20 @@ std::vector<Ball> fixture(const std::string& name) {
                 {Vec3(1.75e-3, 0.3e-3, 0.1e-3), Vec3(-0.3, 0.1, 0.0), Vec3(-5, 15, 0), 0.8 * R}};
     if (name == "wall_impact")
         return {{Vec3(0, 0.95 * R, 0), Vec3(0.3, -0.2, 0.1), Vec3(20, 0, -40), R}};
+    // three draws in a fixed order (the order of a constructor's arguments is unspecified and
+    // differs between compilers): z, y, x, as the reference files were written
+    auto draw3 = [&] {
+        const Real z = u(rng), y = u(rng), x = u(rng);
+        return Vec3(x, y, z);
+    };
     std::vector<Ball> b; // cluster32
     for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
-            for (int k = 0; k < 2; ++k)
-                b.push_back({Vec3(1.98 * R * i, 1.98 * R * j, 1.98 * R * k) +
-                                 0.01 * R * Vec3(u(rng), u(rng), u(rng)),
-                             0.05 * Vec3(u(rng), u(rng), u(rng)), 30 * Vec3(u(rng), u(rng), u(rng)),
-                             R * (1 + 0.02 * u(rng))});
+            for (int k = 0; k < 2; ++k) {
+                const Vec3 dx = draw3(), v = draw3(), w = draw3();
+                b.push_back({Vec3(1.98 * R * i, 1.98 * R * j, 1.98 * R * k) + 0.01 * R * dx,
+                             0.05 * v, 30 * w, R * (1 + 0.02 * u(rng))});
+            }
     return b;
 }
 
@@ -146,6 +152,8 @@ TEST_CASE("reference files: every composed law on every fixture") {
     for (const auto& [law, yaml] : kLaws) {
         if (law == "fused") continue; // compared against the composed law below
         for (const std::string fix : {"two_sphere_oblique", "wall_impact", "cluster32"}) {
+            const std::string what = law + " on " + fix; // INFO cannot capture a binding
+            INFO("law " << what);
             const State s = run(law, fixture(fix), fix == "wall_impact");
             const fs::path file = dir / (law + "__" + fix + ".yaml");
             if (g_update) {

@@ -72,12 +72,19 @@ elif [ $rc -eq 0 ]; then
 else bad "SIGTERM: exit $rc"; cat "$d/C1.log"; fi
 
 # 1b'. SIGTERM during start-up (as 'timeout -s TERM 1 gmix run' sends it): still exit 143
-# with a complete checkpoint, written after the first step; every one of 4 tries (0.2-0.5 s)
+# with a complete checkpoint, written after the first step; every one of 4 tries. The signal
+# goes as soon as gmix catches SIGTERM (SigCgt in /proc), then 0-30 ms later: while plugins
+# load and particles are placed (before main() no program can catch a signal)
 early=0
 for k in 1 2 3 4; do
   "$gmix" run "$cfg" --threads 1 --out "$d/E$k" >"$d/E$k.log" 2>&1 &
   pid=$!
-  sleep "0.$((k + 1))"
+  for _ in $(seq 2000); do
+    mask=$(awk '/^SigCgt/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+    [ -n "$mask" ] && (( 0x$mask & 0x4000 )) && break
+    sleep 0.005
+  done
+  sleep "0.0$(( (k - 1) * 1 ))"
   kill -TERM $pid; kill -TERM $pid 2>/dev/null
   wait $pid
   rc=$?

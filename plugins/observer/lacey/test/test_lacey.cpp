@@ -66,8 +66,9 @@ TEST_CASE("(b) random labels: E[M] = 1 with S-1, 1 + 1/(S(n-1)) with S, axial S 
             for (Real a : v) s += (a - mu) * (a - mu);
             return std::pair<Real, Real>{mu, std::sqrt(s / static_cast<Real>(v.size() - 1))};
         };
-        const auto [m1, s1] = mean_sd(a1);
-        const auto [m2, s2] = mean_sd(a2);
+        // plain variables, not structured bindings: INFO captures them in a lambda
+        const auto r1 = mean_sd(a1), r2 = mean_sd(a2);
+        const Real m1 = r1.first, s1 = r1.second, m2 = r2.first, s2 = r2.second;
         INFO("S = " << S << ": mean M (S-1) " << m1 << " +- " << s1 / 20 << ", (S) " << m2);
         CHECK(std::fabs(m1 - 1.0) < 3 * s1 / 20);
         CHECK(std::fabs(m2 - (1.0 + 1.0 / (S * (n - 1)))) < 3 * s2 / 20);
