@@ -2,6 +2,7 @@
 #include <gmix/config/params.hpp>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -752,12 +753,64 @@ void check_duplicates(const YAML::Node& n, const std::string& file,
 }
 } // namespace
 
+namespace {
+/// Counts the parser's events and stops at a budget: yaml-cpp 0.7 never returns on some short
+/// inputs (a ',' outside [ ] and { }, e.g. ", a" or "'x',"), emitting null nodes forever. Valid
+/// YAML gives fewer events than characters, so 4 per character (+100) is never reached by one.
+struct EventBudget final : YAML::EventHandler {
+    std::size_t left;
+    YAML::Mark last = YAML::Mark::null_mark();
+    explicit EventBudget(std::size_t n) : left(n) {}
+    void tick(const YAML::Mark& m) {
+        if (m.line >= 0) last = m;
+        if (left-- == 0) throw std::length_error("budget");
+    }
+    void OnDocumentStart(const YAML::Mark& m) override { tick(m); }
+    void OnDocumentEnd() override { tick(YAML::Mark::null_mark()); }
+    void OnNull(const YAML::Mark& m, YAML::anchor_t) override { tick(m); }
+    void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { tick(m); }
+    void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  const std::string&) override {
+        tick(m);
+    }
+    void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {
+        tick(m);
+    }
+    void OnSequenceEnd() override { tick(YAML::Mark::null_mark()); }
+    void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {
+        tick(m);
+    }
+    void OnMapEnd() override { tick(YAML::Mark::null_mark()); }
+};
+
+/// Parse text once with the event budget before the real load (which has no such guard).
+/// Returns an empty string, or where the parser stopped making progress.
+std::string yaml_runaway(const std::string& text) {
+    std::istringstream in(text);
+    EventBudget b(4 * text.size() + 100);
+    try {
+        YAML::Parser p(in);
+        while (p.HandleNextDocument(b)) {
+        }
+    } catch (const std::length_error&) {
+        return b.last.line >= 0 ? fmt::format("{}:{}", b.last.line + 1, b.last.column + 1) : "?";
+    }
+    return {};
+}
+} // namespace
+
 Params Params::from_string(const std::string& text, const std::string& file) {
     auto d = std::make_shared<Document>();
     d->file = file;
     d->text = text;
     check_text(text, file);
     try {
+        if (const std::string at = yaml_runaway(text); !at.empty())
+            throw ConfigError(fmt::format("{}:{}: the YAML parser makes no progress here (a ',' "
+                                          "outside [ ] and {{ }}?); fix the line",
+                                          file, at));
         std::vector<YAML::Node> docs = YAML::LoadAll(text);
         if (docs.size() > 1)
             throw ConfigError(fmt::format("{}:{}: a second YAML document ('---'): a "
@@ -933,6 +986,10 @@ void Params::set_override(const std::string& assignment) {
     const std::string value = assignment.substr(eq + 1);
     YAML::Node val;
     try {
+        if (!yaml_runaway(value).empty())
+            throw ConfigError(fmt::format("--set '{}': the value is not valid YAML (a ',' outside "
+                                          "[ ] and {{ }}?)",
+                                          assignment));
         val = YAML::Load(value);
     } catch (const YAML::Exception& e) {
         throw ConfigError(

@@ -95,6 +95,12 @@ TrajectoryReader::TrajectoryReader(const std::string& path, const std::string& g
         throw ConfigError(fmt::format("'{}': {}/position has no frames (or step and time differ "
                                       "in length)",
                                       path, g));
+    for (std::size_t k = 0; k < steps_.size(); ++k)
+        if (steps_[k] < 0 || steps_[k] > (std::int64_t{1} << 60) ||
+            (k > 0 && steps_[k] <= steps_[k - 1]))
+            throw ConfigError(fmt::format("'{}': frame step numbers must be >= 0 and increase; "
+                                          "frame {} has step {} (file damaged?)",
+                                          path, k, steps_[k]));
     for (std::size_t k = 0; k < times_.size(); ++k)
         if (!std::isfinite(times_[k]) || (k > 0 && !(times_[k] > times_[k - 1])))
             throw ConfigError(fmt::format("'{}': frame times must increase; frame {} has t = {} s "

@@ -70,6 +70,10 @@ bad yaml_two_documents 2 'second YAML document' check {files}/two_documents.yaml
 bad yaml_nul_byte 2 'NUL' check {files}/nul_byte.yaml
 bad yaml_invalid_utf8 2 'UTF-8' check {files}/invalid_utf8.yaml
 bad yaml_empty 2 "missing required block 'time:'" check {files}/empty.yaml
+bad yaml_runaway_comma 2 'runaway_comma.yaml:2:1: the YAML parser makes no progress' check {files}/runaway_comma.yaml
+bad yaml_runaway_quoted 2 'runaway_quoted.yaml:1:4: the YAML parser makes no progress' check {files}/runaway_quoted.yaml
+bad yaml_runaway_found_by_fuzzing 2 'runaway_comma_found.yaml:1:1: the YAML parser makes no progress' check {src}/tests/fuzz/corpus/config/runaway_comma_found.yaml
+bad set_runaway_comma 2 "--set 'time.end=, 3': the value is not valid YAML" check {base} --set 'time.end=, 3'
 bad yaml_top_list 2 'must be a map of top-level keys' check {files}/top_list.yaml
 bad config_is_directory 2 'is a directory' check {files}
 bad config_is_device 2 'not a regular file' check /dev/zero
@@ -394,6 +398,7 @@ analyze traj_no_position 'has no /particles/all/position'
 analyze traj_no_particles 'not an H5MD trajectory'
 analyze traj_nan_position 'frame 1 (t = 0.04999'
 analyze traj_time_backwards 'frame times must increase; frame 2'
+analyze traj_step_overflow 'frame step numbers must be >= 0 and increase; frame 0 has step -9223372036854775808'
 analyze traj_short_radius 'has shape [11, 789], expected [11 frames, 790 particles]'
 analyze traj_zero_radius 'radius 0 m (file damaged?)'
 bad analyze_with_run_config 2 "offline analysis takes the times of the trajectory's frames" analyze "$ck/trajectory.h5" --config {base} --out {tmp}/a

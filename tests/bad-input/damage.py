@@ -47,6 +47,8 @@ damaged(traj, "traj_nan_position",
         lambda f: f[f"{A}/position/value"].__setitem__((1, 0, 0), np.nan))
 damaged(traj, "traj_time_backwards",
         lambda f: f[f"{A}/position/time"].__setitem__(2, -1.0))
+damaged(traj, "traj_step_overflow",
+        lambda f: f[f"{A}/position/step"].__setitem__(0, -(2**63)))
 damaged(traj, "traj_short_radius", lambda f: replace(f, f"{A}/radius/value",
                                                      f[f"{A}/radius/value"][:, :-1]))
 damaged(traj, "traj_no_particles", lambda f: f.__delitem__("particles"))

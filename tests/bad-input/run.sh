@@ -5,7 +5,8 @@
 # no crash (signal) and no hang (20 s per case). Cases are in cases.sh, one per line:
 #   bad NAME EXIT 'MESSAGE FRAGMENT' GMIX-ARGUMENTS...
 # with {base} = a small valid stirred-bed scene, {files} = tests/bad-input/files, {tmp} = a
-# fresh folder of the case, {abi} = the deliberately broken plugins of tests/plugin-abi.
+# fresh folder of the case, {abi} = the deliberately broken plugins of tests/plugin-abi,
+# {src} = the source tree.
 # Usage: run.sh GMIX SOURCE_DIR WORK_DIR ABI_DIR
 set -uo pipefail
 gmix=$(realpath "$1") src=$(realpath "$2") work=$3 abi=$(realpath "$4")
@@ -25,6 +26,7 @@ bad() {
     a=${a//\{files\}/$files}
     a=${a//\{tmp\}/$tmp}
     a=${a//\{abi\}/$abi}
+    a=${a//\{src\}/$src}
     args+=("$a")
   done
   (cd "$tmp" && timeout -s KILL 20 "$gmix" "${args[@]}" >"$tmp/out" 2>"$tmp/err" </dev/null)

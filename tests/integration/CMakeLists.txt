@@ -67,3 +67,9 @@ add_test(NAME bad_input COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bad-input/run.s
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bad_input
   ${PROJECT_BINARY_DIR}/tests/plugin-abi)
 set_tests_properties(bad_input PROPERTIES TIMEOUT 900)
+# the longest tests start first (ctest runs higher COST first), so that -j2 packs the rest
+# around them: the sanitizer stage's wall time drops by about a third
+set_tests_properties(checkpoint_restart PROPERTIES COST 400)
+set_tests_properties(threads_bitwise PROPERTIES COST 230)
+set_tests_properties(bad_input PROPERTIES COST 150)
+set_tests_properties(analyze_offline PROPERTIES COST 40)
