@@ -646,6 +646,11 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
             ComponentPtr c = reg.create(Kind::contact, model, cp);
             auto* cm = static_cast<ContactModel*>(c.get());
             const unsigned s = cm->slots();
+            if (const ComponentInfo* info = reg.find(Kind::contact, model);
+                info && (s & ~info->slots))
+                cp.fail(fmt::format("contact model '{}' fills slot(s) {} beyond the slots it "
+                                    "registered ({}): a plugin error, report it to its author",
+                                    model, slots_text(s & ~info->slots), slots_text(info->slots)));
             if (s & used)
                 cp.fail(fmt::format("contact model '{}' fills slot(s) {} already filled by another "
                                     "model; compose one model per slot",
@@ -787,6 +792,13 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     std::string details;
     for (const auto& [cm, nm] : m->models) {
         const TimeScales t = cm->time_scales(m->v_ref);
+        if (!t.defined() && t.none_because.empty() && !planned.empty())
+            throw ConfigError(fmt::format(
+                "{}: contact model '{}' reports no time scale (Rayleigh or collision time) to "
+                "the time-step check and gives no reason; its time_scales() must return them or "
+                "TimeScales::none(\"why\")",
+                R.file(), nm));
+        if (!t.defined() && !t.none_because.empty()) details += "  " + t.none_because + "\n";
         ts.rayleigh = std::min(ts.rayleigh, t.rayleigh);
         ts.coupled_omega = std::max(ts.coupled_omega, t.coupled_omega);
         if (t.collision < ts.collision) {

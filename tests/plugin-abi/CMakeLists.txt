@@ -15,8 +15,9 @@ broken_plugin(gmix_dup_b dup.cpp DUP_VERSION="b")
 broken_plugin(gmix_thrower thrower.cpp)
 broken_plugin(gmix_strict strict.cpp)
 broken_plugin(gmix_nullcomp nullcomp.cpp)
+broken_plugin(gmix_silent silent.cpp)
 file(WRITE ${ABI_DIR}/libgmix_text.so "this is not a shared library\n")
 
 gmix_test(test_plugin_abi ../main.cpp test_plugin_abi.cpp)
 add_dependencies(test_plugin_abi gmix_noentry gmix_wrongabi gmix_wrongbuild gmix_dup_a gmix_dup_b
-  gmix_thrower gmix_strict gmix_nullcomp gmix_energy gmix_velocity_verlet)
+  gmix_thrower gmix_strict gmix_nullcomp gmix_silent gmix_energy gmix_velocity_verlet)

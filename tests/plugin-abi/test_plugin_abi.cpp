@@ -1,5 +1,6 @@
 // Each broken plugin gives its own, expected error.
 #include <doctest/doctest.h>
+#include <gmix/plugin/abi.h>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/testing/harness.hpp>
 
@@ -61,7 +62,8 @@ TEST_CASE("ABI mismatch names both numbers and the fix") {
     PluginRegistry r;
     const auto e = load_error(r, lib("wrongabi"));
     CHECK(e.find("plugin ABI mismatch: '" + lib("wrongabi") +
-                 "' was built for gmix plugin ABI 999, this gmix has ABI 1") == 0);
+                 "' was built for gmix plugin ABI 999, this gmix has ABI " +
+                 std::to_string(GMIX_ABI_VERSION)) == 0);
     CHECK(e.find("rebuild the plugin") != std::string::npos);
 }
 
@@ -107,6 +109,25 @@ TEST_CASE("an unknown key of a plugin component is refused with a suggestion") {
     CHECK(e ==
           "unknown key 'alpah' in observers[0] (strict) at <test>:6:21; did you mean 'alpha'?");
     CHECK(scene_error("strict", {lib("strict")}, ", alpha: 2") == "(no error)");
+}
+
+TEST_CASE("a contact model without time scales or a reason is refused; so are unregistered slots") {
+    auto contact_error = [](const std::string& model) {
+        std::string y = kScene;
+        y.replace(y.find("observers:"), std::string::npos, "contact: {model: " + model + "}\n");
+        try {
+            testing::Harness h(y, {lib("silent")});
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    const std::string e = contact_error("silent");
+    CHECK(e.find("contact model 'silent' reports no time scale") != std::string::npos);
+    CHECK(e.find("TimeScales::none") != std::string::npos);
+    const std::string g = contact_error("greedy");
+    CHECK(g.find("contact model 'greedy' fills slot(s) tangential beyond the slots it registered "
+                 "(normal)") != std::string::npos);
 }
 
 TEST_CASE("unknown model lists the valid names and the expected file") {

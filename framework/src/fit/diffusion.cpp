@@ -1,4 +1,4 @@
-// The 1-D diffusion model of the axial Lacey curve (docs/analysis.md).
+// The 1-D diffusion model of the axial Lacey curve (docs/methods.md).
 #include <gmix/fit/diffusion.hpp>
 
 #include <algorithm>

@@ -36,8 +36,9 @@ constexpr bool check_kind() {
         (::gmix::detail::check_kind<BASE, TYPE>(), KIND), NAME, SLOTS, SUMMARY,                    \
             &::gmix::detail::create_component<TYPE>, &::gmix::detail::destroy_component<TYPE>      \
     }
-#define GMIX_CONTACT(TYPE, NAME, SLOTS, SUMMARY)                                                   \
-    GMIX_COMPONENT_(GMIX_KIND_CONTACT, ::gmix::ContactModel, TYPE, NAME, SLOTS, SUMMARY)
+/// Contact models declare the slots they can fill once, as static constexpr unsigned kSlots.
+#define GMIX_CONTACT(TYPE, NAME, SUMMARY)                                                          \
+    GMIX_COMPONENT_(GMIX_KIND_CONTACT, ::gmix::ContactModel, TYPE, NAME, TYPE::kSlots, SUMMARY)
 #define GMIX_GEOMETRY(TYPE, NAME, SUMMARY)                                                         \
     GMIX_COMPONENT_(GMIX_KIND_GEOMETRY, ::gmix::Geometry, TYPE, NAME, 0u, SUMMARY)
 #define GMIX_INTEGRATOR(TYPE, NAME, SUMMARY)                                                       \

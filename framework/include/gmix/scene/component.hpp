@@ -9,6 +9,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gmix {
@@ -91,6 +92,16 @@ struct TimeScales {
     /// stability limit 2 of the velocity-Verlet scheme.
     Real coupled_omega = 0;
     std::string detail; // one line for the start-up report
+    /// A model that has no time scale says why (e.g. "a tangential law: the normal law's
+    /// coupled-mode check covers it"); a model that reports none and gives no reason is an error
+    /// at gmix check, so a forgotten time_scales() cannot silently disable the time-step check.
+    std::string none_because;
+    bool defined() const { return rayleigh < kInf || collision < kInf || coupled_omega > 0; }
+    static TimeScales none(std::string why) {
+        TimeScales t;
+        t.none_because = std::move(why);
+        return t;
+    }
 };
 
 class GMIX_API Component {
@@ -115,16 +126,17 @@ public:
 class GMIX_API ContactModel : public Component {
 public:
     ~ContactModel() override;
-    /// Bitmask of Slot values this model fills.
+    /// Bitmask of Slot values this model fills with its configuration: a subset of the static
+    /// kSlots every contact model type declares (GMIX_CONTACT registers kSlots).
     virtual unsigned slots() const = 0;
-    virtual void compute(ContactBatch&) = 0;
+    /// Adds this model's slots to the batch outputs. Const: the kernel may call it on disjoint
+    /// sub-batches concurrently; per-contact state lives in the history columns.
+    virtual void compute(ContactBatch&) const = 0;
     /// Elastic energy stored in the batch's contacts (J). Only called when an observer asks.
     virtual Real potential_energy(const ContactBatch&) const { return 0; }
-    /// Time scales of the bound particles for the time-step advisor (after bind).
-    virtual TimeScales time_scales(Real v_ref) const {
-        (void)v_ref;
-        return {};
-    }
+    /// Time scales of the bound particles for the time-step advisor (after bind); a model
+    /// without any returns TimeScales::none("why").
+    virtual TimeScales time_scales(Real v_ref) const = 0;
 };
 
 /// Spheres queried against one geometry: entry k is particle x[k], radius[k], element[k].

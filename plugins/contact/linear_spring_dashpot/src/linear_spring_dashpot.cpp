@@ -21,6 +21,7 @@ struct PairParams {
 
 class LinearSpringDashpot final : public ContactModel {
 public:
+    static constexpr unsigned kSlots = slot_normal | slot_tangential;
     explicit LinearSpringDashpot(Params& p) {
         kn_ = p.maybe<Real>("kn", gt(0), "normal stiffness (N/m); or give tc_ref");
         tc_ref_ = p.maybe<Real>("tc_ref", gt(0),
@@ -137,7 +138,7 @@ public:
                            tc_min_);
     }
 
-    void compute(ContactBatch& b) override {
+    void compute(ContactBatch& b) const override {
         if (tangential_) {
             if (rotation_mode_ == "project_rescale")
                 run<true, true>(b);
@@ -221,6 +222,5 @@ private:
 
 GMIX_PLUGIN("linear_spring_dashpot", "0.1.0",
             GMIX_CONTACT(LinearSpringDashpot, "linear_spring_dashpot",
-                         gmix::slot_normal | gmix::slot_tangential,
                          "linear spring-dashpot normal force with restitution damping, linear "
                          "tangential spring with Coulomb cap"))

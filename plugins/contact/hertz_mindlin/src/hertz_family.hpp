@@ -1,8 +1,7 @@
 #pragma once
-// The Hertz-Mindlin-rolling family: configuration parsing
-// and per-contact laws, shared by the slot plugins hertz, mindlin, rolling and the fused
-// hertz_mindlin_rolling. Header-only, compiled into each plugin (not part of the kernel).
-#include <gmix/plugin/plugin.hpp>
+// The Hertz-Mindlin-rolling family: configuration parsing and the per-contact laws as pure
+// functions, used by the law structs of the hertz_mindlin plugin (and by its unit tests).
+#include <gmix/contact/law.hpp>
 
 #include <fmt/format.h>
 
@@ -18,53 +17,6 @@ namespace gmix::hm {
 inline constexpr Real kDampPrefactor = 1.8257418583505538; // 2 sqrt(5/6)
 
 // ---------------------------------------------------------------------------- configuration
-
-struct PairOverride {
-    std::vector<std::string> species;
-    std::vector<std::pair<std::string, Real>> values; // key -> value given for this pair
-    std::string where;
-};
-
-struct PairKey {
-    const char* key;
-    const char* doc;
-    Bound bound;
-};
-
-/// The 'pairs:' list: [{species: [a, b], <key>: value, ...}] for the given keys.
-inline std::vector<PairOverride> parse_pairs(Params& p, const std::vector<PairKey>& keys) {
-    std::vector<PairOverride> out;
-    for (Params q : p.list("pairs", "per species-pair overrides")) {
-        PairOverride o;
-        o.species = q.get<std::vector<std::string>>("species", any(), "[species_a, species_b]");
-        if (!q.describing() && o.species.size() != 2)
-            q.fail_key("species", "expected two species names [a, b]");
-        for (const auto& k : keys)
-            if (auto v = q.maybe<Real>(k.key, k.bound, k.doc)) o.values.push_back({k.key, *v});
-        o.where = q.where();
-        out.push_back(o);
-    }
-    return out;
-}
-
-/// A symmetric table over species pairs: the default, then the overrides of key.
-inline std::vector<Real> pair_table(const BindContext& ctx, Real def,
-                                    const std::vector<PairOverride>& ov, const std::string& key) {
-    const std::size_t ns = ctx.n_species();
-    std::vector<Real> t(ns * ns, def);
-    for (const auto& o : ov) {
-        const int a = ctx.species_id(o.species[0]), b = ctx.species_id(o.species[1]);
-        if (a < 0 || b < 0)
-            throw ConfigError(fmt::format("unknown species in pairs: [{}, {}] in {}", o.species[0],
-                                          o.species[1], o.where));
-        for (const auto& [k, v] : o.values)
-            if (k == key) {
-                t[static_cast<std::size_t>(a) * ns + static_cast<std::size_t>(b)] = v;
-                t[static_cast<std::size_t>(b) * ns + static_cast<std::size_t>(a)] = v;
-            }
-    }
-    return t;
-}
 
 inline const PairKey kRestitutionKey{"restitution", "restitution of this pair",
                                      in_range_open_lo(0, 1)};
@@ -236,15 +188,21 @@ inline RollingConfig parse_rolling(Params& p, bool with_pairs = true, bool fused
 
 // ---------------------------------------------------------------------------- per-contact laws
 
-/// Normal force (section 3). Returns F_n; sets s = sqrt(R* delta) for the other slots.
-inline Real hertz_normal(Real Estar, Real beta, bool clamp, Real delta, Real rstar, Real mstar,
-                         Real vn, Real& s) {
-    s = std::sqrt(rstar * delta);
+/// Hertz normal force with restitution damping, given s = sqrt(R* delta). Returns F_n.
+inline Real hertz_normal_root(Real Estar, Real beta, bool clamp, Real delta, Real s, Real mstar,
+                              Real vn) {
     const Real sn = 2 * Estar * s;
     const Real gn = -kDampPrefactor * beta * std::sqrt(sn * mstar);
     Real fn = (4.0 / 3.0) * Estar * s * delta - gn * vn; // 4/3 E* sqrt(R*) delta^1.5
     if (clamp && fn < 0) fn = 0;
     return fn;
+}
+
+/// The same from R*; sets s = sqrt(R* delta) for the other slots.
+inline Real hertz_normal(Real Estar, Real beta, bool clamp, Real delta, Real rstar, Real mstar,
+                         Real vn, Real& s) {
+    s = std::sqrt(rstar * delta);
+    return hertz_normal_root(Estar, beta, clamp, delta, s, mstar, vn);
 }
 
 inline Real hertz_energy(Real Estar, Real delta, Real rstar) {
