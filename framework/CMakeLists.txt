@@ -9,6 +9,12 @@ add_library(gmix SHARED
   src/engine.cpp
   src/insert.cpp
   src/scene.cpp
+  src/scene_config.cpp
+  src/scene_build.cpp
+  src/scene_run.cpp
+  src/scene_checks.cpp
+  src/scene_checkpoint.cpp
+  src/scene_output.cpp
   src/psd.cpp
   src/state.cpp
   src/trajectory.cpp)
