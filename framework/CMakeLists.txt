@@ -28,8 +28,9 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(gmix PRIVATE OpenMP::OpenMP_CXX)
 endif()
 target_compile_definitions(gmix PRIVATE GMIX_GIT_COMMIT="${GMIX_GIT_COMMIT}")
+# Hidden by default: only what the public headers mark GMIX_API is exported.
 set_target_properties(gmix PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME gmix)
+  EXPORT_NAME gmix CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 install(TARGETS gmix EXPORT gmixTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -51,5 +52,5 @@ add_library(gmixfit SHARED src/fit/fit.cpp src/fit/diffusion.cpp)
 add_library(gmix::fit ALIAS gmixfit)
 target_link_libraries(gmixfit PUBLIC gmix PRIVATE Ceres::ceres)
 set_target_properties(gmixfit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME fit)
+  EXPORT_NAME fit CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 install(TARGETS gmixfit EXPORT gmixTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

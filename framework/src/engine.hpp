@@ -18,7 +18,8 @@ struct BatchData {
     ContactBatch view(bool wall, Real dt, ContactStore& store, bool rotation);
 };
 
-class ContactEngine {
+// GMIX_API: not a public type; exported only so that the kernel's own tests can drive it.
+class GMIX_API ContactEngine {
 public:
     Real skin = 0;
     std::int64_t rebuilds = 0;
@@ -115,7 +116,7 @@ private:
 };
 
 /// Brute-force candidate pairs (tests): all (a, b), id_a < id_b, with gap < skin.
-std::vector<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const ParticleStore& P,
-                                                                     Real skin);
+GMIX_API std::vector<std::pair<std::int64_t, std::int64_t>>
+brute_force_pairs(const ParticleStore& P, Real skin);
 
 } // namespace gmix

@@ -95,7 +95,8 @@ struct ObserverEntry {
     }
 };
 
-struct Scene::Impl {
+// Hidden: the nested class would otherwise inherit the exported visibility of Scene.
+struct __attribute__((visibility("hidden"))) Scene::Impl {
     Params root;
     PluginRegistry* reg = nullptr;
     BuildOptions opt;
