@@ -177,7 +177,12 @@ int scenes(const std::vector<std::string>& args) {
                 "--steps, --data, --set, --variant, --peers, --quick, --out)",
                 a));
     }
-    const fs::path src = GMIX_SOURCE_DIR;
+    // configs/bench and the peers' runner, installed next to bin/ (the build tree links them)
+    const fs::path share = fs::canonical("/proc/self/exe").parent_path() / "../share/gmix/bench";
+    if (!fs::exists(share / "configs"))
+        throw ConfigError(fmt::format("gmix bench scenes: cannot find the benchmark scenes in "
+                                      "'{}' (a broken install: reinstall gmix)",
+                                      share.string()));
     const fs::path cache = out.empty() ? fs::temp_directory_path() / "gmix-bench" : fs::path(out);
     fs::create_directories(cache);
     if (quick) {
@@ -226,7 +231,7 @@ int scenes(const std::vector<std::string>& args) {
             if (name != "static_bed" && name != "hsbr")
                 throw ConfigError(fmt::format(
                     "gmix bench scenes: unknown scene '{}'; available: static_bed, hsbr", name));
-            const std::string cfg = (src / "configs" / "bench" / (name + ".yaml")).string();
+            const std::string cfg = (share / "configs" / (name + ".yaml")).string();
             std::vector<std::string> base = sets;
             base.push_back(
                 fmt::format("particles.0.file={}", (cache / (quick            ? "quick_bed.data"
@@ -248,8 +253,8 @@ int scenes(const std::vector<std::string>& args) {
                         // the peer on the same scene and start state, right after ours
                         const std::string cmd = fmt::format(
                             "NWARM={} NMEAS={} GMIX_PEERS_DIR='{}' bash '{}' {} {} {} '{}'", warm,
-                            steps, data, (src / "apps/bench/peers/run_peer.sh").string(), code,
-                            name, t, cache.string());
+                            steps, data, (share / "peers" / "run_peer.sh").string(), code, name, t,
+                            cache.string());
                         FILE* f = popen(cmd.c_str(), "r");
                         if (!f) throw RuntimeError("gmix bench scenes: cannot start " + cmd);
                         char buf[512];

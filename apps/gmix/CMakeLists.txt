@@ -1,8 +1,17 @@
-add_executable(gmix_cli main.cpp ../bench/accuracy.cpp ../bench/scenes.cpp)
+add_executable(gmix_cli main.cpp)
 set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
 target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11)
-# gmix bench scenes reads configs/bench from the source tree
-target_compile_definitions(gmix_cli PRIVATE GMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# the build tree mirrors the install: share/gmix links to the project's Python tools and the
+# benchmark scenes, so gmix finds them the same way in both
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gmix/bench)
+foreach(pair "plots;apps/plots" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers")
+  list(GET pair 0 dst)
+  list(GET pair 1 src)
+  if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/gmix/${dst})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${src} ${PROJECT_BINARY_DIR}/share/gmix/${dst} SYMBOLIC)
+  endif()
+endforeach()
+add_dependencies(gmix_cli gmix_bench)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(gmix_cli PRIVATE OpenMP::OpenMP_CXX)
   target_compile_definitions(gmix_cli PRIVATE GMIX_HAVE_OPENMP=1)

@@ -563,8 +563,7 @@ int cmd_analyze(const Cli& cli) {
     const fs::path exe = fs::canonical("/proc/self/exe");
     const fs::path dir = exe.parent_path();
     std::string script;
-    for (const fs::path& c : {dir / "../share/gmix" / rel_install, dir / "../.." / rel_source,
-                              fs::path(GMIX_SOURCE_DIR) / rel_source})
+    for (const fs::path& c : {dir / "../share/gmix" / rel_install})
         if (fs::exists(c)) {
             script = fs::canonical(c).string();
             break;
@@ -584,6 +583,20 @@ int cmd_analyze(const Cli& cli) {
     execvp(cargs[0], cargs.data());
     throw ConfigError(fmt::format("gmix {}: cannot run {}: {} ({})", what, cargs[0],
                                   std::strerror(errno), needs));
+}
+
+/// gmix bench WHICH ARGS...: the benchmarks are their own program, gmix-bench, next to gmix.
+[[noreturn]] void exec_bench(const std::string& which, const std::vector<std::string>& rest) {
+    const fs::path exe = fs::canonical("/proc/self/exe").parent_path() / "gmix-bench";
+    std::vector<std::string> args{exe.string(), which};
+    args.insert(args.end(), rest.begin(), rest.end());
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    std::fflush(stdout);
+    execv(cargs[0], cargs.data());
+    throw ConfigError(fmt::format("gmix bench: cannot run '{}': {} (build or install gmix-bench)",
+                                  exe.string(), std::strerror(errno)));
 }
 
 } // namespace
@@ -641,9 +654,7 @@ int main(int argc, char** argv) {
             fmt::print("gmix {} ({})\n", GMIX_VERSION_STRING, GMIX_BUILD_ID);
             return 0;
         }
-        if (cli.command == "bench")
-            return cli.config == "accuracy" ? bench::accuracy(cli.bench_args)
-                                            : bench::scenes(cli.bench_args);
+        if (cli.command == "bench") exec_bench(cli.config, cli.bench_args);
         throw ConfigError(fmt::format("unknown command '{}'; try 'gmix --help'", cli.command));
     } catch (const ConfigError& e) {
         fmt::print(stderr, "gmix: error: {}\n", e.what());

@@ -6,7 +6,7 @@ build=$1; src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
-for p in bin/gmix lib/gmix/plugins/libgmix_energy.so include/gmix/plugin/abi.h include/gmix/core/version.hpp lib/cmake/gmix/gmixConfig.cmake; do
+for p in bin/gmix bin/gmix-bench share/gmix/bench/configs/hsbr.yaml share/gmix/bench/peers/run_peer.sh share/gmix/study/Snakefile lib/gmix/plugins/libgmix_energy.so include/gmix/plugin/abi.h include/gmix/core/version.hpp lib/cmake/gmix/gmixConfig.cmake; do
   [ -e "$tmp/prefix/$p" ] || { echo "FAIL: missing $p in the install"; exit 1; }
 done
 cat > "$tmp/a.yaml" <<'YAML'
@@ -25,6 +25,9 @@ set -e
 [ "$code" -eq 2 ] || { echo "FAIL: expected exit 2 without the energy plugin, got $code: $msg"; exit 1; }
 echo "$msg" | grep -q "libgmix_energy.so" || { echo "FAIL: error does not name the file: $msg"; exit 1; }
 env -u GMIX_PLUGIN_PATH "$tmp/prefix/bin/gmix" run "$tmp/b.yaml" --out "$tmp/ob" >/dev/null || { echo "FAIL: a config without energy should still run"; exit 1; }
+# the benchmarks run from the install alone (their scenes from share/gmix/bench)
+env -u GMIX_PLUGIN_PATH "$tmp/prefix/bin/gmix" bench scenes --quick --scene static_bed --out "$tmp/bench" >/dev/null 2>&1 \
+  || { echo "FAIL: gmix bench scenes --quick from the install"; exit 1; }
 # an out-of-tree plugin against the installed CMake package
 gen=(); command -v ninja >/dev/null 2>&1 && gen=(-G Ninja)
 cmake -S "$src/plugins/template-observer" -B "$tmp/tpl" "${gen[@]}" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
@@ -66,5 +69,5 @@ if abs(got / e - 1) > 0.01:
     print("FAIL: the out-of-tree law's restitution is off by more than 1 %")
     sys.exit(1)
 PY
-echo "install layout: 7 checks passed"
-echo "7 passed, 0 failed"
+echo "install layout: 8 checks passed"
+echo "8 passed, 0 failed"
