@@ -1,7 +1,7 @@
 # gmix-bench: the benchmarks (gmix bench accuracy|scenes runs it from the same bin/ folder).
 # Its scenes and the peers' runner come from share/gmix/bench next to bin/ (install and build
 # tree alike).
-add_executable(gmix_bench main.cpp accuracy.cpp scenes.cpp)
+add_executable(gmix_bench main.cpp accuracy.cpp scenes.cpp machine.cpp)
 set_target_properties(gmix_bench PROPERTIES OUTPUT_NAME gmix-bench)
 target_link_libraries(gmix_bench PRIVATE gmix fmt::fmt)
 if(OpenMP_CXX_FOUND)

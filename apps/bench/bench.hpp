@@ -25,4 +25,6 @@ int accuracy(const std::vector<std::string>& args);
 /// gmix bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--quick] ...:
 /// throughput of the peers' scenes, alternating thread counts and variants, medians.
 int scenes(const std::vector<std::string>& args);
+/// gmix bench machine [--threads 1,2] [--repeat 7] [--quick]: memory bandwidth and peak flops.
+int machine(const std::vector<std::string>& args);
 } // namespace gmix::bench

@@ -13,8 +13,10 @@ int main(int argc, char** argv) {
     try {
         if (which == "accuracy") return bench::accuracy(args);
         if (which == "scenes") return bench::scenes(args);
-        throw ConfigError(fmt::format("gmix bench: {} benchmark '{}'; available: accuracy, scenes",
-                                      which.empty() ? "no" : "unknown", which));
+        if (which == "machine") return bench::machine(args);
+        throw ConfigError(
+            fmt::format("gmix bench: {} benchmark '{}'; available: accuracy, scenes, machine",
+                        which.empty() ? "no" : "unknown", which));
     } catch (const ConfigError& e) {
         fmt::print(stderr, "gmix: error: {}\n", e.what());
         return 2;

@@ -65,6 +65,7 @@ commands:
   bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--steps 2000]
                [--warm 200] [--variant NAME:key=v;key=v]... [--set key=v] [--data DIR]
                [--peers liggghts,lammps] [--quick]
+  bench machine [--threads 1,2] [--repeat 7] [--quick] [--out DIR]
                       time step and stiffness sweep of Hertz impacts: errors and cost
   version             print the version and build id
 
@@ -227,7 +228,7 @@ struct CommandLine {
         describe->allow_extras();
         auto* version = app.add_subcommand("version", "print the version and build id");
         version->allow_extras();
-        auto* bench = app.add_subcommand("bench", "benchmarks: accuracy, scenes");
+        auto* bench = app.add_subcommand("bench", "benchmarks: accuracy, scenes, machine");
         bench->require_subcommand(1);
         bench->allow_extras();
         bench
@@ -240,6 +241,11 @@ struct CommandLine {
             ->footer("options: [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--steps "
                      "2000] [--warm 200]\n  [--variant NAME:key=v;key=v]... [--set key=v] [--data "
                      "DIR] [--peers liggghts,lammps] [--quick] [--out DIR]\n");
+        bench
+            ->add_subcommand("machine", "this machine's memory bandwidth and peak flop rate "
+                                        "(for the roofline)")
+            ->prefix_command()
+            ->footer("options: [--threads 1,2] [--repeat 7] [--quick] [--out DIR]\n");
         app.footer("Plugins are searched in GMIX_PLUGIN_PATH and in lib/gmix/plugins next to the "
                    "gmix library.\nExit codes: 0 success, 1 I/O error, 2 bad input, 3 unstable "
                    "run, 128+N stopped by signal N.\n");

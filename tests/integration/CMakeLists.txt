@@ -9,6 +9,9 @@ add_test(NAME abi_lock COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/ab
 # the kernel is built with hidden visibility: its private types must not be exported
 add_test(NAME kernel_exports COMMAND bash -c
   "set -o pipefail; syms=$(nm -DC --defined-only $<TARGET_FILE:gmix> $<TARGET_FILE:gmixfit>) && n=$(echo \"$syms\" | wc -l) && bad=$(echo \"$syms\" | grep -E 'Inserter|Scene::Impl::|anonymous namespace|Builder|Config::parse|read_data_file' || true) && [ -z \"$bad\" ] || { echo \"private symbols exported: $bad\"; exit 1; }; echo \"$n exported symbols, none private\"; echo '1 passed, 0 failed'")
+# the machine benchmark (roofline limits) runs and prints one row per thread count
+add_test(NAME bench_machine_smoke COMMAND bash -c
+  "set -o pipefail; $<TARGET_FILE:gmix_cli> bench machine --quick --threads 1,2 | grep -cE '^\\| [12] \\| [0-9.]+ ' | grep -qx 2 && echo '1 passed, 0 failed'")
 # docs/reference.md is generated from the parse code: it must be current
 add_test(NAME reference_docs_current COMMAND bash -c
   "${PROJECT_SOURCE_DIR}/scripts/gen-reference ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/reference.md >/dev/null && diff -u ${PROJECT_SOURCE_DIR}/docs/reference.md ${PROJECT_BINARY_DIR}/reference.md && echo '1 passed, 0 failed'")
