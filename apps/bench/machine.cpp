@@ -17,6 +17,12 @@
 #include <omp.h>
 #endif
 
+// clang does not vectorise these loops in sanitizer builds and says so; the benchmark is
+// meant for optimised builds, where it does
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
+
 namespace gmix::bench {
 namespace {
 
