@@ -20,6 +20,23 @@ inline std::int64_t whole_int(const std::string& opt, const std::string& v, std:
             fmt::format("{} expects an integer from {} to {}, got '{}'", opt, lo, hi, v));
     return x;
 }
+/// Runs f and turns gmix's errors into one "gmix: error:" line and the exit code (2 bad input,
+/// 3 unstable run, 1 anything else); shared by gmix and gmix-bench.
+template <class F>
+int with_exit_codes(F&& f) {
+    try {
+        return f();
+    } catch (const ConfigError& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 2;
+    } catch (const RuntimeError& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "gmix: error: {}\n", e.what());
+        return 1;
+    }
+}
 /// gmix bench accuracy [--out DIR] [--quick]: what time step and stiffness cost and buy.
 int accuracy(const std::vector<std::string>& args);
 /// gmix bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--quick] ...:

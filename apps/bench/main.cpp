@@ -10,21 +10,12 @@ int main(int argc, char** argv) {
     using namespace gmix;
     const std::string which = argc >= 2 ? argv[1] : "";
     const std::vector<std::string> args(argv + (argc >= 2 ? 2 : 1), argv + argc);
-    try {
+    return bench::with_exit_codes([&]() -> int {
         if (which == "accuracy") return bench::accuracy(args);
         if (which == "scenes") return bench::scenes(args);
         if (which == "machine") return bench::machine(args);
         throw ConfigError(
             fmt::format("gmix bench: {} benchmark '{}'; available: accuracy, scenes, machine",
                         which.empty() ? "no" : "unknown", which));
-    } catch (const ConfigError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 2;
-    } catch (const RuntimeError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -621,7 +621,7 @@ int main(int argc, char** argv) {
         sigaction(SIGINT, &sa, nullptr);
         sigaction(SIGTERM, &sa, nullptr);
     }
-    try {
+    return bench::with_exit_codes([&]() -> int {
         if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
                           !std::strcmp(argv[1], "help"))) {
             std::fputs(kUsage, stdout);
@@ -662,14 +662,5 @@ int main(int argc, char** argv) {
         }
         if (cli.command == "bench") exec_bench(cli.config, cli.bench_args);
         throw ConfigError(fmt::format("unknown command '{}'; try 'gmix --help'", cli.command));
-    } catch (const ConfigError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 2;
-    } catch (const RuntimeError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 1;
-    }
+    });
 }

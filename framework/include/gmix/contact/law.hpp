@@ -298,9 +298,6 @@ public:
         return r;
     }
 
-    /// The composed laws (for tests).
-    const std::tuple<Laws...>& laws() const { return laws_; }
-
 private:
     std::vector<PairOverride> pairs_; // constructed before the laws that point at it
     std::tuple<Laws...> laws_;
