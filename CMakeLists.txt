@@ -12,6 +12,11 @@ endif()
 
 option(GMIX_WERROR "Treat warnings as errors" OFF)
 option(GMIX_TESTS "Build the tests" ON)
+option(GMIX_FIT "Build the fit library (Ceres) and the observers that fit (lacey, transport)" ON)
+if(GMIX_TESTS AND NOT GMIX_FIT)
+  message(FATAL_ERROR "the tests need GMIX_FIT=ON (the mixing observers they run fit with Ceres); "
+                      "give -DGMIX_TESTS=OFF to build without Ceres")
+endif()
 set(GMIX_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 option(GMIX_FUZZ "Build the libFuzzer targets (clang; with the sanitizers)" OFF)
 

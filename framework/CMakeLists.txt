@@ -7,7 +7,6 @@ add_library(gmix SHARED
   src/loader.cpp
   src/result_sink.cpp
   src/engine.cpp
-  src/insert.cpp
   src/scene.cpp
   src/scene_config.cpp
   src/scene_build.cpp
@@ -15,7 +14,6 @@ add_library(gmix SHARED
   src/scene_checks.cpp
   src/scene_checkpoint.cpp
   src/scene_output.cpp
-  src/psd.cpp
   src/state.cpp
   src/trajectory.cpp)
 add_library(gmix::gmix ALIAS gmix)
@@ -45,12 +43,3 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
   COMPATIBILITY ExactVersion)
 install(FILES ${PROJECT_BINARY_DIR}/gmixConfig.cmake ${PROJECT_BINARY_DIR}/gmixConfigVersion.cmake
   cmake/GmixPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gmix)
-
-# gmix::fit: the analysis fits (Ceres), used by observer plugins, not by the kernel.
-find_package(Ceres REQUIRED)
-add_library(gmixfit SHARED src/fit/fit.cpp src/fit/diffusion.cpp)
-add_library(gmix::fit ALIAS gmixfit)
-target_link_libraries(gmixfit PUBLIC gmix PRIVATE Ceres::ceres)
-set_target_properties(gmixfit PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  EXPORT_NAME fit CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-install(TARGETS gmixfit EXPORT gmixTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -357,7 +357,7 @@ int cmd_plugins() {
     PluginRegistry reg;
     load_plugins(reg);
     fmt::print("{:<11} {:<24} {:<8} {}\n", "kind", "name", "version", "summary");
-    for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer})
+    for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer, Kind::source})
         for (const auto& c : reg.components())
             if (c.kind == k)
                 fmt::print("{:<11} {:<24} {:<8} {}\n{:<45}file: {}\n", kind_name(c.kind), c.name,

@@ -25,6 +25,8 @@ const char* kind_name(Kind k) {
         return "integrator";
     case Kind::observer:
         return "observer";
+    case Kind::source:
+        return "source";
     }
     return "?";
 }
@@ -34,6 +36,11 @@ ContactModel::~ContactModel() = default;
 Geometry::~Geometry() = default;
 Integrator::~Integrator() = default;
 Observer::~Observer() = default;
+Source::~Source() = default;
+Real Source::min_radius() const {
+    const auto& r = planned_radius();
+    return r.empty() ? kInf : *std::min_element(r.begin(), r.end());
+}
 
 PluginRegistry::PluginRegistry() = default;
 PluginRegistry::~PluginRegistry() = default;
@@ -134,7 +141,7 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
                                       path, d->n_components));
     for (std::uint32_t k = 0; k < d->n_components; ++k) {
         const gmix_component_desc& c = d->components[k];
-        if (c.kind < 1 || c.kind > 4 || !c.name || !c.create || !c.destroy)
+        if (c.kind < 1 || c.kind > 5 || !c.name || !c.create || !c.destroy)
             throw PluginError(
                 fmt::format("not a gmix plugin: '{}' component {} is malformed", path, k));
         ComponentInfo info{static_cast<Kind>(c.kind),

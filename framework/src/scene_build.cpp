@@ -47,10 +47,9 @@ struct Builder {
         m.time = TimeConfig::parse(R, off, opt.analyze_until);
         m.dt = m.time.dt;
         m.checks = ChecksConfig::parse(R);
-        m.ins.limits.memory_error = m.checks.memory_error;
-        m.ins.limits.available_bytes = available_memory_bytes();
-        m.ins.limits.warnings = &m.warnings;
-        m.ins.limits.abort_overlap = m.checks.abort_overlap;
+        m.limits.memory_error = m.checks.memory_error;
+        m.limits.available_bytes = available_memory_bytes();
+        m.limits.warnings = &m.warnings;
         m.eng.deep_ratio = m.checks.count_above;
         m.phases = m.checks.phases;
         m.ck = CheckpointConfig::parse(R);
@@ -191,11 +190,48 @@ struct Builder {
         } else {
             std::vector<Params> groups = R.list("particles", "particle groups to place or insert");
             if (groups.empty()) R.fail("missing 'particles:' (a list of particle groups)");
-            m.ins.parse(groups, m.species, m.rng);
-            m.ins.place_initial(m.geoms, m.P, m.species, m.rng);
+            for (Params& p : groups) add_source(p);
+            for (std::size_t k = 0; k < m.sources.size(); ++k)
+                m.sources[k]->place_initial(m.P, m.source_ctx[k]);
         }
         R.get<std::string>("description", "", any(), "free text");
         R.finish();
+    }
+    /// One particles: entry: its species, then the source its placement: names, which plans
+    /// (reads files, draws sizes) before any source places a particle.
+    void add_source(Params& p) {
+        p.set_component("particles");
+        const std::string sp = p.get<std::string>("species", any(), "species name (from species:)");
+        SourceContext c;
+        std::vector<std::string> names;
+        for (std::size_t s = 0; s < m.species.size(); ++s) {
+            names.push_back(m.species[s].name);
+            if (m.species[s].name == sp) c.species = static_cast<int>(s);
+        }
+        if (c.species < 0) {
+            const std::string n = nearest(sp, names);
+            p.fail_key("species",
+                       fmt::format("unknown species '{}'{}; defined: {}", sp,
+                                   n.empty() ? "" : fmt::format(" (did you mean '{}'?)", n),
+                                   fmt::join(names, ", ")));
+        }
+        c.species_name = sp;
+        c.density = m.species[static_cast<std::size_t>(c.species)].density;
+        c.geometries = &m.geoms;
+        c.rng = &m.rng;
+        c.gravity = m.g;
+        c.abort_overlap = m.checks.abort_overlap;
+        ParticleLimits* lim = &m.limits;
+        c.reserve = [lim](const Params& q, double n, const std::string& how) {
+            lim->reserve(q, n, how);
+        };
+        const std::string placement = p.get<std::string>(
+            "placement", "random", any(), "the particle source ('gmix plugins' lists them)");
+        ComponentPtr src = reg.create(Kind::source, placement, p);
+        m.sources.push_back(static_cast<Source*>(src.get()));
+        m.source_owned.push_back(std::move(src));
+        m.sources.back()->plan(c);
+        m.source_ctx.push_back(std::move(c));
     }
     void declare() {
         for (auto& c : m.owned) {
@@ -224,7 +260,8 @@ struct Builder {
             }
         }
         Real rsum = 0;
-        planned = m.ins.planned_radius();
+        for (const Source* s : m.sources)
+            planned.insert(planned.end(), s->planned_radius().begin(), s->planned_radius().end());
         if (off && off->frames()) {
             TrajectoryFrame last;
             off->read(off->frames() - 1, last);
@@ -257,8 +294,13 @@ struct Builder {
         ctx.out_dir = opt.out_dir;
         ctx.pair_tables = &m.pair_tables;
         m.planned_r = planned;
-        if (!off) m.planned_s = m.ins.planned_species();
-        m.species_rmin = m.ins.species_r_min(m.species.size());
+        m.species_rmin.assign(m.species.size(), kInf);
+        for (std::size_t k = 0; k < m.sources.size(); ++k) {
+            const int sp = m.source_ctx[k].species;
+            m.planned_s.insert(m.planned_s.end(), m.sources[k]->planned_radius().size(), sp);
+            Real& lo = m.species_rmin[static_cast<std::size_t>(sp)];
+            lo = std::min(lo, m.sources[k]->min_radius());
+        }
         if (off) {
             m.species_rmin.assign(m.species.size(), kInf);
             for (std::size_t k = 0; k < planned.size(); ++k) {
@@ -447,6 +489,24 @@ struct Builder {
 
 } // namespace
 
+void ParticleLimits::reserve(const Params& p, double n, const std::string& how) {
+    if (!(n <= max_particles))
+        p.fail(fmt::format("{} gives about {:.3g} particles, more than the {:.3g} a run can hold; "
+                           "lower it",
+                           how, n, max_particles));
+    planned_total += n;
+    const double need = planned_total * bytes_per_particle;
+    if (available_bytes > 0 && need > available_bytes) {
+        const std::string msg = fmt::format(
+            "{} gives about {:.3g} particles ({:.3g} in all), which need about {:.3g} GiB, more "
+            "than the {:.3g} GiB of memory available here; lower it{}",
+            how, n, planned_total, need / 1073741824.0, available_bytes / 1073741824.0,
+            memory_error ? " or set checks.memory: warn" : "");
+        if (memory_error) p.fail(msg);
+        if (warnings) warnings->push_back(msg);
+    }
+}
+
 std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const BuildOptions& opt) {
     auto m = std::make_unique<Impl>();
     m->root = root;
@@ -481,7 +541,8 @@ void Scene::Impl::build_report() {
     r += fmt::format("composition report for '{}'\n", name);
     std::vector<std::size_t> per(species.size(), 0);
     for (auto s : P.species) ++per[static_cast<std::size_t>(s)];
-    r += ins.report(species);
+    for (std::size_t k = 0; k < sources.size(); ++k)
+        r += fmt::format("  particles[{}]: {}\n", k, sources[k]->report());
     r += fmt::format("  particles now: {}", P.size());
     for (std::size_t s = 0; s < species.size(); ++s)
         r += fmt::format("{}{} {}", s ? ", " : " (", species[s].name, per[s]);

@@ -155,7 +155,11 @@ void Scene::Impl::save_components(StateWriter& w) const {
     }
     {
         StateWriter s = w.sub("inserter");
-        ins.save(s);
+        s.put_int("groups", static_cast<std::int64_t>(sources.size()));
+        for (std::size_t k = 0; k < sources.size(); ++k) {
+            StateWriter g = s.sub(fmt::format("group{}", k));
+            sources[k]->save_state(g);
+        }
     }
     for (std::size_t k = 0; k < geoms.size(); ++k) {
         StateWriter s = w.sub(fmt::format("geometry/{}_{}", k, geom_names[k]));
@@ -267,7 +271,7 @@ void load_counters(Scene::Impl& m, const StateReader& r, std::int64_t step) {
     }
 }
 
-/// Particles, contacts, the engine's and inserter's state, then every component's.
+/// Particles, contacts, the engine's and the sources' state, then every component's.
 void load_components(Scene::Impl& m, const StateReader& r, const std::string& path) {
     m.sorts = r.integer("scene/sorts");
     m.P.load(r.sub("particles"));
@@ -275,7 +279,13 @@ void load_components(Scene::Impl& m, const StateReader& r, const std::string& pa
     m.pw.load(r.sub("contacts/pw"));
     validate_loaded(r, m.P, m.species.size(), m.pp, m.pw, m.geoms);
     m.eng.load(r.sub("engine"), m.P, m.geoms.size(), m.pp, m.pw);
-    m.ins.load(r.sub("inserter"));
+    {
+        const StateReader s = r.sub("inserter");
+        if (s.integer("groups") != static_cast<std::int64_t>(m.sources.size()))
+            s.fail("groups", "another number of particle groups than the config");
+        for (std::size_t k = 0; k < m.sources.size(); ++k)
+            m.sources[k]->load_state(s.sub(fmt::format("group{}", k)));
+    }
     auto comp = [&](Component* c, const std::string& group, const std::string& what) {
         try {
             c->load_state(r.sub(group));

@@ -11,7 +11,6 @@
 #include "checkpoint.hpp"
 
 #include "engine.hpp"
-#include "insert.hpp"
 #include "parallel.hpp"
 #include <gmix/io/trajectory.hpp>
 
@@ -81,6 +80,19 @@ struct NeighbourConfig {
     static NeighbourConfig parse(Params& root);
 };
 
+/// Bounds checked before any particle is sampled: a hard ceiling on the number of particles,
+/// and the memory a run of that many would need against what the machine has.
+struct ParticleLimits {
+    double max_particles = 1e9;
+    double bytes_per_particle = 2560; // measured resident size of a stirred-bed run
+    double available_bytes = 0;       // 0: unknown (no check)
+    bool memory_error = true;         // false: only warn
+    std::vector<std::string>* warnings = nullptr;
+    double planned_total = 0;
+    /// A source asks for n more particles (how: the key that gave the number).
+    void reserve(const Params& p, double n, const std::string& how);
+};
+
 struct ObserverEntry {
     Observer* obs = nullptr;
     std::string name, model;
@@ -141,7 +153,12 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     RunSummary summary;
     std::uint64_t seed = 0;
     std::mt19937_64 rng;
-    Inserter ins;
+    /// The particle sources (the particles: list, in order), their contexts and the bounds on
+    /// what they may plan.
+    std::vector<ComponentPtr> source_owned;
+    std::vector<Source*> sources;
+    std::vector<SourceContext> source_ctx;
+    ParticleLimits limits;
     std::vector<Real> planned_r, species_rmin;
     std::vector<int> planned_s;
     std::size_t inserted_total = 0;
@@ -153,7 +170,7 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     std::vector<std::string> not_checkpointable() const;
     StateMap state_map() const;
     void save_counters(StateWriter& w) const;   // step, time, random engine, overlap record
-    void save_components(StateWriter& w) const; // stores, engine, inserter, every component
+    void save_components(StateWriter& w) const; // stores, engine, sources, every component
     /// What a restart must match: the resolved config without the keys a continuation may change.
     std::string restart_digest() const {
         return root.resolved_yaml_without({"time.end", "time.steps", "checkpoint"});

@@ -4,8 +4,9 @@
 namespace gmix {
 
 void Scene::Impl::maybe_insert() {
-    if (!ins.due(t)) return;
-    inserted_total += ins.insert_due(t, geoms, P, species, rng, g);
+    for (std::size_t k = 0; k < sources.size(); ++k)
+        if (t + 1e-12 >= sources[k]->next_time())
+            inserted_total += sources[k]->insert(t, P, source_ctx[k]);
 }
 
 void Scene::Impl::body_forces() {

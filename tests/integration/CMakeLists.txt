@@ -9,6 +9,10 @@ add_test(NAME abi_lock COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/ab
 # the kernel is built with hidden visibility: its private types must not be exported
 add_test(NAME kernel_exports COMMAND bash -c
   "set -o pipefail; syms=$(nm -DC --defined-only $<TARGET_FILE:gmix> $<TARGET_FILE:gmixfit>) && n=$(echo \"$syms\" | wc -l) && bad=$(echo \"$syms\" | grep -E 'Inserter|Scene::Impl::|anonymous namespace|Builder|Config::parse|read_data_file' || true) && [ -z \"$bad\" ] || { echo \"private symbols exported: $bad\"; exit 1; }; echo \"$n exported symbols, none private\"; echo '1 passed, 0 failed'")
+# the kernel and the plugins that do not fit configure without Ceres (GMIX_FIT=OFF): no target
+# of that build names Ceres
+add_test(NAME kernel_without_ceres COMMAND bash -c
+  "set -o pipefail; d=${PROJECT_BINARY_DIR}/nofit_configure && rm -rf $d && ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B $d -G Ninja -DGMIX_FIT=OFF -DGMIX_TESTS=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON >$d.log 2>&1 && ! grep -qi ceres $d/build.ninja && grep -q libgmix_placement.so $d/build.ninja && ! grep -q libgmix_lacey.so $d/build.ninja && echo '1 passed, 0 failed'")
 # the machine benchmark (roofline limits) runs and prints one row per thread count
 add_test(NAME bench_machine_smoke COMMAND bash -c
   "set -o pipefail; $<TARGET_FILE:gmix_cli> bench machine --quick --threads 1,2 | grep -cE '^\\| [12] \\| [0-9.]+ ' | grep -qx 2 && echo '1 passed, 0 failed'")

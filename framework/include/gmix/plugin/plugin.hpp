@@ -45,6 +45,8 @@ constexpr bool check_kind() {
     GMIX_COMPONENT_(GMIX_KIND_INTEGRATOR, ::gmix::Integrator, TYPE, NAME, 0u, SUMMARY)
 #define GMIX_OBSERVER(TYPE, NAME, SUMMARY)                                                         \
     GMIX_COMPONENT_(GMIX_KIND_OBSERVER, ::gmix::Observer, TYPE, NAME, 0u, SUMMARY)
+#define GMIX_SOURCE(TYPE, NAME, SUMMARY)                                                           \
+    GMIX_COMPONENT_(GMIX_KIND_SOURCE, ::gmix::Source, TYPE, NAME, 0u, SUMMARY)
 
 #define GMIX_PLUGIN(NAME, VERSION, ...)                                                            \
     namespace {                                                                                    \

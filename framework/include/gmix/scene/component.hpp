@@ -1,5 +1,5 @@
 #pragma once
-// The four plugin kinds and what they declare. One virtual call per batch, never per contact.
+// The five plugin kinds and what they declare. One virtual call per batch, never per contact.
 #include <gmix/config/params.hpp>
 #include <gmix/contact/batch.hpp>
 #include <gmix/core/mesh.hpp>
@@ -7,7 +7,9 @@
 #include <gmix/data/particle_store.hpp>
 #include <gmix/io/state.hpp>
 
+#include <functional>
 #include <map>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,7 +19,7 @@ namespace gmix {
 class SceneView;
 class ResultSink;
 
-enum class Kind { contact = 1, geometry = 2, integrator = 3, observer = 4 };
+enum class Kind { contact = 1, geometry = 2, integrator = 3, observer = 4, source = 5 };
 GMIX_API const char* kind_name(Kind k);
 
 /// What a component needs; resolve() merges these and allocates exactly that.
@@ -236,6 +238,48 @@ public:
     virtual void sample(const SceneView&, const StepInfo&) = 0;
     virtual void finish(ResultSink&) = 0;
     bool checkpointable() const override { return false; }
+};
+
+/// What a particle source is handed when it plans, places and inserts.
+struct GMIX_API SourceContext {
+    int species = -1; // index of the group's species (its 'species:' key)
+    std::string species_name;
+    Real density = 0; // kg/m^3
+    const std::vector<Geometry*>* geometries = nullptr;
+    /// The scene's random engine: sources draw from it in config order, so a run is reproducible
+    /// from its seed.
+    std::mt19937_64* rng = nullptr;
+    Vec3 gravity{0, 0, 0};
+    /// Given positions may overlap a wall by at most this many radii (checks.abort_overlap).
+    Real abort_overlap = 0.5;
+    /// Call with the number of particles a key asks for (how: e.g. "count") before drawing any:
+    /// fails at p when the run would exceed the particle ceiling or the memory available here.
+    std::function<void(const Params& p, double n, const std::string& how)> reserve;
+};
+
+/// A particle source: one entry of the particles: list, selected by its placement: key. It plans
+/// every particle it will create before the run (so the time-step advisor and the neighbour
+/// search see the planned radii), places those present at t = 0, and may insert more later.
+class GMIX_API Source : public Component {
+public:
+    ~Source() override;
+    /// At build, in config order and before any particle is placed: read files, draw the sizes.
+    virtual void plan(const SourceContext&) = 0;
+    /// Every particle this source creates in the run (placed and inserted), in creation order.
+    virtual const std::vector<Real>& planned_radius() const = 0;
+    /// Smallest radius it can create (e.g. the lower bound of a size distribution); by default
+    /// the smallest planned radius.
+    virtual Real min_radius() const;
+    /// At build, after every earlier source placed its own: append the particles present at t = 0
+    /// (ids are their index in the store).
+    virtual void place_initial(ParticleStore&, const SourceContext&) = 0;
+    /// Time of the next insertion (s); kInf when nothing is pending.
+    virtual Real next_time() const { return kInf; }
+    /// Append the particles due at time t (called when t reaches next_time()); returns how many.
+    virtual std::size_t insert(Real t, ParticleStore&, const SourceContext&) {
+        (void)t;
+        return 0;
+    }
 };
 
 } // namespace gmix

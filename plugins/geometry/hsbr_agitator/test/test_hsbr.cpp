@@ -1,7 +1,6 @@
 // The HSBR scene: exact primitive distances against brute force, particles carried by a blade,
 // restitution on the shaft, insertion to the fill target, labels, no escape.
 #include <doctest/doctest.h>
-#include <gmix/core/psd.hpp>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/testing/harness.hpp>
 
@@ -486,37 +485,6 @@ TEST_CASE("a short HSBR run: the fill target is inserted, nothing escapes, label
     for (std::size_t k = tq.size() / 2; k < tq.size(); ++k) sum += tq[k];
     CHECK(sum > 0); // the motor works against the bed
     std::filesystem::remove_all(out);
-}
-
-TEST_CASE("PSD: for 2e5 samples the volume-weighted CDF matches the table within 0.005 at all five "
-          "points") {
-    const std::vector<Real> d{506.0e-6, 712.7e-6, 904.6e-6, 1123.0e-6, 1345.0e-6},
-        q{0.10, 0.25, 0.50, 0.75, 0.90};
-    const Psd p = Psd::from_table(d, q, 3.0, "linear", "point_mass", "exact");
-    std::mt19937_64 rng(5);
-    const auto s = p.sample(200000, rng);
-    Real vt = 0;
-    for (Real x : s) vt += x * x * x;
-    for (std::size_t k = 0; k < d.size(); ++k) {
-        Real v = 0;
-        for (Real x : s)
-            if (x < 3.0 * d[k] * (1 - 1e-12))
-                v += x * x * x; // below d_k (the point mass sits at d_90)
-        INFO("d = " << d[k]);
-        CHECK(std::fabs(v / vt - q[k]) < 0.005);
-    }
-    // number fractions expected for this table: lowest class 0.530, point mass 0.012
-    CHECK(p.classes.front().p == doctest::Approx(0.530).epsilon(0.01));
-    CHECK(p.classes.back().p == doctest::Approx(0.012).epsilon(0.05));
-    CHECK(p.mean_diameter() == doctest::Approx(1.69e-3).epsilon(0.01));
-    CHECK(p.d_min() == doctest::Approx(3 * 299.3e-6).epsilon(1e-3));
-    // never below the lower bound
-    for (Real x : s) CHECK(x >= p.d_min() * (1 - 1e-12));
-    // particles per m^3 of solid: 2.343e8 at scale 3 (hsbr.md section 6)
-    CHECK(1.0 / p.mean_volume() == doctest::Approx(2.343e8).epsilon(0.01));
-    // discrete classes (the peer scene's kind)
-    const Psd c = Psd::from_classes({1e-3, 2e-3}, {0.5, 0.5}, 1.0);
-    CHECK(c.classes[0].p == doctest::Approx(8.0 / 9.0));
 }
 
 TEST_CASE(

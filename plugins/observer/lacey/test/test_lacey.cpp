@@ -6,7 +6,7 @@
 
 #include "lacey_index.hpp"
 
-#include <gmix/core/psd.hpp>
+#include "psd.hpp"
 
 #include <algorithm>
 #include <filesystem>

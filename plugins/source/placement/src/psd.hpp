@@ -10,7 +10,7 @@
 
 namespace gmix {
 
-struct GMIX_API Psd {
+struct Psd {
     struct Class {
         Real a = 0, b = 0; // diameter range (m); a == b: a point mass
         Real dq = 0;       // volume fraction

@@ -1,4 +1,4 @@
-#include <gmix/core/psd.hpp>
+#include "psd.hpp"
 
 #include <fmt/format.h>
 
