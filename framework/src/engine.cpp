@@ -136,6 +136,11 @@ void ContactEngine::make_grid(const ParticleStore& P) {
                 cell_items_[static_cast<std::size_t>(
                     fill[static_cast<std::size_t>(cell_of_[a])]++)] = static_cast<Index>(a);
         }
+        binned_.resize(n);
+        for (std::size_t q = 0; q < n; ++q) {
+            const auto a = static_cast<std::size_t>(cell_items_[q]);
+            binned_[q] = {P.x[a].x(), P.x[a].y(), P.x[a].z(), P.radius[a], P.id[a]};
+        }
         lo_ = box.lo;
         h_ = h;
         dims_ = d;
@@ -169,61 +174,81 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
         // serial order (a ascending, then b by cell traversal, sorted within each a below)
         int T = par::max_threads();
         if (static_cast<int>(tl_.size()) < T) tl_.resize(static_cast<std::size_t>(T));
+        run_count_.assign(static_cast<std::size_t>(T) + 1, 0);
 #pragma omp parallel num_threads(T) if (n > par::kMinWork)
         {
             const int tn = par::team_size(), tid = par::thread_id();
 #pragma omp single
             T = tn;
             auto [a0, a1] = par::chunk(n, tid, tn);
+            // out: the partners of each a, then an end marker -1 - a; used is its logical size
+            // (the buffer only grows, so a rebuild allocates nothing once warm)
             auto& out = tl_[static_cast<std::size_t>(tid)];
-            out.clear();
+            std::size_t used = 0;
             for (std::size_t a = a0; a < a1; ++a) {
-                const std::size_t first = out.size();
+                const std::size_t first = used;
                 const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1),
                                    cz = coord(P.x[a], 2);
                 const std::int64_t k =
                     std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(
                                                   (P.radius[a] + rmax_ + skin) / h_ - 1e-12)));
+                const std::int64_t x0 = std::max<std::int64_t>(0, cx - k),
+                                   x1 = std::min(d[0] - 1, cx + k);
+                const std::int64_t ida = P.id[a];
+                const Vec3 xa = P.x[a];
+                const Real ra = P.radius[a];
                 for (std::int64_t z = std::max<std::int64_t>(0, cz - k);
                      z <= std::min(d[2] - 1, cz + k); ++z)
                     for (std::int64_t y = std::max<std::int64_t>(0, cy - k);
-                         y <= std::min(d[1] - 1, cy + k); ++y)
-                        for (std::int64_t x = std::max<std::int64_t>(0, cx - k);
-                             x <= std::min(d[0] - 1, cx + k); ++x) {
-                            const std::int64_t c = (z * d[1] + y) * d[0] + x;
-                            for (Index q = cell_start_[static_cast<std::size_t>(c)];
-                                 q < cell_start_[static_cast<std::size_t>(c + 1)]; ++q) {
-                                const auto b = static_cast<std::size_t>(
-                                    cell_items_[static_cast<std::size_t>(q)]);
-                                if (P.id[b] <= P.id[a]) continue;
-                                const Real cut = P.radius[a] + P.radius[b] + skin;
-                                if ((P.x[a] - P.x[b]).squaredNorm() < cut * cut)
-                                    out.push_back(static_cast<Index>(b));
-                            }
+                         y <= std::min(d[1] - 1, cy + k); ++y) {
+                        // the cells x0..x1 of one row are contiguous in cell order: one
+                        // streaming pass over their particles' binned copies, without branches
+                        const std::int64_t row = (z * d[1] + y) * d[0];
+                        const auto q0 = static_cast<std::size_t>(
+                                       cell_start_[static_cast<std::size_t>(row + x0)]),
+                                   q1 = static_cast<std::size_t>(
+                                       cell_start_[static_cast<std::size_t>(row + x1 + 1)]);
+                        if (out.size() < used + (q1 - q0) + 1)
+                            out.resize(2 * (used + (q1 - q0)) + 64);
+                        Index* dst = out.data();
+                        for (std::size_t q = q0; q < q1; ++q) {
+                            const Binned& o = binned_[q];
+                            const Real cut = ra + o.r + skin;
+                            const Real dx = xa.x() - o.x, dy = xa.y() - o.y, dz = xa.z() - o.z;
+                            dst[used] = cell_items_[q];
+                            used +=
+                                static_cast<std::size_t>(o.id > ida) &
+                                static_cast<std::size_t>(dx * dx + dy * dy + dz * dz < cut * cut);
                         }
-                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
-                out.push_back(-1 - static_cast<Index>(a)); // end marker of a's run
+                    }
+                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first),
+                          out.begin() + static_cast<std::ptrdiff_t>(used));
+                if (out.size() < used + 1) out.resize(2 * used + 64);
+                out[used++] = -1 - static_cast<Index>(a); // end marker of a's run
             }
-        }
-        std::size_t total = 0;
-        for (int t = 0; t < T; ++t) total += tl_[static_cast<std::size_t>(t)].size();
-        key_.clear();
-        ki_.clear();
-        kj_.clear();
-        key_.reserve(total);
-        ki_.reserve(total);
-        kj_.reserve(total);
-        for (int t = 0; t < T; ++t) {
-            std::vector<Index>& out = tl_[static_cast<std::size_t>(t)];
-            std::size_t run = 0;
-            for (std::size_t k = 0; k < out.size(); ++k) {
+            // each thread writes its candidates at the offset of the threads before it
+            run_count_[static_cast<std::size_t>(tid) + 1] = used - (a1 - a0);
+#pragma omp barrier
+#pragma omp single
+            {
+                run_count_[0] = 0;
+                for (int q = 0; q < T; ++q)
+                    run_count_[static_cast<std::size_t>(q) + 1] +=
+                        run_count_[static_cast<std::size_t>(q)];
+                const std::size_t total = run_count_[static_cast<std::size_t>(T)];
+                key_.resize(total);
+                ki_.resize(total);
+                kj_.resize(total);
+            }
+            std::size_t w = run_count_[static_cast<std::size_t>(tid)], run = 0;
+            for (std::size_t k = 0; k < used; ++k) {
                 if (out[k] >= 0) continue;
-                const auto a = static_cast<std::size_t>(-1 - out[k]);
-                for (std::size_t q = run; q < k; ++q) {
-                    key_.push_back((static_cast<std::uint64_t>(a) << 32) |
-                                   static_cast<std::uint64_t>(out[q]));
-                    ki_.push_back(static_cast<Index>(a));
-                    kj_.push_back(out[q]);
+                const auto ia = static_cast<Index>(-1 - out[k]);
+                for (std::size_t q = run; q < k; ++q, ++w) {
+                    key_[w] =
+                        (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(out[q]);
+                    ki_[w] = ia;
+                    kj_[w] = out[q];
                 }
                 run = k + 1;
             }

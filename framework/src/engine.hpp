@@ -87,6 +87,14 @@ private:
     std::array<std::int64_t, 3> dims_{};
     void make_grid(const ParticleStore& P);
     std::vector<Index> cell_start_, cell_items_;
+    /// Position, radius and id of the particles in cell order (cell_items_), so that the
+    /// candidate search streams through memory instead of gathering by index.
+    struct Binned {
+        Real x, y, z, r;
+        std::int64_t id;
+    };
+    std::vector<Binned> binned_;
+    std::vector<std::size_t> run_count_; // candidates per thread of a rebuild, then offsets
     std::vector<std::uint64_t> key_;
     std::vector<Index> ki_, kj_, ke_, fill_, i2_, j2_, e2_;
     std::vector<std::uint64_t> k2_;
