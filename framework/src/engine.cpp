@@ -507,7 +507,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
     {
         BatchData& B = pp_batch;
         const std::size_t nc = pp.size();
-        flag_.resize(nc);
+        touch_idx_.resize(std::max(touch_idx_.size(), nc));
         m_pp_.resize(nc);
         int used = 1;
 #pragma omp parallel num_threads(T) if (nc > par::kMinWork)
@@ -516,6 +516,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
 #pragma omp single
             used = tn;
             const auto [c0, c1] = par::chunk(nc, tid, tn);
+            // the touching candidates of this chunk, listed without branches at its start
+            Index* touching = touch_idx_.data() + c0;
             std::size_t m = 0;
             for (std::size_t c = c0; c < c1; ++c) {
                 const std::size_t a = static_cast<std::size_t>(pp.i[c]);
@@ -526,18 +528,16 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                     pp.clear_history(c);
                     pp.touching[c] = 0;
                 }
-                flag_[c] = touch;
+                m_pp_[c] = -1;
+                touching[m] = static_cast<Index>(c);
                 m += touch;
             }
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
             Real mx = 0; // kept local: no shared cache line written per contact
             std::int64_t at = -1;
-            for (std::size_t c = c0; c < c1; ++c) {
-                if (!flag_[c]) {
-                    m_pp_[c] = -1;
-                    continue;
-                }
+            for (std::size_t t = 0; t < m; ++t) {
+                const auto c = static_cast<std::size_t>(touching[t]);
                 const std::size_t a = static_cast<std::size_t>(pp.i[c]);
                 const std::size_t b = static_cast<std::size_t>(pp.j[c]);
                 const Vec3 d = P.x[a] - P.x[b];

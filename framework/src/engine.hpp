@@ -112,6 +112,7 @@ private:
     void index_walls(std::size_t np, const ContactStore& pw);
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
     std::vector<std::uint8_t> flag_;
+    std::vector<Index> touch_idx_; // kinematics: the touching candidates of each chunk
     std::vector<Vec3> wg_;
     std::vector<std::size_t> cnt_;
     std::vector<std::pair<std::size_t, std::size_t>> groups_;
