@@ -717,20 +717,35 @@ void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) 
     const BatchData& A = pp_batch;
     const BatchData& W = pw_batch;
     const std::size_t np = P.size();
-    // gather per particle in a fixed order: contacts as i, as j, then walls
-#pragma omp parallel for schedule(static) if (np > par::kMinWork)
-    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(np); ++pi) {
-        const auto p = static_cast<std::size_t>(pi);
-        Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
-        const Real R = P.radius[p];
-        if (!istart_.empty() && p + 1 < istart_.size()) {
-            for (Index c = istart_[p]; c < istart_[p + 1]; ++c) {
-                const Index m = m_pp_[static_cast<std::size_t>(c)];
-                if (m < 0) continue;
-                const auto k = static_cast<std::size_t>(m);
+    // gather per particle in a fixed order: contacts as i, as j, then walls. The contacts as i
+    // are one run of the batch per particle (the batch is in candidate order, sorted by i):
+    // a sweep over the batch sums them, in the same order as a walk over the candidates would
+    fi_.resize(np);
+    if (rot) ti_.resize(np);
+#pragma omp parallel if (np > par::kMinWork)
+    {
+        const auto [p0, p1] = par::chunk(np, par::thread_id(), par::team_size());
+        std::size_t k = static_cast<std::size_t>(
+            std::lower_bound(A.i.begin(), A.i.begin() + static_cast<std::ptrdiff_t>(A.n),
+                             static_cast<Index>(p0)) -
+            A.i.begin());
+        for (std::size_t p = p0; p < p1; ++p) {
+            Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
+            const Real R = P.radius[p];
+            for (; k < A.n && static_cast<std::size_t>(A.i[k]) == p; ++k) {
                 F += A.fn[k] * A.normal[k] + A.ft[k];
                 if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) + A.tr[k];
             }
+            fi_[p] = F;
+            if (rot) ti_[p] = Tq;
+        }
+    }
+#pragma omp parallel for schedule(static) if (np > par::kMinWork)
+    for (std::ptrdiff_t pi = 0; pi < static_cast<std::ptrdiff_t>(np); ++pi) {
+        const auto p = static_cast<std::size_t>(pi);
+        Vec3 F = fi_[p], Tq = rot ? ti_[p] : Vec3::Zero();
+        const Real R = P.radius[p];
+        if (!istart_.empty() && p + 1 < istart_.size()) {
             for (Index q = jstart_[p]; q < jstart_[p + 1]; ++q) {
                 const Index m =
                     m_pp_[static_cast<std::size_t>(jlist_[static_cast<std::size_t>(q)])];

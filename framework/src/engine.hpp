@@ -113,6 +113,7 @@ private:
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
     std::vector<std::uint8_t> flag_;
     std::vector<Index> touch_idx_; // kinematics: the touching candidates of each chunk
+    std::vector<Vec3> fi_, ti_;    // assembly: force and torque of each particle's contacts as i
     std::vector<Vec3> wg_;
     std::vector<std::size_t> cnt_;
     std::vector<std::pair<std::size_t, std::size_t>> groups_;
