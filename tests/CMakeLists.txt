@@ -25,3 +25,4 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/lacey/test ${PROJECT_BIN
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/geometry/hsbr_agitator/test ${PROJECT_BINARY_DIR}/plugin-tests/hsbr_agitator)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/transport/test ${PROJECT_BINARY_DIR}/plugin-tests/transport)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/source/placement/test ${PROJECT_BINARY_DIR}/plugin-tests/placement)
+add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/geometry/mesh/test ${PROJECT_BINARY_DIR}/plugin-tests/mesh)

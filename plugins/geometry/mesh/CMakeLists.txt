@@ -1,0 +1,1 @@
+gmix_add_plugin(mesh src/mesh.cpp src/trimesh.cpp)

@@ -1,0 +1,138 @@
+// mesh: a static wall from an STL file (ASCII or binary), placed by a scale, a rotation and a
+// translation. Each patch (triangles meeting at less than the feature angle) is one element:
+// at most one contact per patch, and one contact where patches meet at a convex edge or corner.
+#include "trimesh.hpp"
+
+#include <gmix/plugin/plugin.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace {
+using namespace gmix;
+
+Eigen::Matrix3d rotation_xyz(const Vec3& deg) {
+    const Vec3 r = deg * std::numbers::pi / 180;
+    return (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+            Eigen::AngleAxisd(r.x(), Vec3::UnitX()))
+        .toRotationMatrix();
+}
+
+class MeshWall final : public Geometry {
+public:
+    explicit MeshWall(Params& p) {
+        const std::string f = p.get<std::string>(
+            "file", any(), "STL file (ASCII or binary), relative to the config file");
+        scale_ = p.get<Real>("scale", 1.0, gt(0),
+                             "factor from the file's units to m (e.g. 0.001 for a file in mm)");
+        rot_deg_ = p.get<Vec3>("rotation_deg", Vec3::Zero(), any(),
+                               "rotation about x, then y, then z (degrees), after scaling");
+        shift_ = p.get<Vec3>("translation", Vec3::Zero(), any(), "translation (m), applied last");
+        feature_ = p.get<Real>("feature_angle_deg", 30.0, in_range(0, 90),
+                               "neighbouring triangles whose normals differ by less than this "
+                               "form one patch, one contact element (degrees)");
+        if (p.describing()) return;
+        std::filesystem::path fp(f);
+        if (fp.is_relative() && p.file().find('<') == std::string::npos)
+            fp = std::filesystem::path(p.file()).parent_path() / fp;
+        try {
+            m_ = read_stl(fp.string());
+            const Eigen::Matrix3d R = rotation_xyz(rot_deg_);
+            for (Vec3& x : m_.v) x = R * (scale_ * x) + shift_;
+            Aabb box;
+            for (const Vec3& x : m_.v) box.expand(x);
+            const Real size = (box.hi - box.lo).norm();
+            m_.build(feature_, 1e-14 * size * size);
+        } catch (const ConfigError& e) {
+            p.fail_key("file", e.what());
+        }
+        for (const auto& b : m_.patch_box) {
+            box_.expand(b.lo);
+            box_.expand(b.hi);
+        }
+    }
+    Aabb bounds(Real) const override { return box_; }
+    int elements() const override { return static_cast<int>(m_.patches.size()); }
+    std::string element_name(int e) const override { return fmt::format("patch {}", e); }
+    bool element_bounds(int e, Aabb& b) const override {
+        b = m_.patch_box[static_cast<std::size_t>(e)];
+        return true;
+    }
+    void query(const SphereBatch& s, SurfaceHits& h) const override {
+        for (std::size_t k = 0; k < s.n; ++k) {
+            const auto e = static_cast<std::int32_t>(s.element[k]);
+            const Vec3& x = s.x[k];
+            Real best = kInf;
+            Closest c{};
+            std::int32_t tri = -1;
+            for (std::int32_t q : m_.patches[static_cast<std::size_t>(e)]) {
+                const auto& v = m_.t[static_cast<std::size_t>(q)];
+                const Closest cq = closest_on_triangle(x, m_.v[v[0]], m_.v[v[1]], m_.v[v[2]]);
+                const Real d2 = (x - cq.q).squaredNorm();
+                if (d2 < best) {
+                    best = d2;
+                    c = cq;
+                    tri = q;
+                }
+            }
+            h.velocity[k] = Vec3::Zero();
+            const Real d = std::sqrt(best);
+            // a contact at a feature shared with a patch that owns it: reported as just not
+            // touching, so the pair stays a candidate and takes over when ownership changes
+            h.distance[k] = c.region != 0 && owned_elsewhere(x, e, tri, c.region, best)
+                                ? std::max(d, s.radius[k])
+                                : d;
+            h.normal[k] = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+        }
+    }
+    bool surface_mesh(Mesh& out) const override {
+        out.vertices = m_.v;
+        out.triangles.assign(m_.t.begin(), m_.t.end());
+        return true;
+    }
+    std::string report() const override {
+        return fmt::format("mesh: {} triangles, {} vertices, {} patches (feature angle {} deg), "
+                           "{} open edges, {} edges with disagreeing normals; box ({:.4g}, "
+                           "{:.4g}, {:.4g})-({:.4g}, {:.4g}, {:.4g}) m",
+                           m_.t.size(), m_.v.size(), m_.patches.size(), feature_, m_.open_edges,
+                           m_.flipped_edges, box_.lo.x(), box_.lo.y(), box_.lo.z(), box_.hi.x(),
+                           box_.hi.y(), box_.hi.z());
+    }
+    const TriMesh& mesh() const { return m_; }
+
+private:
+    /// The closest point of patch e lies on an edge or vertex of triangle tri: the contact
+    /// belongs to another patch at that feature if that patch is nearer, or as near and lower.
+    bool owned_elsewhere(const Vec3& x, std::int32_t e, std::int32_t tri, int region,
+                         Real d2) const {
+        const auto& v = m_.t[static_cast<std::size_t>(tri)];
+        auto other = [&](std::int32_t o) {
+            if (o < 0 || m_.patch_of[static_cast<std::size_t>(o)] == e) return false;
+            const auto& w = m_.t[static_cast<std::size_t>(o)];
+            const Real d2o =
+                (x - closest_on_triangle(x, m_.v[w[0]], m_.v[w[1]], m_.v[w[2]]).q).squaredNorm();
+            const Real tol = 1e-9 * d2 + 1e-300;
+            if (d2o < d2 - tol) return true;
+            return d2o <= d2 + tol && m_.patch_of[static_cast<std::size_t>(o)] < e;
+        };
+        if (region <= 3) {
+            for (std::int32_t o : m_.at_vertex[static_cast<std::size_t>(v[region - 1])])
+                if (other(o)) return true;
+            return false;
+        }
+        return other(m_.nb[static_cast<std::size_t>(tri)][region - 4]);
+    }
+
+    TriMesh m_;
+    Aabb box_;
+    Real scale_ = 1, feature_ = 30;
+    Vec3 rot_deg_{0, 0, 0}, shift_{0, 0, 0};
+};
+} // namespace
+
+GMIX_PLUGIN("mesh", "0.1.0",
+            GMIX_GEOMETRY(MeshWall, "mesh",
+                          "static wall from an STL file: one contact per patch of triangles"))

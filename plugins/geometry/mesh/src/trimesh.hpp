@@ -1,0 +1,44 @@
+#pragma once
+// Triangle meshes for walls: STL reading, welding, topology, patches and the exact
+// sphere-triangle distance. A patch is a connected set of triangles whose neighbours meet at
+// less than the feature angle; each patch is one element of the geometry, so a particle has at
+// most one contact per patch, and a contact keeps its history while it slides across the
+// triangles of a patch.
+#include <gmix/core/types.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace gmix {
+
+/// Closest point on the triangle (a, b, c) to p and where it lies: 0 the face, 1-3 the vertex
+/// a, b, c, 4-6 the edge ab, bc, ca.
+struct Closest {
+    Vec3 q = Vec3::Zero();
+    int region = 0;
+};
+Closest closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+struct TriMesh {
+    std::vector<Vec3> v;                        // welded vertices (m)
+    std::vector<std::array<std::int32_t, 3>> t; // triangles, vertex indices
+    // topology (build())
+    std::vector<std::array<std::int32_t, 3>> nb; // triangle across edge 0 (v0v1), 1, 2; -1: open
+    std::vector<std::vector<std::int32_t>> at_vertex; // triangles around each vertex
+    std::vector<std::int32_t> patch_of;               // per triangle
+    std::vector<std::vector<std::int32_t>> patches;   // triangles of each patch
+    std::vector<Aabb> patch_box;
+    std::size_t open_edges = 0, flipped_edges = 0;
+
+    /// Topology and patches; throws ConfigError on degenerate triangles (area below
+    /// min_area) or edges shared by more than two triangles.
+    void build(Real feature_angle_deg, Real min_area);
+    Vec3 normal(std::size_t tri) const;
+};
+
+/// Reads an ASCII or binary STL file; vertices that are equal in the file are welded.
+/// Throws ConfigError naming the file (and the line, for ASCII).
+TriMesh read_stl(const std::string& path);
+
+} // namespace gmix

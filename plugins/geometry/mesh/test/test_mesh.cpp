@@ -1,0 +1,214 @@
+// The mesh wall: exact sphere-triangle distance, STL reading, patches and the one-contact rule,
+// and a sphere bouncing on a two-triangle floor exactly as on the analytic plane.
+#include "trimesh.hpp"
+
+#include <doctest/doctest.h>
+#include <gmix/plugin/registry.hpp>
+#include <gmix/testing/harness.hpp>
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <random>
+
+using namespace gmix;
+
+namespace {
+const std::filesystem::path kDir = std::filesystem::temp_directory_path() / "gmix_mesh_test";
+
+/// ASCII STL of the given triangles.
+std::string write_stl(const std::string& name, const Mesh& m) {
+    std::filesystem::create_directories(kDir);
+    const auto path = kDir / name;
+    std::ofstream o(path);
+    o << "solid test\n";
+    for (const auto& t : m.triangles) {
+        o << " facet normal 0 0 0\n  outer loop\n";
+        for (int c = 0; c < 3; ++c) {
+            const Vec3& v = m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(c)])];
+            o << fmt::format("   vertex {:.17g} {:.17g} {:.17g}\n", v.x(), v.y(), v.z());
+        }
+        o << "  endloop\n endfacet\n";
+    }
+    o << "endsolid test\n";
+    return path.string();
+}
+
+Mesh cube(Real a) { // [0, a]^3, outward normals
+    Mesh m;
+    std::array<Vec3, 8> c;
+    for (int k = 0; k < 8; ++k) c[k] = Vec3(k & 1 ? a : 0, k & 2 ? a : 0, k & 4 ? a : 0);
+    m.add_box(c);
+    return m;
+}
+
+struct Wall {
+    PluginRegistry reg;
+    ComponentPtr c;
+    Geometry* g = nullptr;
+    explicit Wall(const std::string& stl) {
+        reg.load(std::string(GMIX_TEST_PLUGIN_DIR) + "/libgmix_mesh.so");
+        Params p = Params::from_string(fmt::format("file: '{}'\n", stl));
+        c = reg.create(Kind::geometry, "mesh", p);
+        g = static_cast<Geometry*>(c.get());
+    }
+    /// Elements the sphere touches.
+    std::vector<int> touching(const Vec3& x, Real r) const {
+        std::vector<int> out;
+        for (int e = 0; e < g->elements(); ++e) {
+            Real d = 0;
+            Vec3 n, v;
+            Index el = e;
+            SphereBatch sb{1, &x, &r, &el};
+            SurfaceHits h{&d, &n, &v};
+            g->query(sb, h);
+            if (r - d > 0) out.push_back(e);
+        }
+        return out;
+    }
+};
+} // namespace
+
+TEST_CASE("closest point on a triangle: never farther than a dense sampling, and at most its "
+          "spacing nearer, in face, edge and vertex regions") {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    int regions[7] = {0, 0, 0, 0, 0, 0, 0};
+    for (int trial = 0; trial < 60; ++trial) {
+        const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+        const Vec3 p(2 * u(rng), 2 * u(rng), 2 * u(rng));
+        const Closest q = closest_on_triangle(p, a, b, c);
+        ++regions[q.region];
+        const int N = 300;
+        Real best = kInf;
+        for (int i = 0; i <= N; ++i)
+            for (int j = 0; i + j <= N; ++j) {
+                const Vec3 s = a + (b - a) * (Real(i) / N) + (c - a) * (Real(j) / N);
+                best = std::min(best, (p - s).norm());
+            }
+        const Real h = std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) / N;
+        const Real d = (p - q.q).norm();
+        CHECK(d <= best + 1e-12);
+        CHECK(d >= best - h);
+        // the point lies on the triangle: barycentric coordinates in [0, 1]
+        const Vec3 n = (b - a).cross(c - a);
+        CHECK(std::fabs((q.q - a).dot(n.normalized())) < 1e-12);
+    }
+    // every kind of region was exercised
+    CHECK(regions[0] > 0);
+    CHECK(regions[1] + regions[2] + regions[3] > 0);
+    CHECK(regions[4] + regions[5] + regions[6] > 0);
+}
+
+TEST_CASE("STL: ASCII and binary give the same welded mesh; bad files name the problem") {
+    const Mesh m = cube(0.01);
+    const std::string ascii = write_stl("cube.stl", m);
+    const TriMesh a = read_stl(ascii);
+    CHECK(a.t.size() == 12);
+    CHECK(a.v.size() == 8); // welded
+    {
+        std::ofstream o(kDir / "cube_bin.stl", std::ios::binary);
+        char header[80] = {};
+        o.write(header, 80);
+        const std::uint32_t n = 12;
+        o.write(reinterpret_cast<const char*>(&n), 4);
+        for (const auto& t : m.triangles) {
+            float f[12] = {};
+            for (int c = 0; c < 3; ++c)
+                for (int k = 0; k < 3; ++k)
+                    f[3 + 3 * c + k] = static_cast<float>(
+                        m.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(c)])][k]);
+            o.write(reinterpret_cast<const char*>(f), 48);
+            const std::uint16_t attr = 0;
+            o.write(reinterpret_cast<const char*>(&attr), 2);
+        }
+    }
+    const TriMesh b = read_stl((kDir / "cube_bin.stl").string());
+    CHECK(b.t.size() == 12);
+    CHECK(b.v.size() == 8);
+    TriMesh c = b;
+    c.build(30, 1e-20);
+    CHECK(c.patches.size() == 6);
+    CHECK(c.open_edges == 0);
+    CHECK(c.flipped_edges == 0);
+    // degenerate triangle
+    Mesh d = m;
+    d.triangles.push_back({0, 1, 1});
+    TriMesh dm = read_stl(write_stl("degenerate.stl", d));
+    CHECK_THROWS_WITH_AS(dm.build(30, 1e-20), doctest::Contains("degenerate"), ConfigError);
+    // an edge of three triangles
+    Mesh nm = m;
+    nm.vertices.emplace_back(0.005, 0.02, 0.02);
+    nm.triangles.push_back({0, 1, static_cast<std::int32_t>(nm.vertices.size() - 1)});
+    TriMesh nmm = read_stl(write_stl("nonmanifold.stl", nm));
+    CHECK_THROWS_WITH_AS(nmm.build(30, 1e-20), doctest::Contains("non-manifold"), ConfigError);
+    std::ofstream(kDir / "junk.stl") << "not a mesh\n";
+    CHECK_THROWS_WITH_AS(read_stl((kDir / "junk.stl").string()), doctest::Contains("neither"),
+                         ConfigError);
+}
+
+TEST_CASE("one contact per patch: a flat face of two triangles, a convex edge and corner of a "
+          "cube give one contact; an inner corner gives three") {
+    const Real a = 0.01, r = 0.001;
+    Wall w(write_stl("cube_w.stl", cube(a)));
+    REQUIRE(w.g->elements() == 6);
+    // on the top face, over the diagonal shared by its two triangles
+    CHECK(w.touching(Vec3(0.5 * a, 0.5 * a, a + 0.9 * r), r).size() == 1);
+    CHECK(w.touching(Vec3(0.3 * a, 0.3 * a, a + 0.9 * r), r).size() == 1);
+    // beyond the convex edge y = a, z = a, in its Voronoi region
+    const Real s = 0.9 * r / std::sqrt(2.0);
+    CHECK(w.touching(Vec3(0.5 * a, a + s, a + s), r).size() == 1);
+    // beyond the convex corner (a, a, a)
+    const Real t = 0.9 * r / std::sqrt(3.0);
+    CHECK(w.touching(Vec3(a + t, a + t, a + t), r).size() == 1);
+    // the normal of the edge contact points from the edge to the centre
+    {
+        const std::vector<int> e = w.touching(Vec3(0.5 * a, a + s, a + s), r);
+        const Vec3 x(0.5 * a, a + s, a + s);
+        Real d = 0;
+        Vec3 n, v;
+        Index el = e[0];
+        SphereBatch sb{1, &x, &r, &el};
+        SurfaceHits h{&d, &n, &v};
+        w.g->query(sb, h);
+        CHECK(d == doctest::Approx(0.9 * r));
+        CHECK(n.y() == doctest::Approx(1 / std::sqrt(2.0)));
+        CHECK(n.z() == doctest::Approx(1 / std::sqrt(2.0)));
+    }
+    // inside the cube, in the corner at the origin, touching three faces
+    CHECK(w.touching(Vec3(0.9 * r, 0.9 * r, 0.9 * r), r).size() == 3);
+    // inside, touching the floor only
+    CHECK(w.touching(Vec3(0.5 * a, 0.5 * a, 0.9 * r), r).size() == 1);
+}
+
+TEST_CASE("a sphere bouncing on a floor of two triangles, on their shared diagonal, moves "
+          "exactly as on the analytic plane") {
+    Mesh floor;
+    const Real L = 0.05;
+    floor.vertices = {Vec3(-L, -L, 0), Vec3(L, -L, 0), Vec3(L, L, 0), Vec3(-L, L, 0)};
+    floor.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const std::string stl = write_stl("floor.stl", floor);
+    auto run = [&](const std::string& geometry) {
+        const std::string yaml = fmt::format(R"(
+time: {{dt: 1.0e-6, end: 0.01}}
+gravity: [0, 0, -9.81]
+species: [{{name: s, density: 2500}}]
+particles:
+  - {{species: s, placement: explicit, radius: 0.001, positions: [[0.002, 0.002, 0.0015]],
+     velocities: [[0, 0, -0.3]]}}
+contact:
+  - {{model: hertz, E: 1.0e9, nu: 0.3, restitution: 0.6}}
+geometry:
+  - {}
+)",
+                                             geometry);
+        testing::Harness h(yaml);
+        h.scene->advance(10000);
+        return std::pair{h.particles().x[0], h.particles().v[0]};
+    };
+    const auto [xp, vp] = run("{model: plane, point: [0, 0, 0], normal: [0, 0, 1]}");
+    const auto [xm, vm] = run(fmt::format("{{model: mesh, file: '{}'}}", stl));
+    CHECK(vp.z() > 0); // it bounced
+    CHECK((xm - xp).norm() <= 1e-12 * xp.norm());
+    CHECK((vm - vp).norm() <= 1e-9 * vp.norm());
+}
