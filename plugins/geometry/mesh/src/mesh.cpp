@@ -1,8 +1,10 @@
-// mesh: a static wall from an STL file (ASCII or binary), placed by a scale, a rotation and a
-// translation. Each patch (triangles meeting at less than the feature angle) is one element:
-// at most one contact per patch, and one contact where patches meet at a convex edge or corner.
+// mesh: a wall from an STL file (ASCII or binary), placed by a scale, a rotation and a
+// translation, static or rotating about an axis. Each patch (triangles meeting at less than the
+// feature angle) is one element: at most one contact per patch, and one contact where patches
+// meet at a convex edge or corner.
 #include "trimesh.hpp"
 
+#include <gmix/geometry/motion.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -34,6 +36,9 @@ public:
         feature_ = p.get<Real>("feature_angle_deg", 30.0, in_range(0, 90),
                                "neighbouring triangles whose normals differ by less than this "
                                "form one patch, one contact element (degrees)");
+        motion_ = Rotation::parse(p.child(
+            "motion", "prescribed rotation: {axis, point, rpm} or {axis, point, rpm_schedule: "
+                      "{t, rpm}}; the mesh as placed is its pose at t = 0"));
         if (p.describing()) return;
         std::filesystem::path fp(f);
         if (fp.is_relative() && p.file().find('<') == std::string::npos)
@@ -53,18 +58,54 @@ public:
             box_.expand(b.lo);
             box_.expand(b.hi);
         }
+        for (const Vec3& x : m_.v) {
+            const Vec3 r = x - motion_.point();
+            reach_ = std::max(reach_, r.norm());
+            arm_ = std::max(arm_, r.cross(motion_.axis()).norm());
+        }
+        pose_ = motion_.at(0);
     }
-    Aabb bounds(Real) const override { return box_; }
+    void advance(Real t, Real dt) override {
+        t_ = t + dt;
+        if (motion_.active()) pose_ = motion_.at(t_);
+    }
+    void save_state(StateWriter& w) const override { w.put_real("t", t_); }
+    void load_state(const StateReader& r) override {
+        t_ = r.real("t");
+        pose_ = motion_.at(t_);
+    }
+    Real max_surface_speed() const override { return motion_.max_speed() * arm_; }
+    Vec3 angular_velocity() const override { return pose_.omega; }
+    Aabb bounds(Real) const override {
+        if (!motion_.active()) return box_;
+        Aabb b; // every pose lies within the reach of the axis point
+        b.expand(motion_.point() - Vec3::Constant(reach_));
+        b.expand(motion_.point() + Vec3::Constant(reach_));
+        return b;
+    }
     int elements() const override { return static_cast<int>(m_.patches.size()); }
     std::string element_name(int e) const override { return fmt::format("patch {}", e); }
     bool element_bounds(int e, Aabb& b) const override {
-        b = m_.patch_box[static_cast<std::size_t>(e)];
+        const Aabb& body = m_.patch_box[static_cast<std::size_t>(e)];
+        if (!motion_.active()) {
+            b = body;
+            return true;
+        }
+        b = Aabb{}; // the corners of the body box in the current pose
+        for (int c = 0; c < 8; ++c)
+            b.expand(
+                to_world(Vec3(c & 1 ? body.hi.x() : body.lo.x(), c & 2 ? body.hi.y() : body.lo.y(),
+                              c & 4 ? body.hi.z() : body.lo.z())));
         return true;
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         for (std::size_t k = 0; k < s.n; ++k) {
             const auto e = static_cast<std::int32_t>(s.element[k]);
-            const Vec3& x = s.x[k];
+            // in the body frame (the mesh as placed at t = 0)
+            const Vec3 x =
+                motion_.active()
+                    ? Vec3(motion_.point() + pose_.R.transpose() * (s.x[k] - motion_.point()))
+                    : s.x[k];
             Real best = kInf;
             Closest c{};
             std::int32_t tri = -1;
@@ -78,18 +119,25 @@ public:
                     tri = q;
                 }
             }
-            h.velocity[k] = Vec3::Zero();
             const Real d = std::sqrt(best);
             // a contact at a feature shared with a patch that owns it: reported as just not
             // touching, so the pair stays a candidate and takes over when ownership changes
             h.distance[k] = c.region != 0 && owned_elsewhere(x, e, tri, c.region, best)
                                 ? std::max(d, s.radius[k])
                                 : d;
-            h.normal[k] = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+            const Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+            if (motion_.active()) {
+                h.normal[k] = pose_.R * nb;
+                h.velocity[k] = pose_.omega.cross(pose_.R * (c.q - motion_.point()));
+            } else {
+                h.normal[k] = nb;
+                h.velocity[k] = Vec3::Zero();
+            }
         }
     }
     bool surface_mesh(Mesh& out) const override {
-        out.vertices = m_.v;
+        out.vertices.resize(m_.v.size());
+        for (std::size_t k = 0; k < m_.v.size(); ++k) out.vertices[k] = to_world(m_.v[k]);
         out.triangles.assign(m_.t.begin(), m_.t.end());
         return true;
     }
@@ -99,11 +147,22 @@ public:
                            "{:.4g}, {:.4g})-({:.4g}, {:.4g}, {:.4g}) m",
                            m_.t.size(), m_.v.size(), m_.patches.size(), feature_, m_.open_edges,
                            m_.flipped_edges, box_.lo.x(), box_.lo.y(), box_.lo.z(), box_.hi.x(),
-                           box_.hi.y(), box_.hi.z());
+                           box_.hi.y(), box_.hi.z()) +
+               (motion_.active()
+                    ? fmt::format("; rotating about ({:.4g}, {:.4g}, {:.4g}) through ({:.4g}, "
+                                  "{:.4g}, {:.4g}) m, up to {:.4g} rad/s, fastest surface point "
+                                  "{:.4g} m/s",
+                                  motion_.axis().x(), motion_.axis().y(), motion_.axis().z(),
+                                  motion_.point().x(), motion_.point().y(), motion_.point().z(),
+                                  motion_.max_speed(), max_surface_speed())
+                    : "");
     }
     const TriMesh& mesh() const { return m_; }
 
 private:
+    Vec3 to_world(const Vec3& body) const {
+        return motion_.active() ? Vec3(motion_.point() + pose_.R * (body - motion_.point())) : body;
+    }
     /// The closest point of patch e lies on an edge or vertex of triangle tri: the contact
     /// belongs to another patch at that feature if that patch is nearer, or as near and lower.
     bool owned_elsewhere(const Vec3& x, std::int32_t e, std::int32_t tri, int region,
@@ -128,11 +187,15 @@ private:
 
     TriMesh m_;
     Aabb box_;
+    Rotation motion_;
+    Rotation::Pose pose_;
+    Real t_ = 0, reach_ = 0, arm_ = 0;
     Real scale_ = 1, feature_ = 30;
     Vec3 rot_deg_{0, 0, 0}, shift_{0, 0, 0};
 };
 } // namespace
 
-GMIX_PLUGIN("mesh", "0.1.0",
-            GMIX_GEOMETRY(MeshWall, "mesh",
-                          "static wall from an STL file: one contact per patch of triangles"))
+GMIX_PLUGIN(
+    "mesh", "0.1.0",
+    GMIX_GEOMETRY(MeshWall, "mesh",
+                  "wall from an STL file, static or rotating: one contact per patch of triangles"))

@@ -2,6 +2,8 @@
 // and a sphere bouncing on a two-triangle floor exactly as on the analytic plane.
 #include "trimesh.hpp"
 
+#include <gmix/geometry/motion.hpp>
+
 #include <doctest/doctest.h>
 #include <gmix/plugin/registry.hpp>
 #include <gmix/testing/harness.hpp>
@@ -9,6 +11,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 using namespace gmix;
@@ -46,9 +49,9 @@ struct Wall {
     PluginRegistry reg;
     ComponentPtr c;
     Geometry* g = nullptr;
-    explicit Wall(const std::string& stl) {
+    explicit Wall(const std::string& stl, const std::string& extra = "") {
         reg.load(std::string(GMIX_TEST_PLUGIN_DIR) + "/libgmix_mesh.so");
-        Params p = Params::from_string(fmt::format("file: '{}'\n", stl));
+        Params p = Params::from_string(fmt::format("file: '{}'\n{}", stl, extra));
         c = reg.create(Kind::geometry, "mesh", p);
         g = static_cast<Geometry*>(c.get());
     }
@@ -211,4 +214,61 @@ geometry:
     CHECK(vp.z() > 0); // it bounced
     CHECK((xm - xp).norm() <= 1e-12 * xp.norm());
     CHECK((vm - vp).norm() <= 1e-9 * vp.norm());
+}
+
+TEST_CASE("rotation schedule: the angle is the exact integral of a piecewise-linear speed") {
+    Params p =
+        Params::from_string("axis: [0, 0, 2]\nrpm_schedule: {t: [0, 1, 3], rpm: [0, 60, 60]}\n");
+    const Rotation r = Rotation::parse(p);
+    const Real pi = std::numbers::pi;
+    // omega = 2 pi t rad/s up to t = 1, then 2 pi: angle pi t^2, then pi + 2 pi (t - 1)
+    CHECK(r.speed(0.5) == doctest::Approx(pi));
+    CHECK(r.angle(0.5) == doctest::Approx(pi / 4));
+    CHECK(r.angle(2.0) == doctest::Approx(3 * pi));
+    CHECK(r.angle(5.0) == doctest::Approx(9 * pi)); // constant after the last point
+    CHECK(r.at(2.0).omega.z() == doctest::Approx(2 * pi));
+    CHECK(r.at(2.0).omega.x() == 0.0);
+    Params bad = Params::from_string("rpm_schedule: {t: [0, 0], rpm: [0, 60]}\n");
+    CHECK_THROWS_WITH_AS(Rotation::parse(bad), doctest::Contains("the times must increase"),
+                         ConfigError);
+}
+
+TEST_CASE("a rotating mesh: at time t it is the static mesh turned by the scheduled angle, and "
+          "the wall velocity at the contact is omega x r") {
+    const Real a = 0.01, r = 0.001;
+    Mesh centred = cube(a); // x and y in [-a/2, a/2]: the axis z passes through its centre
+    for (Vec3& v : centred.vertices) v -= Vec3(0.5 * a, 0.5 * a, 0);
+    const std::string stl = write_stl("cube_rot.stl", centred);
+    Wall w(stl, "motion: {axis: [0, 0, 1], point: [0, 0, 0], "
+                "rpm_schedule: {t: [0, 0.5], rpm: [0, 30]}}\n");
+    const Real t = 0.8;
+    w.g->advance(t - 1e-4, 1e-4);
+    // angle at 0.8 s: ramp to pi rad/s over 0.5 s (pi/4 rad), then 0.3 s at pi rad/s
+    const Real angle = std::numbers::pi / 4 + 0.3 * std::numbers::pi;
+    Wall s(stl, fmt::format("rotation_deg: [0, 0, {:.17g}]\n", angle * 180 / std::numbers::pi));
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<Real> u(-0.012, 0.012);
+    int touching = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec3 x(u(rng), u(rng), 0.005 + u(rng));
+        for (int e = 0; e < 6; ++e) {
+            Real dr = 0, ds = 0;
+            Vec3 nr, ns, vr, vs;
+            Index el = e;
+            SphereBatch sb{1, &x, &r, &el};
+            SurfaceHits hr{&dr, &nr, &vr}, hs{&ds, &ns, &vs};
+            w.g->query(sb, hr);
+            s.g->query(sb, hs);
+            CHECK(dr == doctest::Approx(ds).epsilon(1e-9).scale(a));
+            if (ds < 0.5 * a) CHECK((nr - ns).norm() < 1e-6);
+            if (dr < r) {
+                ++touching;
+                const Vec3 q = x - dr * nr; // the contact point on the wall
+                const Vec3 expect = Vec3(0, 0, std::numbers::pi).cross(q);
+                CHECK((vr - expect).norm() < 1e-9);
+            }
+        }
+    }
+    CHECK(touching > 0);
+    CHECK(w.g->max_surface_speed() == doctest::Approx(std::numbers::pi * std::hypot(0.005, 0.005)));
 }
