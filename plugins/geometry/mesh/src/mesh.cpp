@@ -106,19 +106,10 @@ public:
                 motion_.active()
                     ? Vec3(motion_.point() + pose_.R.transpose() * (s.x[k] - motion_.point()))
                     : s.x[k];
-            Real best = kInf;
-            Closest c{};
-            std::int32_t tri = -1;
-            for (std::int32_t q : m_.patches[static_cast<std::size_t>(e)]) {
-                const auto& v = m_.t[static_cast<std::size_t>(q)];
-                const Closest cq = closest_on_triangle(x, m_.v[v[0]], m_.v[v[1]], m_.v[v[2]]);
-                const Real d2 = (x - cq.q).squaredNorm();
-                if (d2 < best) {
-                    best = d2;
-                    c = cq;
-                    tri = q;
-                }
-            }
+            const TriMesh::Nearest nn = m_.nearest(static_cast<std::size_t>(e), x);
+            const Real best = nn.d2;
+            const Closest& c = nn.c;
+            const std::int32_t tri = nn.tri;
             const Real d = std::sqrt(best);
             // a contact at a feature shared with a patch that owns it: reported as just not
             // touching, so the pair stays a candidate and takes over when ownership changes

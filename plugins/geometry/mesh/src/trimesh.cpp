@@ -112,6 +112,98 @@ void TriMesh::build(Real feature_angle_deg, Real min_area) {
     for (std::size_t p = 0; p < patches.size(); ++p)
         for (std::int32_t k : patches[p])
             for (int e = 0; e < 3; ++e) patch_box[p].expand(v[t[k][e]]);
+    build_trees();
+}
+
+namespace {
+Real box_distance2(const Aabb& b, const Vec3& x) {
+    const Vec3 d = (b.lo - x).cwiseMax(x - b.hi).cwiseMax(Vec3::Zero());
+    return d.squaredNorm();
+}
+} // namespace
+
+void TriMesh::build_trees() {
+    trees.assign(patches.size(), {});
+    tree_tris.assign(patches.size(), {});
+    for (std::size_t p = 0; p < patches.size(); ++p) {
+        std::vector<std::int32_t>& tris = tree_tris[p];
+        tris = patches[p];
+        std::vector<Node>& nodes = trees[p];
+        auto centre = [&](std::int32_t k) { return (v[t[k][0]] + v[t[k][1]] + v[t[k][2]]) / 3; };
+        // iterative median split on the longest axis of the centres
+        struct Job {
+            std::int32_t node, first, count;
+        };
+        nodes.push_back({});
+        std::vector<Job> jobs{{0, 0, static_cast<std::int32_t>(tris.size())}};
+        while (!jobs.empty()) {
+            const Job j = jobs.back();
+            jobs.pop_back();
+            Aabb box, cbox;
+            for (std::int32_t q = j.first; q < j.first + j.count; ++q) {
+                for (int c = 0; c < 3; ++c) box.expand(v[t[tris[q]][c]]);
+                cbox.expand(centre(tris[q]));
+            }
+            nodes[j.node].box = box;
+            if (j.count <= 8) {
+                nodes[j.node].first = j.first;
+                nodes[j.node].count = j.count;
+                continue;
+            }
+            const Vec3 ext = cbox.hi - cbox.lo;
+            int axis = 0;
+            if (ext[1] > ext[axis]) axis = 1;
+            if (ext[2] > ext[axis]) axis = 2;
+            const std::int32_t half = j.count / 2;
+            std::nth_element(tris.begin() + j.first, tris.begin() + j.first + half,
+                             tris.begin() + j.first + j.count, [&](std::int32_t a, std::int32_t b) {
+                                 const Real ca = centre(a)[axis], cb = centre(b)[axis];
+                                 return ca < cb || (ca == cb && a < b);
+                             });
+            const auto l = static_cast<std::int32_t>(nodes.size());
+            nodes.push_back({});
+            nodes.push_back({});
+            nodes[j.node].left = l;
+            nodes[j.node].right = l + 1;
+            jobs.push_back({l, j.first, half});
+            jobs.push_back({l + 1, j.first + half, j.count - half});
+        }
+    }
+}
+
+TriMesh::Nearest TriMesh::nearest(std::size_t e, const Vec3& x) const {
+    Nearest best;
+    const std::vector<Node>& nodes = trees[e];
+    const std::vector<std::int32_t>& tris = tree_tris[e];
+    std::int32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& n = nodes[static_cast<std::size_t>(stack[--top])];
+        if (box_distance2(n.box, x) > best.d2) continue; // ties may still hold a lower index
+        if (n.left < 0) {
+            for (std::int32_t q = n.first; q < n.first + n.count; ++q) {
+                const std::int32_t k = tris[static_cast<std::size_t>(q)];
+                const auto& w = t[static_cast<std::size_t>(k)];
+                const Closest c = closest_on_triangle(x, v[w[0]], v[w[1]], v[w[2]]);
+                const Real d2 = (x - c.q).squaredNorm();
+                if (d2 < best.d2 || (d2 == best.d2 && k < best.tri)) best = {k, c, d2};
+            }
+            continue;
+        }
+        // nearer child last, so it is searched first
+        const Real dl = box_distance2(nodes[static_cast<std::size_t>(n.left)].box, x),
+                   dr = box_distance2(nodes[static_cast<std::size_t>(n.right)].box, x);
+        if (top + 2 > 64) throw RuntimeError("mesh: box tree deeper than 64 levels");
+        if (dl < dr) {
+            stack[top++] = n.right;
+            stack[top++] = n.left;
+        } else {
+            stack[top++] = n.left;
+            stack[top++] = n.right;
+        }
+    }
+    return best;
 }
 
 namespace {

@@ -30,11 +30,32 @@ struct TriMesh {
     std::vector<std::vector<std::int32_t>> patches;   // triangles of each patch
     std::vector<Aabb> patch_box;
     std::size_t open_edges = 0, flipped_edges = 0;
+    /// A bounding-box tree over the triangles of each patch (leaves of a few triangles).
+    struct Node {
+        Aabb box;
+        std::int32_t left = -1, right = -1; // children; -1: a leaf
+        std::int32_t first = 0, count = 0;  // leaf: tree_tris[first, first + count)
+    };
+    std::vector<std::vector<Node>> trees;
+    std::vector<std::vector<std::int32_t>> tree_tris;
+
+    /// The nearest point of patch e to x: its triangle (the lowest index among exact ties, as a
+    /// scan of the patch in index order would find), the point and where it lies, the squared
+    /// distance.
+    struct Nearest {
+        std::int32_t tri = -1;
+        Closest c;
+        Real d2 = kInf;
+    };
+    Nearest nearest(std::size_t e, const Vec3& x) const;
 
     /// Topology and patches; throws ConfigError on degenerate triangles (area below
     /// min_area) or edges shared by more than two triangles.
     void build(Real feature_angle_deg, Real min_area);
     Vec3 normal(std::size_t tri) const;
+
+private:
+    void build_trees();
 };
 
 /// Reads an ASCII or binary STL file; vertices that are equal in the file are welded.

@@ -272,3 +272,31 @@ TEST_CASE("a rotating mesh: at time t it is the static mesh turned by the schedu
     CHECK(touching > 0);
     CHECK(w.g->max_surface_speed() == doctest::Approx(std::numbers::pi * std::hypot(0.005, 0.005)));
 }
+
+TEST_CASE("the box tree of a patch finds exactly the triangle and distance a full scan finds") {
+    Mesh cyl;
+    cyl.add_cylinder(0.05, 0, 0.1, 400, false); // 800 facets, one patch
+    TriMesh m = read_stl(write_stl("cylinder.stl", cyl));
+    m.build(30, 1e-20);
+    REQUIRE(m.patches.size() == 1);
+    REQUIRE(m.trees[0].size() > 100);
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<Real> u(-0.07, 0.07), uz(-0.02, 0.12);
+    for (int trial = 0; trial < 300; ++trial) {
+        const Vec3 x(u(rng), u(rng), uz(rng));
+        const TriMesh::Nearest n = m.nearest(0, x);
+        Real best = kInf;
+        std::int32_t tri = -1;
+        for (std::int32_t k : m.patches[0]) {
+            const auto& w = m.t[static_cast<std::size_t>(k)];
+            const Real d2 =
+                (x - closest_on_triangle(x, m.v[w[0]], m.v[w[1]], m.v[w[2]]).q).squaredNorm();
+            if (d2 < best) {
+                best = d2;
+                tri = k;
+            }
+        }
+        CHECK(n.tri == tri);
+        CHECK(n.d2 == best);
+    }
+}
