@@ -10,7 +10,7 @@ add_subdirectory(geometry/cylinder_shell)
 add_subdirectory(geometry/hsbr_agitator)
 add_subdirectory(observer/power_draw)
 add_subdirectory(observer/packing_fraction)
-add_subdirectory(observer/h5md_writer)
+add_subdirectory(io/h5md)
 add_subdirectory(geometry/mesh)
 add_subdirectory(source/placement)
 # The fit library and the observers that fit (Ceres); GMIX_FIT=OFF builds the rest without it.

@@ -42,11 +42,13 @@ commands:
                       (default out/<config name>): results.h5, resolved.yaml. --restart
                       continues a run from its checkpoint (bitwise exact); --stop-at writes a
                       checkpoint after STEP and stops. SIGINT/SIGTERM write one and stop.
-  analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR] [--until T] [--set key.path=value]...
+  analyze TRAJECTORY --config ANALYSIS.yaml [--out DIR] [--until T] [--reader NAME]
+          [--set key.path=value]...
                       run the observers of ANALYSIS.yaml (species:, geometry:, observers:) on
-                      the frames of a trajectory written by h5md_writer; results.h5 in DIR
-                      (default out/<analysis name>) as a run would write them; --until T
-                      uses only the frames at t <= T s (a shorter run from the same frames)
+                      the frames of a trajectory (default reader h5md: what h5md_writer
+                      writes; gmix plugins lists the readers); results.h5 in DIR (default
+                      out/<analysis name>) as a run would write them; --until T uses only the
+                      frames at t <= T s (a shorter run from the same frames)
   plot RESULTS.h5 [--trajectory TRAJECTORY.h5] [--out DIR] [--times t1,t2,...]
                       pictures: bed snapshots coloured by the axial and radial labels and a
                       one-page report with every observer's plot (Python + matplotlib)
@@ -80,7 +82,7 @@ struct Cli {
     std::string out;
     int threads = 0;
     bool markdown = false;
-    std::string restart, analysis, write_config;
+    std::string restart, analysis, write_config, reader = "h5md";
     double until = INFINITY;
     bool restart_force = false;
     std::int64_t stop_at = -1;
@@ -199,9 +201,14 @@ struct CommandLine {
             "analyze", "run the observers of --config on the frames of a trajectory written by "
                        "h5md_writer; results.h5 as a run would write them");
         analyze->alias("analyse");
-        analyze->add_option("trajectory", cli.config, "H5MD trajectory")
+        analyze->add_option("trajectory", cli.config, "trajectory file (H5MD by default)")
             ->required()
-            ->type_name("TRAJECTORY.h5");
+            ->type_name("TRAJECTORY");
+        analyze
+            ->add_option("--reader", cli.reader,
+                         "trajectory reader plugin (default h5md; gmix plugins lists them)")
+            ->type_name("NAME")
+            ->check(non_empty("--reader"));
         analyze
             ->add_option("--config", cli.analysis, "analysis config (species, geometry, observers)")
             ->required()
@@ -357,7 +364,8 @@ int cmd_plugins() {
     PluginRegistry reg;
     load_plugins(reg);
     fmt::print("{:<11} {:<24} {:<8} {}\n", "kind", "name", "version", "summary");
-    for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer, Kind::source})
+    for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer, Kind::source,
+                   Kind::reader})
         for (const auto& c : reg.components())
             if (c.kind == k)
                 fmt::print("{:<11} {:<24} {:<8} {}\n{:<45}file: {}\n", kind_name(c.kind), c.name,
@@ -535,12 +543,13 @@ int cmd_run(const Cli& cli, bool check_only) {
 
 int cmd_analyze(const Cli& cli) {
     if (cli.config.empty() || cli.analysis.empty())
-        throw ConfigError("usage: gmix analyze TRAJECTORY.h5 --config ANALYSIS.yaml [--out DIR]");
-    TrajectoryReader traj(cli.config);
+        throw ConfigError("usage: gmix analyze TRAJECTORY --config ANALYSIS.yaml [--out DIR]");
     Params root = Params::from_file(cli.analysis);
     for (const auto& s : cli.sets) root.set_override(s);
     PluginRegistry reg;
     load_plugins(reg);
+    const TrajectoryPtr tp = open_trajectory(reg, cli.reader, cli.config);
+    const TrajectoryReader& traj = *tp;
     BuildOptions opt;
     opt.threads = cli.threads;
     opt.offline = &traj;

@@ -27,6 +27,8 @@ const char* kind_name(Kind k) {
         return "observer";
     case Kind::source:
         return "source";
+    case Kind::reader:
+        return "reader";
     }
     return "?";
 }
@@ -141,7 +143,7 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
                                       path, d->n_components));
     for (std::uint32_t k = 0; k < d->n_components; ++k) {
         const gmix_component_desc& c = d->components[k];
-        if (c.kind < 1 || c.kind > 5 || !c.name || !c.create || !c.destroy)
+        if (c.kind < 1 || c.kind > 6 || !c.name || !c.create || !c.destroy)
             throw PluginError(
                 fmt::format("not a gmix plugin: '{}' component {} is malformed", path, k));
         ComponentInfo info{static_cast<Kind>(c.kind),

@@ -38,7 +38,7 @@ bad stop_at_huge 2 '--stop-at expects a step number' run {base} --out {tmp}/o --
 bad threads_empty 2 '--threads expects a positive integer' check {base} --threads ''
 bad until_negative 2 '--until expects a time in s' analyze {tmp}/t.h5 --config {base} --until -1
 bad until_nan 2 '--until expects a time in s' analyze {tmp}/t.h5 --config {base} --until nan
-bad analyze_without_config 2 'usage: gmix analyze TRAJECTORY.h5 --config ANALYSIS.yaml' analyze {tmp}/t.h5
+bad analyze_without_config 2 'usage: gmix analyze TRAJECTORY --config ANALYSIS.yaml' analyze {tmp}/t.h5
 bad describe_extra_argument 2 "unexpected argument 'extra' for gmix describe" describe hertz extra
 bad plugins_extra_argument 2 "unexpected argument 'extra' for gmix plugins" plugins extra
 bad version_extra_argument 2 "unexpected argument 'extra' for gmix version" version extra
@@ -401,6 +401,9 @@ analyze traj_time_backwards 'frame times must increase; frame 2'
 analyze traj_step_overflow 'frame step numbers must be >= 0 and increase; frame 0 has step -9223372036854775808'
 analyze traj_short_radius 'has shape [11, 789], expected [11 frames, 790 particles]'
 analyze traj_zero_radius 'radius 0 m (file damaged?)'
+analyze traj_duplicate_id 'particle id 0 appears twice (file damaged?)'
+analyze traj_two_groups "holds the particle groups large, small and none is 'all'"
+bad analyze_unknown_reader 2 "--reader: no trajectory reader 'lammps_dump'; valid readers: h5md" analyze "$ck/trajectory.h5" --config {files}/analysis.yaml --reader lammps_dump --out {tmp}/a
 bad analyze_with_run_config 2 "offline analysis takes the times of the trajectory's frames" analyze "$ck/trajectory.h5" --config {base} --out {tmp}/a
 
 # ---- resource bombs and plugin files ----------------------------------------------------------

@@ -52,5 +52,8 @@ damaged(traj, "traj_step_overflow",
 damaged(traj, "traj_short_radius", lambda f: replace(f, f"{A}/radius/value",
                                                      f[f"{A}/radius/value"][:, :-1]))
 damaged(traj, "traj_no_particles", lambda f: f.__delitem__("particles"))
+damaged(traj, "traj_duplicate_id", lambda f: f[f"{A}/id/value"].__setitem__((3, 1), 0))
+damaged(traj, "traj_two_groups", lambda f: f.copy(f"{A}", "particles/large") or
+        f.move(f"{A}", "particles/small"))
 damaged(traj, "traj_zero_radius", lambda f: f[f"{A}/radius/value"].__setitem__(
     (f[f"{A}/radius/value"].shape[0] - 1, 0), 0.0))

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string tr = fuzz::copy_of(seed + "/trajectory.h5", "trajectory.h5");
     fuzz::h5_mutate(tr, data, size);
     try {
-        TrajectoryReader traj(tr);
+        const TrajectoryPtr tp = open_trajectory(fuzz::registry(), "h5md", tr);
+        const TrajectoryReader& traj = *tp;
         TrajectoryFrame fr;
         for (std::size_t k = 0; k < traj.frames(); ++k) traj.read(k, fr);
         Params an = Params::from_file(std::string(GMIX_SOURCE_DIR) +

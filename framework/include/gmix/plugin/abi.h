@@ -3,7 +3,7 @@
 #define GMIX_PLUGIN_ABI_H
 #include <stdint.h>
 
-#define GMIX_ABI_VERSION 4u
+#define GMIX_ABI_VERSION 5u
 #define GMIX_PLUGIN_ENTRY_SYMBOL "gmix_plugin_entry"
 
 #ifdef __cplusplus
@@ -15,7 +15,8 @@ enum gmix_kind {
     GMIX_KIND_GEOMETRY = 2,
     GMIX_KIND_INTEGRATOR = 3,
     GMIX_KIND_OBSERVER = 4,
-    GMIX_KIND_SOURCE = 5
+    GMIX_KIND_SOURCE = 5,
+    GMIX_KIND_READER = 6
 };
 
 typedef struct gmix_component_desc {

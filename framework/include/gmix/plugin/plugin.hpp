@@ -7,6 +7,7 @@
 //               GMIX_OBSERVER(MyObserver, "my_observer", "What it measures"));
 //
 // The constructor reads its keys from Params; unknown keys are reported by the kernel afterwards.
+#include <gmix/io/trajectory.hpp>
 #include <gmix/plugin/abi.h>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/component.hpp>
@@ -47,6 +48,8 @@ constexpr bool check_kind() {
     GMIX_COMPONENT_(GMIX_KIND_OBSERVER, ::gmix::Observer, TYPE, NAME, 0u, SUMMARY)
 #define GMIX_SOURCE(TYPE, NAME, SUMMARY)                                                           \
     GMIX_COMPONENT_(GMIX_KIND_SOURCE, ::gmix::Source, TYPE, NAME, 0u, SUMMARY)
+#define GMIX_READER(TYPE, NAME, SUMMARY)                                                           \
+    GMIX_COMPONENT_(GMIX_KIND_READER, ::gmix::TrajectoryReader, TYPE, NAME, 0u, SUMMARY)
 
 #define GMIX_PLUGIN(NAME, VERSION, ...)                                                            \
     namespace {                                                                                    \

@@ -19,7 +19,7 @@ namespace gmix {
 class SceneView;
 class ResultSink;
 
-enum class Kind { contact = 1, geometry = 2, integrator = 3, observer = 4, source = 5 };
+enum class Kind { contact = 1, geometry = 2, integrator = 3, observer = 4, source = 5, reader = 6 };
 GMIX_API const char* kind_name(Kind k);
 
 /// What a component needs; resolve() merges these and allocates exactly that.

@@ -2,7 +2,9 @@
 // flushed after every frame, with an XDMF sidecar so that ParaView opens them as a time series.
 // Rows are particles in order of id (a particle keeps its row), so a frame can be read without
 // the id column; rows of particles not yet inserted hold NaN (and id -1).
-#include "../../common/split_labels.hpp"
+#include "../../../observer/common/split_labels.hpp"
+#include "layout.hpp"
+#include "reader.hpp"
 
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
@@ -21,15 +23,10 @@
 namespace {
 using namespace gmix;
 
-const std::vector<std::string> kFields{
-    "position", "velocity", "angular_velocity", "force", "radius", "species", "id", "labels"};
-
-bool is_int_field(const std::string& f) {
-    return f == "species" || f == "id" || f == "label_axial" || f == "label_radial";
-}
-bool is_scalar_field(const std::string& f) {
-    return f == "radius" || is_int_field(f);
-}
+using h5md::is_int_field;
+using h5md::is_scalar_field;
+using h5md::kFields;
+using h5md::str_attr;
 
 /// One time-dependent H5MD element: step, time and value datasets that grow by one frame.
 struct Series {
@@ -593,16 +590,6 @@ private:
                 fmt::format("{}: cannot write frame {} to '{}' (disk full?)", where_, k, tmp_));
         ++se.frames;
     }
-    static void str_attr(hid_t obj, const char* key, const std::string& v) {
-        hid_t t = H5Tcopy(H5T_C_S1);
-        H5Tset_size(t, std::max<std::size_t>(v.size(), 1));
-        hid_t sp = H5Screate(H5S_SCALAR);
-        hid_t a = H5Acreate2(obj, key, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-        H5Awrite(a, t, v.empty() ? "" : v.c_str());
-        H5Aclose(a);
-        H5Sclose(sp);
-        H5Tclose(t);
-    }
     void close() {
         for (auto& [n, se] : series_) {
             H5Dclose(se.step);
@@ -733,7 +720,9 @@ private:
 };
 } // namespace
 
-GMIX_PLUGIN("h5md_writer", "0.1.0",
+GMIX_PLUGIN("h5md", "0.2.0",
             GMIX_OBSERVER(H5mdWriter, "h5md_writer",
                           "particle trajectories in H5MD (HDF5) with an XDMF sidecar for "
-                          "ParaView"))
+                          "ParaView"),
+            GMIX_READER(gmix::h5md::H5mdReader, "h5md",
+                        "reads the trajectories h5md_writer writes (gmix analyze)"))
