@@ -1,4 +1,5 @@
 # In-tree plugins use exactly the ABI and CMake function a third party uses.
+add_subdirectory(labels)
 add_subdirectory(contact/linear_spring_dashpot)
 add_subdirectory(geometry/plane)
 add_subdirectory(geometry/box)

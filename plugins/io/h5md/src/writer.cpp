@@ -2,10 +2,10 @@
 // flushed after every frame, with an XDMF sidecar so that ParaView opens them as a time series.
 // Rows are particles in order of id (a particle keeps its row), so a frame can be read without
 // the id column; rows of particles not yet inserted hold NaN (and id -1).
-#include "../../../observer/common/split_labels.hpp"
 #include "layout.hpp"
 #include "reader.hpp"
 
+#include <gmix/analysis/labels.hpp>
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
 
@@ -50,7 +50,8 @@ public:
             "fields", {"position", "velocity", "radius", "species", "id"}, any(),
             "per-particle fields: position, velocity, angular_velocity, force, radius, species, "
             "id, labels (m, m/s, rad/s, N, m, index, -, -); labels writes label_axial and "
-            "label_radial: 1 red, 0 blue from label_time on, -1 before (hsbr.md section 7)");
+            "label_radial: 1 red, 0 blue from label_time on, -1 before (docs/methods.md, "
+            "Definitions)");
         subset_ = p.choice("subset", "all", {"all", "large"},
                            "all particles, or only those with d > d_large (e.g. high-rate "
                            "tracking of the large class)");

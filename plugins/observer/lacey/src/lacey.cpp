@@ -1,8 +1,8 @@
 // lacey: the Lacey mixing index M(t') with equal-mass bins, axial or cross-sectional, and in
 // finish() the Ceres fit of M = 1 - exp(-(t' - t0)/tm) with one-sigma errors.
-#include "../../common/split_labels.hpp"
 #include "lacey_index.hpp"
 
+#include <gmix/analysis/labels.hpp>
 #include <gmix/fit/fit.hpp>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/plugin.hpp>
@@ -260,7 +260,8 @@ public:
     }
 
 private:
-    /// Labels at the first sample at or after t_label, kept per particle id (hsbr.md section 7).
+    /// Labels at the first sample at or after t_label, kept per particle id (docs/methods.md,
+    /// Definitions).
     void make_labels(const ParticleStore& P) {
         const labels::SplitLabels L =
             labels::split(P, source_ == "axial_split", axis_,

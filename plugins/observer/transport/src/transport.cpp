@@ -3,8 +3,7 @@
 // itself lives in transport.hpp and gmix/fit/diffusion.hpp; these classes only gather samples.
 #include "transport.hpp"
 
-#include "../../common/split_labels.hpp"
-
+#include <gmix/analysis/labels.hpp>
 #include <gmix/fit/diffusion.hpp>
 #include <gmix/fit/fit.hpp>
 #include <gmix/io/result_sink.hpp>

@@ -1,7 +1,8 @@
 #pragma once
-// The mixing labels of hsbr.md section 7, shared by lacey (which measures their mixing) and
-// h5md_writer (which stores them per frame for pictures): at the labelling time every particle
-// is 'red' (1) or 'blue' (0) by its position, and keeps that label by id.
+// The mixing labels (docs/methods.md), shared by lacey (which measures their mixing), transport
+// and h5md_writer (which stores them per frame for pictures), and installed for out-of-tree
+// observers: at the labelling time every particle is 'red' (1) or 'blue' (0) by its position,
+// and keeps that label by id.
 #include <gmix/data/particle_store.hpp>
 
 #include <algorithm>
