@@ -4,7 +4,8 @@ usage: pvbatch apps/tools/pv_check.py TRAJECTORY.xdmf
 
 Loads the file with ParaView's "XDMF Reader" (the Xdmf3 readers of ParaView 5.11 read no points
 from hyperslab data items), checks the number of time steps, the particle count
-and the point fields of every time step, and the surface blocks (triangles) when present. It renders
+and the point fields of every time step, and the surface blocks (triangles) when present, and that a moving surface (a rotating drum)
+is shown where the file has it at the second and the last time step. It renders
 nothing, so it needs no display (Debian's ParaView renders only through X), and compares the
 points and ids ParaView reads at the last time step with the HDF5 file. Prints 'N passed, 0 failed' and exits non-zero on the first failure.
 """
@@ -72,8 +73,27 @@ def main(xdmf):
     ok(got.shape == want.shape, f"point array {got.shape} == HDF5 rows {want.shape}")
     ok(np.array_equal(got, want, equal_nan=True), "ParaView's points == the last frame (bitwise)")
     ok(np.array_equal(vtk_to_numpy(b.GetPointData().GetArray("id")), wid), "ids == the last frame")
+    # a moving geometry (the HDF5 vertices change between frames): ParaView shows it where the
+    # file has it at the second and at the last time step (not the first: UpdatePipeline
+    # ignores time = 0 and keeps the time step it has)
+    moving = 0
+    with h5py.File(h5, "r") as f:
+        geo = {n: f[f"geometry/{n}/vertices/value"] for n in f.get("geometry", {})}
+        for gname, ds in geo.items():
+            second, last = np.asarray(ds[1]), np.asarray(ds[-1])
+            if np.array_equal(np.asarray(ds[0]), last):
+                continue
+            moving += 1
+            for t, want_v in ((times[-1], last), (times[1], second)):
+                UpdatePipeline(time=t, proxy=src)
+                cand = [x for n, x in leaves(sm.Fetch(src))
+                        if x.GetNumberOfCells() != x.GetNumberOfPoints()
+                        and x.GetNumberOfPoints() == len(want_v)]
+                ok(len(cand) >= 1, f"t = {t}: a surface block of {len(want_v)} points for {gname}")
+                ok(any(np.array_equal(vtk_to_numpy(x.GetPoints().GetData()), want_v) for x in cand),
+                   f"t = {t}: the surface of {gname} is where the HDF5 file has it (moving mesh)")
     print(f"pv_check: {len(times)} time steps, {b.GetNumberOfPoints()} particles, fields "
-          f"{', '.join(names)}, {len(surf)} surface blocks")
+          f"{', '.join(names)}, {len(surf)} surface blocks ({moving} moving)")
     print(f"{checks} passed, 0 failed")
 
 

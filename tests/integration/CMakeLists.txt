@@ -40,6 +40,10 @@ set_tests_properties(plot_transport_smoke PROPERTIES FIXTURES_REQUIRED transport
 # trajectory output: H5MD, XDMF against the HDF5 datasets, subset writer, failed-run safety
 add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_check.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/traj_check)
+# a rotating drum, analytic and from STL: solid-body rotation, angle of repose, mesh = analytic
+add_test(NAME rotating_drum COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rotating_drum.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/drum_check)
+set_tests_properties(rotating_drum PROPERTIES TIMEOUT 900 FIXTURES_SETUP drum_results)
 # gmix bench scenes in its tiny smoke mode (the real benchmark is never a test)
 add_test(NAME bench_scenes_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> bench scenes --quick --out ${PROJECT_BINARY_DIR}/bench_scenes_smoke > ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt 2>&1 && grep -c '^| hsbr | base | 2 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && grep -q '^| static_bed | base | 1 | 6790 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && echo '1 passed, 0 failed'")
@@ -62,8 +66,8 @@ set_tests_properties(plot_report_smoke PROPERTIES FIXTURES_REQUIRED restart_resu
 # ParaView (pvbatch, Debian paraview + python3-paraview; scripts/setup --tests) opens the XDMF
 # trajectories: time steps, particle and surface blocks, fields, points == the HDF5 frame
 add_test(NAME trajectory_paraview COMMAND bash -c
-  "set -o pipefail; command -v pvbatch >/dev/null || { echo 'pvbatch not found: install paraview python3-paraview (scripts/setup --tests)'; exit 1; }; rm -rf ${PROJECT_BINARY_DIR}/pv_check && $<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/trajectory_box.yaml --out ${PROJECT_BINARY_DIR}/pv_check >/dev/null 2>&1 && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/pv_check/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/restart_check/A/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' | tail -2 && echo '2 passed, 0 failed'")
-set_tests_properties(trajectory_paraview PROPERTIES FIXTURES_REQUIRED restart_results)
+  "set -o pipefail; command -v pvbatch >/dev/null || { echo 'pvbatch not found: install paraview python3-paraview (scripts/setup --tests)'; exit 1; }; rm -rf ${PROJECT_BINARY_DIR}/pv_check && $<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/trajectory_box.yaml --out ${PROJECT_BINARY_DIR}/pv_check >/dev/null 2>&1 && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/pv_check/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/restart_check/A/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' | tail -2 && pvbatch ${PROJECT_SOURCE_DIR}/apps/tools/pv_check.py ${PROJECT_BINARY_DIR}/drum_check/rotating_drum_mesh/trajectory.xdmf 2>&1 | grep -v 'Skipping unrecognized\\|no caching' | tail -2 && echo '3 passed, 0 failed'")
+set_tests_properties(trajectory_paraview PROPERTIES FIXTURES_REQUIRED "restart_results;drum_results")
 # the study workflow through Snakemake: local run, no reruns, only touched cases rerun, SIGTERM
 # resumed from the checkpoint; then a real single-node Slurm with a cancelled job (needs root to
 # start munged/slurmctld/slurmd; scripts/setup --tests installs them)

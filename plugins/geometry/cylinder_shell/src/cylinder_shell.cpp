@@ -1,5 +1,7 @@
-// cylinder_shell: the fixed vessel, a concave cylinder about the z axis (inner surface) with
-// optional flat end plates; three wall elements (shell, left plate, right plate).
+// cylinder_shell: a concave cylinder about the z axis (inner surface) with optional flat end
+// plates; three wall elements (shell, left plate, right plate). Fixed (the HSBR vessel), or
+// moving (motion:): turning about its own axis (a rotating drum) and/or translating.
+#include <gmix/geometry/motion.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -18,7 +20,37 @@ public:
         z1_ = p.get<Real>("z_max", 0.15, any(), "right end (m)");
         plates_ = p.get<bool>("end_plates", true, any(), "flat end plates at z_min and z_max");
         if (!p.describing() && !(z1_ > z0_)) p.fail("z_max must exceed z_min");
+        Params mp = p.child("motion", "rotation about the cylinder's own axis (a rotating drum: "
+                                      "rpm or rpm_schedule {t, rpm}; axis [0, 0, 1], a point on "
+                                      "it) and/or translation (velocity_schedule, oscillation)");
+        motion_ = Motion::parse(mp);
+        pose_ = motion_.at(0);
+        moving_ = motion_.active();
+        if (!p.describing() && motion_.rotation().active()) {
+            const Vec3& a = motion_.rotation().axis();
+            if (std::hypot(a.x(), a.y()) > 1e-12)
+                mp.fail_key("axis", "cylinder_shell turns about its own axis only: give axis "
+                                    "[0, 0, 1] (or leave it out)");
+            if (std::hypot(motion_.rotation().point().x(), motion_.rotation().point().y()) > 0)
+                mp.fail_key("point", "the axis of cylinder_shell passes through x = y = 0: give "
+                                     "a point [0, 0, z] (or leave it out)");
+        }
     }
+    void advance(Real t, Real dt) override {
+        t_ = t + dt;
+        if (moving_) pose_ = motion_.at(t_);
+    }
+    // a fixed shell has no state (its checkpoints stay as they were)
+    void save_state(StateWriter& w) const override {
+        if (moving_) w.put_real("t", t_);
+    }
+    void load_state(const StateReader& r) override {
+        if (!moving_) return;
+        t_ = r.real("t");
+        pose_ = motion_.at(t_);
+    }
+    Real max_surface_speed() const override { return motion_.max_speed(radius_); }
+    Vec3 angular_velocity() const override { return pose_.omega; }
     Aabb bounds(Real) const override {
         return {Vec3(-radius_, -radius_, z0_), Vec3(radius_, radius_, z1_)};
     }
@@ -28,43 +60,65 @@ public:
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         for (std::size_t k = 0; k < s.n; ++k) {
-            const Vec3& x = s.x[k];
-            h.velocity[k].setZero();
+            const Vec3 x = moving_ ? pose_.to_body(s.x[k]) : s.x[k];
+            Vec3 q; // the nearest surface point (body frame)
             switch (s.element[k]) {
             case 0: {
                 const Real r = std::hypot(x.x(), x.y());
                 h.distance[k] = radius_ - r;
                 h.normal[k] = r > 0 ? Vec3(-x.x() / r, -x.y() / r, 0) : Vec3(-1, 0, 0);
+                q = x - h.distance[k] * h.normal[k];
                 break;
             }
             case 1:
                 h.distance[k] = x.z() - z0_;
                 h.normal[k] = Vec3(0, 0, 1);
+                q = Vec3(x.x(), x.y(), z0_);
                 break;
             default:
                 h.distance[k] = z1_ - x.z();
                 h.normal[k] = Vec3(0, 0, -1);
+                q = Vec3(x.x(), x.y(), z1_);
+            }
+            if (moving_) { // the velocity of the wall's material point there
+                h.normal[k] = pose_.R * h.normal[k];
+                h.velocity[k] = pose_.velocity_of(q);
+            } else {
+                h.velocity[k].setZero();
             }
         }
     }
     bool surface_mesh(Mesh& m) const override {
         m.clear();
         m.add_cylinder(radius_, z0_, z1_, 48, plates_);
+        if (moving_)
+            for (auto& v : m.vertices) v = pose_.to_world(v);
         return true;
     }
     std::string report() const override {
         return fmt::format(
-            "  cylinder_shell: R = {} m, z = [{}, {}] m, volume {:.5g} m^3, end plates {}", radius_,
-            z0_, z1_, std::numbers::pi * radius_ * radius_ * (z1_ - z0_), plates_ ? "yes" : "no");
+            "  cylinder_shell: R = {} m, z = [{}, {}] m, volume {:.5g} m^3, end plates {}{}",
+            radius_, z0_, z1_, std::numbers::pi * radius_ * radius_ * (z1_ - z0_),
+            plates_ ? "yes" : "no",
+            moving_ ? fmt::format(", moving (up to {:.4g} rad/s and {:.4g} m/s; fastest surface "
+                                  "point {:.4g} m/s)",
+                                  motion_.rotation().max_speed(), motion_.translation().max_speed(),
+                                  max_surface_speed())
+                    : "");
     }
 
 private:
     Real radius_ = 0.067, z0_ = 0, z1_ = 0.15;
     bool plates_ = true;
+    Motion motion_;
+    Motion::Pose pose_;
+    bool moving_ = false;
+    Real t_ = 0;
 };
 } // namespace
 
 GMIX_PLUGIN(
     "cylinder_shell", "0.1.0",
     GMIX_GEOMETRY(CylinderShell, "cylinder_shell",
-                  "fixed horizontal cylinder (concave inner shell) with optional end plates"))
+                  "horizontal cylinder (concave inner shell) with optional end plates, fixed "
+                  "or turning about its axis (rotating drum)"))

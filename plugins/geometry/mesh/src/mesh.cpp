@@ -36,9 +36,10 @@ public:
         feature_ = p.get<Real>("feature_angle_deg", 30.0, in_range(0, 90),
                                "neighbouring triangles whose normals differ by less than this "
                                "form one patch, one contact element (degrees)");
-        motion_ = Rotation::parse(p.child(
-            "motion", "prescribed rotation: {axis, point, rpm} or {axis, point, rpm_schedule: "
-                      "{t, rpm}}; the mesh as placed is its pose at t = 0"));
+        motion_ = Motion::parse(p.child(
+            "motion", "prescribed motion: rotation {axis, point, rpm or rpm_schedule {t, rpm}} "
+                      "and/or translation (velocity_schedule {t, vx, vy, vz}, oscillation "
+                      "{amplitude, frequency, phase}); the mesh as placed is its pose at t = 0"));
         if (p.describing()) return;
         std::filesystem::path fp(f);
         if (fp.is_relative() && p.file().find('<') == std::string::npos)
@@ -59,9 +60,9 @@ public:
             box_.expand(b.hi);
         }
         for (const Vec3& x : m_.v) {
-            const Vec3 r = x - motion_.point();
+            const Vec3 r = x - motion_.rotation().point();
             reach_ = std::max(reach_, r.norm());
-            arm_ = std::max(arm_, r.cross(motion_.axis()).norm());
+            arm_ = std::max(arm_, r.cross(motion_.rotation().axis()).norm());
         }
         pose_ = motion_.at(0);
     }
@@ -74,13 +75,13 @@ public:
         t_ = r.real("t");
         pose_ = motion_.at(t_);
     }
-    Real max_surface_speed() const override { return motion_.max_speed() * arm_; }
+    Real max_surface_speed() const override { return motion_.max_speed(arm_); }
     Vec3 angular_velocity() const override { return pose_.omega; }
     Aabb bounds(Real) const override {
         if (!motion_.active()) return box_;
-        Aabb b; // every pose lies within the reach of the axis point
-        b.expand(motion_.point() - Vec3::Constant(reach_));
-        b.expand(motion_.point() + Vec3::Constant(reach_));
+        Aabb b; // every orientation lies within the reach of the (moving) axis point
+        b.expand(pose_.point + pose_.shift - Vec3::Constant(reach_));
+        b.expand(pose_.point + pose_.shift + Vec3::Constant(reach_));
         return b;
     }
     int elements() const override { return static_cast<int>(m_.patches.size()); }
@@ -102,10 +103,7 @@ public:
         for (std::size_t k = 0; k < s.n; ++k) {
             const auto e = static_cast<std::int32_t>(s.element[k]);
             // in the body frame (the mesh as placed at t = 0)
-            const Vec3 x =
-                motion_.active()
-                    ? Vec3(motion_.point() + pose_.R.transpose() * (s.x[k] - motion_.point()))
-                    : s.x[k];
+            const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
             const TriMesh::Nearest nn = m_.nearest(static_cast<std::size_t>(e), x);
             const Real best = nn.d2;
             const Closest& c = nn.c;
@@ -119,7 +117,7 @@ public:
             const Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
             if (motion_.active()) {
                 h.normal[k] = pose_.R * nb;
-                h.velocity[k] = pose_.omega.cross(pose_.R * (c.q - motion_.point()));
+                h.velocity[k] = pose_.velocity_of(c.q);
             } else {
                 h.normal[k] = nb;
                 h.velocity[k] = Vec3::Zero();
@@ -139,21 +137,25 @@ public:
                            m_.t.size(), m_.v.size(), m_.patches.size(), feature_, m_.open_edges,
                            m_.flipped_edges, box_.lo.x(), box_.lo.y(), box_.lo.z(), box_.hi.x(),
                            box_.hi.y(), box_.hi.z()) +
-               (motion_.active()
+               (motion_.rotation().active()
                     ? fmt::format("; rotating about ({:.4g}, {:.4g}, {:.4g}) through ({:.4g}, "
-                                  "{:.4g}, {:.4g}) m, up to {:.4g} rad/s, fastest surface point "
-                                  "{:.4g} m/s",
-                                  motion_.axis().x(), motion_.axis().y(), motion_.axis().z(),
-                                  motion_.point().x(), motion_.point().y(), motion_.point().z(),
-                                  motion_.max_speed(), max_surface_speed())
+                                  "{:.4g}, {:.4g}) m, up to {:.4g} rad/s",
+                                  motion_.rotation().axis().x(), motion_.rotation().axis().y(),
+                                  motion_.rotation().axis().z(), motion_.rotation().point().x(),
+                                  motion_.rotation().point().y(), motion_.rotation().point().z(),
+                                  motion_.rotation().max_speed())
+                    : "") +
+               (motion_.translation().active() ? fmt::format("; translating at up to {:.4g} m/s",
+                                                             motion_.translation().max_speed())
+                                               : "") +
+               (motion_.active()
+                    ? fmt::format("; fastest surface point {:.4g} m/s", max_surface_speed())
                     : "");
     }
     const TriMesh& mesh() const { return m_; }
 
 private:
-    Vec3 to_world(const Vec3& body) const {
-        return motion_.active() ? Vec3(motion_.point() + pose_.R * (body - motion_.point())) : body;
-    }
+    Vec3 to_world(const Vec3& body) const { return motion_.active() ? pose_.to_world(body) : body; }
     /// The closest point of patch e lies on an edge or vertex of triangle tri: the contact
     /// belongs to another patch at that feature if that patch is nearer, or as near and lower.
     bool owned_elsewhere(const Vec3& x, std::int32_t e, std::int32_t tri, int region,
@@ -178,8 +180,8 @@ private:
 
     TriMesh m_;
     Aabb box_;
-    Rotation motion_;
-    Rotation::Pose pose_;
+    Motion motion_;
+    Motion::Pose pose_;
     Real t_ = 0, reach_ = 0, arm_ = 0;
     Real scale_ = 1, feature_ = 30;
     Vec3 rot_deg_{0, 0, 0}, shift_{0, 0, 0};

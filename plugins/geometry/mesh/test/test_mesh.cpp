@@ -300,3 +300,133 @@ TEST_CASE("the box tree of a patch finds exactly the triangle and distance a ful
         CHECK(n.d2 == best);
     }
 }
+
+TEST_CASE("translation: displacement and velocity of a velocity schedule plus an oscillation are "
+          "the closed forms") {
+    Params p =
+        Params::from_string("velocity_schedule: {t: [0, 1, 2], vx: [0, 2, 2], vy: [1, 1, 1]}\n"
+                            "oscillation: {amplitude: [0, 0, 0.01], frequency: 5, phase: 0.3}\n");
+    const Translation tr = Translation::parse(p);
+    REQUIRE(tr.active());
+    const Real w = 10 * std::numbers::pi;
+    auto dz = [&](Real t) { return 0.01 * (std::sin(w * t + 0.3) - std::sin(0.3)); };
+    // vx = 2t up to t = 1, then 2: x = t^2, then 1 + 2 (t - 1); vy = 1: y = t
+    for (Real t : {0.0, 0.25, 0.5, 1.0, 1.5, 3.0}) {
+        const Real x = t <= 1 ? t * t : 1 + 2 * (t - 1);
+        const Vec3 d = tr.displacement(t), v = tr.velocity(t);
+        CHECK(d.x() == doctest::Approx(x).epsilon(1e-14));
+        CHECK(d.y() == doctest::Approx(t).epsilon(1e-14));
+        CHECK(d.z() == doctest::Approx(dz(t)).epsilon(1e-12).scale(1e-3));
+        CHECK(v.x() == doctest::Approx(t <= 1 ? 2 * t : 2.0).epsilon(1e-14));
+        CHECK(v.z() == doctest::Approx(0.01 * w * std::cos(w * t + 0.3)).epsilon(1e-12));
+        CHECK(v.norm() <= tr.max_speed() * (1 + 1e-12));
+    }
+    CHECK(tr.displacement(0).norm() == 0.0); // placed where the config put it
+    Params bad = Params::from_string("velocity_schedule: {t: [0, 1], vx: [1]}\n");
+    CHECK_THROWS_WITH_AS(Translation::parse(bad), doctest::Contains("one entry per time"),
+                         ConfigError);
+    Params nof = Params::from_string("oscillation: {amplitude: [0.01, 0, 0]}\n");
+    CHECK_THROWS_AS(Translation::parse(nof), ConfigError); // frequency is required
+}
+
+TEST_CASE("motion: the pose maps body to world and back, and velocity_of is the time derivative "
+          "of a body point's world position") {
+    Params p = Params::from_string(
+        "axis: [1, 1, 0]\npoint: [0.1, 0.2, 0]\nrpm_schedule: {t: [0, 1], rpm: [10, 50]}\n"
+        "velocity_schedule: {t: [0, 2], vx: [0.1, -0.1], vz: [0, 0.05]}\n"
+        "oscillation: {amplitude: [0.002, 0.001, 0], frequency: 3}\n");
+    const Motion m = Motion::parse(p);
+    REQUIRE(m.active());
+    const Vec3 b(0.13, -0.05, 0.07);
+    for (Real t : {0.1, 0.7, 1.3, 2.5}) {
+        const Motion::Pose q = m.at(t);
+        CHECK((q.to_body(q.to_world(b)) - b).norm() < 1e-15);
+        const Real h = 1e-6;
+        const Vec3 fd = (m.at(t + h).to_world(b) - m.at(t - h).to_world(b)) / (2 * h);
+        CHECK((fd - q.velocity_of(b)).norm() < 1e-7 * (1 + fd.norm()));
+        CHECK(q.velocity_of(b).norm() <=
+              m.max_speed((b - m.rotation().point()).cross(m.rotation().axis()).norm()) *
+                  (1 + 1e-12));
+    }
+}
+
+namespace {
+/// A cylinder_shell from its keys.
+struct Drum {
+    PluginRegistry reg;
+    ComponentPtr c;
+    Geometry* g = nullptr;
+    explicit Drum(const std::string& yaml) {
+        reg.load(std::string(GMIX_TEST_PLUGIN_DIR) + "/libgmix_cylinder_shell.so");
+        Params p = Params::from_string(yaml);
+        c = reg.create(Kind::geometry, "cylinder_shell", p);
+        g = static_cast<Geometry*>(c.get());
+    }
+    void hit(const Vec3& x, int e, Real& d, Vec3& n, Vec3& v) const {
+        const Real r = 0.001;
+        Index el = e;
+        SphereBatch sb{1, &x, &r, &el};
+        SurfaceHits h{&d, &n, &v};
+        g->query(sb, h);
+    }
+};
+} // namespace
+
+TEST_CASE("a rotating drum: cylinder_shell's wall velocity is omega x r on the shell and both "
+          "plates, its mesh turns, and a translated shell is the fixed one moved") {
+    const Real R = 0.05;
+    Drum d("radius: 0.05\nz_min: 0\nz_max: 0.02\nmotion: {rpm_schedule: {t: [0, 0.5], rpm: [0, "
+           "30]}}\n");
+    const Real t = 0.8, pi = std::numbers::pi;
+    d.g->advance(t - 1e-4, 1e-4);
+    const Vec3 omega(0, 0, pi); // 30 rpm
+    CHECK(d.g->angular_velocity().z() == doctest::Approx(pi));
+    CHECK(d.g->max_surface_speed() == doctest::Approx(pi * R));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<Real> ua(0, 2 * pi), ur(0.3 * R, 0.99 * R), uz(0.0005, 0.0195);
+    for (int trial = 0; trial < 100; ++trial) {
+        const Real a = ua(rng), r = ur(rng);
+        const Vec3 x(r * std::cos(a), r * std::sin(a), uz(rng));
+        for (int e = 0; e < 3; ++e) {
+            Real dist = 0;
+            Vec3 n, v;
+            d.hit(x, e, dist, n, v);
+            const Vec3 q = x - dist * n; // the wall point
+            CHECK((v - omega.cross(q)).norm() < 1e-12);
+            CHECK(dist == doctest::Approx(e == 0 ? R - r : e == 1 ? x.z() : 0.02 - x.z()));
+        }
+    }
+    Mesh m0, m1;
+    Drum fixed("radius: 0.05\nz_min: 0\nz_max: 0.02\n");
+    fixed.g->surface_mesh(m0);
+    d.g->surface_mesh(m1);
+    REQUIRE(m0.vertices.size() == m1.vertices.size());
+    const Real angle = pi / 4 + 0.3 * pi;
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+    for (std::size_t k = 0; k < m0.vertices.size(); ++k)
+        CHECK((m1.vertices[k] - Rz * m0.vertices[k]).norm() < 1e-14);
+    // translation: distances are those of the fixed shell at x - d(t), velocity d'(t) + 0
+    Drum moved("radius: 0.05\nz_min: 0\nz_max: 0.02\nmotion: {oscillation: {amplitude: [0.003, "
+               "0, 0.001], frequency: 2}}\n");
+    const Real t2 = 0.1;
+    moved.g->advance(t2, 0);
+    const Real w = 4 * pi;
+    const Vec3 shift = Vec3(0.003, 0, 0.001) * std::sin(w * t2),
+               vel = Vec3(0.003, 0, 0.001) * w * std::cos(w * t2);
+    for (int trial = 0; trial < 50; ++trial) {
+        const Real a = ua(rng), r = ur(rng);
+        const Vec3 x(r * std::cos(a), r * std::sin(a), uz(rng));
+        for (int e = 0; e < 3; ++e) {
+            Real dm = 0, df = 0;
+            Vec3 nm, nf, vm, vf;
+            moved.hit(x, e, dm, nm, vm);
+            fixed.hit(x - shift, e, df, nf, vf);
+            CHECK(dm == doctest::Approx(df).epsilon(1e-12).scale(R));
+            CHECK((nm - nf).norm() < 1e-12);
+            CHECK((vm - vel).norm() < 1e-15);
+        }
+    }
+    CHECK(moved.g->max_surface_speed() == doctest::Approx(w * std::hypot(0.003, 0.001)));
+    CHECK_THROWS_WITH_AS(Drum("motion: {axis: [1, 0, 0], rpm: 10}\n"),
+                         doctest::Contains("turns about its own axis only"), ConfigError);
+}
