@@ -3,6 +3,9 @@
 # an STL mesh, 5 s (3.7 s at 5 rpm after the spin-up): deep in the bed the particles turn with
 # the drum (solid-body ratio within 5 % of 1), the free surface stands at a rolling-regime angle,
 # and the mesh drum reproduces the analytic one (angle within 2 degrees, ratio within 0.03).
+# Then power_draw about an axis off the origin: one sphere resting in the mesh drum moved to
+# x = 0.1 m and turning about its own axis there needs no shaft torque (the torque about the
+# origin would be 0.1 m x its weight).
 # usage: rotating_drum.sh GMIX SOURCE_DIR WORK_DIR
 set -euo pipefail
 gmix=$1 src=$2 work=$3
@@ -23,5 +26,36 @@ dr = abs(a["solid_body_ratio"] - m["solid_body_ratio"])
 print(f"mesh vs analytic drum: angle differs by {da:.2f} deg, solid-body ratio by {dr:.4f}")
 if da > 2 or dr > 0.03:
     sys.exit("rotating_drum: FAILED: the mesh drum does not reproduce the analytic one")
-print("3 passed, 0 failed")
+PYEOF
+cat > "$work/offset_drum.yaml" <<EOF
+name: offset_drum
+time: {dt: 2.0e-5, end: 1.5}
+species:
+  - {name: pp, density: 650}
+particles:
+  - {species: pp, placement: explicit, radius: 0.002, positions: [[0.1, -0.0375, 0.012]]}
+contact:
+  - {model: hertz, E: 1.0e7, nu: 0.3, restitution: 0.5}
+  - {model: mindlin, mu_s: 0.5}
+geometry:
+  - {model: mesh, name: drum, file: $src/configs/examples/drum.stl, translation: [0.1, 0, 0],
+     motion: {axis: [0, 0, 1], point: [0.1, 0, 0], rpm: 5}}
+observers:
+  - {model: power_draw, interval: 0.01, average_from: 1.0}
+EOF
+"$gmix" run "$work/offset_drum.yaml" --out "$work/offset_drum" > "$work/offset_drum.log" 2>&1 ||
+    { tail -5 "$work/offset_drum.log"; exit 1; }
+"$py" - "$work/offset_drum/results.h5" <<'PYEOF'
+import math, sys
+import h5py
+import numpy as np
+g = h5py.File(sys.argv[1], "r")["observers/power_draw"]
+t, T = g["t"][:], g["shaft_torque"][:]
+mg = 650 * 4 / 3 * math.pi * 0.002**3 * 9.81
+worst, mean = np.abs(T[t >= 1.0]).max(), abs(g.attrs["mean_shaft_torque"])
+print(f"offset drum: shaft torque {mean:.3g} N m on average, up to {worst:.3g} N m after 1 s "
+      f"(the sphere rides over the facets); 0.1 m x weight = {0.1 * mg:.3g} N m")
+if not (mean < 0.01 * 0.1 * mg and worst < 0.05 * 0.1 * mg):
+    sys.exit("rotating_drum: FAILED: power_draw does not take the torque about the drum's axis")
+print("4 passed, 0 failed")
 PYEOF

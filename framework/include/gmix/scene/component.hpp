@@ -190,6 +190,11 @@ public:
     virtual Real max_surface_speed() const { return 0; }
     /// Angular velocity of the wall material (rad/s), for rolling resistance against walls.
     virtual Vec3 angular_velocity() const { return Vec3::Zero(); }
+    /// A point on the rotation axis at the current time (m): power_draw takes the torque about
+    /// it (the loads' torque is about the origin).
+    virtual Vec3 rotation_center() const { return Vec3::Zero(); }
+    /// Velocity of the body's translation (m/s), for the power a translating wall takes.
+    virtual Vec3 translation_velocity() const { return Vec3::Zero(); }
     /// Optional triangles of the surfaces at the current time (for pictures and trajectory
     /// files; the triangle list must not change during a run, only the vertices move).
     virtual bool surface_mesh(Mesh& m) const {

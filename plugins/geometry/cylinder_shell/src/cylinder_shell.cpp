@@ -51,6 +51,8 @@ public:
     }
     Real max_surface_speed() const override { return motion_.max_speed(radius_); }
     Vec3 angular_velocity() const override { return pose_.omega; }
+    Vec3 rotation_center() const override { return pose_.point + pose_.shift; }
+    Vec3 translation_velocity() const override { return pose_.velocity; }
     Aabb bounds(Real) const override {
         return {Vec3(-radius_, -radius_, z0_), Vec3(radius_, radius_, z1_)};
     }

@@ -77,6 +77,8 @@ public:
     }
     Real max_surface_speed() const override { return motion_.max_speed(arm_); }
     Vec3 angular_velocity() const override { return pose_.omega; }
+    Vec3 rotation_center() const override { return pose_.point + pose_.shift; }
+    Vec3 translation_velocity() const override { return pose_.velocity; }
     Aabb bounds(Real) const override {
         if (!motion_.active()) return box_;
         Aabb b; // every orientation lies within the reach of the (moving) axis point

@@ -1,6 +1,6 @@
-// power_draw: shaft torque and power of a rotating geometry (the HSBR agitator) over time, from
-// the loads the particles exert on it: motor torque = -(torque of the particles about the axis),
-// power = motor torque x Omega.
+// power_draw: shaft torque and power of a moving geometry (the HSBR agitator, a drum) over time,
+// from the loads the particles exert on it: motor torque = -(torque of the particles about the
+// rotation axis), power = motor torque x Omega - force . (translation velocity).
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
@@ -44,13 +44,19 @@ public:
                                           where_, names[static_cast<std::size_t>(g_)]));
     }
     void sample(const SceneView& s, const StepInfo& info) override {
-        const Vec3 w = s.geometries()[static_cast<std::size_t>(g_)]->angular_velocity();
+        const Geometry& G = *s.geometries()[static_cast<std::size_t>(g_)];
+        const Vec3 w = G.angular_velocity(), v = G.translation_velocity();
         const WallLoads L = s.geometry_loads(static_cast<std::size_t>(g_));
-        const Real axis_torque = w.norm() > 0 ? L.torque.dot(w.normalized()) : L.torque.z();
+        // the loads' torque is about the origin; about the axis: T - c x F
+        const Vec3 c = G.rotation_center();
+        const Vec3 T = c.isZero() ? L.torque : Vec3(L.torque - c.cross(L.force));
+        const Real axis_torque = w.norm() > 0 ? T.dot(w.normalized()) : T.z();
         const Real motor = -axis_torque; // the motor holds the speed against the particles
+        Real power = motor * w.norm();
+        if (!v.isZero()) power -= L.force.dot(v); // and pushes a translating wall
         t_.push_back(info.t);
         torque_.push_back(motor);
-        power_.push_back(motor * w.norm());
+        power_.push_back(power);
         fy_.push_back(L.force.y());
     }
     void finish(ResultSink& out) override {
