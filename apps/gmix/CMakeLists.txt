@@ -4,7 +4,7 @@ target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11)
 # the build tree mirrors the install: share/gmix links to the project's Python tools and the
 # benchmark scenes, so gmix finds them the same way in both
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gmix/bench)
-foreach(pair "plots;apps/plots" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers")
+foreach(pair "plots;apps/plots" "python;apps/python" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers")
   list(GET pair 0 dst)
   list(GET pair 1 src)
   if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/gmix/${dst})
@@ -19,6 +19,8 @@ endif()
 install(TARGETS gmix_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ../plots/gmix_plot.py ../plots/plot_transport.py ../plots/plot_lacey.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/plots)
+install(DIRECTORY ../python/gmix DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/python
+  FILES_MATCHING PATTERN "*.py")
 install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
 install(FILES ../study/slurm/config.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)
 install(PROGRAMS ../study/slurm/slurm-status.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Pictures of a gmix run: bed snapshots coloured by the mixing labels, and a one-page report.
 
 usage: gmix plot RESULTS.h5 [--trajectory TRAJECTORY.h5] [--out DIR] [--times t1,t2,...]
@@ -27,6 +27,9 @@ import h5py
 import matplotlib
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+from gmix import attr, num  # noqa: E402
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection, PolyCollection  # noqa: E402
@@ -40,21 +43,8 @@ def fail(msg):
     sys.exit(2)
 
 
-def attr(obj, key, default=None):
-    v = obj.attrs.get(key, default)
-    if isinstance(v, bytes):
-        return v.decode()
-    if isinstance(v, np.ndarray) and v.size == 1:
-        return v.item()
-    return v
 
 
-def num(obj, key):
-    v = attr(obj, key)
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        return float("nan")
 
 
 # ---- report panels: one function per observer model, drawing into one Axes -------------------

@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Plots of the circulation and transport observers in a gmix results.h5.
 
 usage: plot_transport.py RESULTS.h5 OUT_DIR
@@ -16,13 +16,13 @@ import h5py
 import matplotlib
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+from gmix import attr  # noqa: E402
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def attr(obj, key, default=None):
-    v = obj.attrs.get(key, default)
-    return v.decode() if isinstance(v, bytes) else v
 
 
 def cycle_time(name, g, out):

@@ -44,6 +44,9 @@ add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/traj
 add_test(NAME rotating_drum COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rotating_drum.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/drum_check)
 set_tests_properties(rotating_drum PROPERTIES TIMEOUT 900 FIXTURES_SETUP drum_results)
+# the Python package (apps/python/gmix) against h5py on a short run
+add_test(NAME python_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_results.py
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_results)
 # gmix bench scenes in its tiny smoke mode (the real benchmark is never a test)
 add_test(NAME bench_scenes_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> bench scenes --quick --out ${PROJECT_BINARY_DIR}/bench_scenes_smoke > ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt 2>&1 && grep -c '^| hsbr | base | 2 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && grep -q '^| static_bed | base | 1 | 6790 |' ${PROJECT_BINARY_DIR}/bench_scenes_smoke.txt && echo '1 passed, 0 failed'")
