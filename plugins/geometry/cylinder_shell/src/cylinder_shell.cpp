@@ -63,28 +63,25 @@ public:
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         for (std::size_t k = 0; k < s.n; ++k) {
             const Vec3 x = moving_ ? pose_.to_body(s.x[k]) : s.x[k];
-            Vec3 q; // the nearest surface point (body frame)
             switch (s.element[k]) {
             case 0: {
                 const Real r = std::hypot(x.x(), x.y());
                 h.distance[k] = radius_ - r;
                 h.normal[k] = r > 0 ? Vec3(-x.x() / r, -x.y() / r, 0) : Vec3(-1, 0, 0);
-                q = x - h.distance[k] * h.normal[k];
                 break;
             }
             case 1:
                 h.distance[k] = x.z() - z0_;
                 h.normal[k] = Vec3(0, 0, 1);
-                q = Vec3(x.x(), x.y(), z0_);
                 break;
             default:
                 h.distance[k] = z1_ - x.z();
                 h.normal[k] = Vec3(0, 0, -1);
-                q = Vec3(x.x(), x.y(), z1_);
             }
-            if (moving_) { // the velocity of the wall's material point there
+            if (moving_) { // the wall material at the contact point, the middle of the overlap
+                h.velocity[k] =
+                    pose_.velocity_of(x - 0.5 * (s.radius[k] + h.distance[k]) * h.normal[k]);
                 h.normal[k] = pose_.R * h.normal[k];
-                h.velocity[k] = pose_.velocity_of(q);
             } else {
                 h.velocity[k].setZero();
             }

@@ -119,7 +119,9 @@ public:
             const Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
             if (motion_.active()) {
                 h.normal[k] = pose_.R * nb;
-                h.velocity[k] = pose_.velocity_of(c.q);
+                // the wall material at the contact point, the middle of the overlap (as the
+                // analytic agitator takes it)
+                h.velocity[k] = pose_.velocity_of(x - 0.5 * (s.radius[k] + d) * nb);
             } else {
                 h.normal[k] = nb;
                 h.velocity[k] = Vec3::Zero();

@@ -263,7 +263,7 @@ TEST_CASE("a rotating mesh: at time t it is the static mesh turned by the schedu
             if (ds < 0.5 * a) CHECK((nr - ns).norm() < 1e-6);
             if (dr < r) {
                 ++touching;
-                const Vec3 q = x - dr * nr; // the contact point on the wall
+                const Vec3 q = x - 0.5 * (r + dr) * nr; // the contact point (mid-overlap)
                 const Vec3 expect = Vec3(0, 0, std::numbers::pi).cross(q);
                 CHECK((vr - expect).norm() < 1e-9);
             }
@@ -391,7 +391,7 @@ TEST_CASE("a rotating drum: cylinder_shell's wall velocity is omega x r on the s
             Real dist = 0;
             Vec3 n, v;
             d.hit(x, e, dist, n, v);
-            const Vec3 q = x - dist * n; // the wall point
+            const Vec3 q = x - 0.5 * (0.001 + dist) * n; // the contact point (mid-overlap)
             CHECK((v - omega.cross(q)).norm() < 1e-12);
             CHECK(dist == doctest::Approx(e == 0 ? R - r : e == 1 ? x.z() : 0.02 - x.z()));
         }
