@@ -44,6 +44,9 @@ add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/traj
 add_test(NAME rotating_drum COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rotating_drum.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/drum_check)
 set_tests_properties(rotating_drum PROPERTIES TIMEOUT 900 FIXTURES_SETUP drum_results)
+# the agitator as an STL mesh = the analytic agitator from the same state
+add_test(NAME agitator_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agitator_mesh.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/agitator_mesh)
 # the Python package (apps/python/gmix) against h5py on a short run
 add_test(NAME python_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_results.py
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_results)
