@@ -19,10 +19,13 @@ check (exit 1 outside the range). --json writes the numbers.
 import argparse
 import json
 import math
+import os
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+import gmix  # noqa: E402
 
 
 def main():
@@ -38,17 +41,11 @@ def main():
     w = a.rpm * 2 * math.pi / 60
     if w <= 0 or a.radius <= 0:
         ap.error("--rpm and --radius must be > 0")
-    with h5py.File(a.trajectory, "r") as f:
-        g = f["particles/all"]
-        t = g["position/time"][:]
-        X = g["position/value"]
-        V = g["velocity/value"]
-        ids = g["id/value"]
-        mass = g["mass"][:]
-        ratio, radial, angle, used = [], [], [], []
-        for k in np.nonzero(t >= a.t_from)[0]:
-            ok = ids[k] >= 0
-            x, v, m = X[k][ok], V[k][ok], mass[ok]
+    ratio, radial, angle, used = [], [], [], []
+    with gmix.Trajectory(a.trajectory) as tr:
+        for k in np.nonzero(tr.times >= a.t_from)[0]:
+            fr = tr.frame(int(k), ["position", "velocity"])
+            x, v, m = fr["position"], fr["velocity"], fr["mass"]
             r = np.hypot(x[:, 0], x[:, 1])
             vt = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r
             vr = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / r
@@ -63,7 +60,7 @@ def main():
             ratio.append(np.sum(mb * vt[deep]) / np.sum(mb * w * r[deep]))
             radial.append(np.sum(mb * vr[deep]) / (np.sum(mb) * w * a.radius))
             angle.append(math.degrees(math.atan2(cx, -cy)))
-            used.append(float(t[k]))
+            used.append(float(tr.times[k]))
     if not used:
         sys.exit(f"drum_check: no frame at t >= {a.t_from} s with particles deep in the bed")
     res = {"frames": len(used), "t_first": used[0], "t_last": used[-1],

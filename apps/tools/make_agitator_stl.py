@@ -11,9 +11,13 @@ motion: {axis: [0, 0, 1], rpm: ...} (metres, scale 1).
 """
 import argparse
 import math
+import os
 import sys
 
 import yaml
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+import gmix  # noqa: E402
 
 
 def box(r0, r1, t, z0, z1, a):
@@ -64,18 +68,7 @@ def main():
         z0, z1 = (float(v) for v in b["z"])
         tris += box(float(b.get("r_in", rs)), float(b["r_out"]), float(b.get("thickness", thick)),
                     z0, z1, math.radians(float(b["angle_deg"])))
-    with open(a.out, "w") as o:
-        o.write("solid agitator\n")
-        for t in tris:
-            u = [t[1][i] - t[0][i] for i in range(3)]
-            v = [t[2][i] - t[0][i] for i in range(3)]
-            nx, ny, nz = u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]
-            s = math.sqrt(nx * nx + ny * ny + nz * nz)
-            o.write(f" facet normal {nx / s:.9g} {ny / s:.9g} {nz / s:.9g}\n  outer loop\n")
-            for p in t:
-                o.write(f"   vertex {p[0]:.17g} {p[1]:.17g} {p[2]:.17g}\n")
-            o.write("  endloop\n endfacet\n")
-        o.write("endsolid agitator\n")
+    gmix.write_stl(a.out, tris, "agitator")
     print(f"wrote {a.out}: shaft of {n} facets and {len(g['blades'])} blades, {len(tris)} triangles")
 
 

@@ -9,6 +9,11 @@ drum. --mm writes millimetres (load it with scale: 0.001).
 """
 import argparse
 import math
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "python"))
+import gmix  # noqa: E402
 
 
 def main():
@@ -33,18 +38,7 @@ def main():
         tris.append(((x0, y0, 0), (x1, y1, L), (x0, y0, L)))
         tris.append(((0, 0, 0), (x1, y1, 0), (x0, y0, 0)))  # z = 0 wall, normal -z
         tris.append(((0, 0, L), (x0, y0, L), (x1, y1, L)))  # z = L wall, normal +z
-    with open(a.out, "w") as o:
-        o.write("solid drum\n")
-        for t in tris:
-            ux, uy, uz = (t[1][i] - t[0][i] for i in range(3))
-            vx, vy, vz = (t[2][i] - t[0][i] for i in range(3))
-            nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-            s = math.sqrt(nx * nx + ny * ny + nz * nz)
-            o.write(f" facet normal {nx / s:.9g} {ny / s:.9g} {nz / s:.9g}\n  outer loop\n")
-            for v in t:
-                o.write(f"   vertex {v[0]:.12g} {v[1]:.12g} {v[2]:.12g}\n")
-            o.write("  endloop\n endfacet\n")
-        o.write("endsolid drum\n")
+    gmix.write_stl(a.out, tris, "drum", digits=12)
     print(f"wrote {a.out}: {len(tris)} triangles (R = {a.radius} m, L = {a.length} m)")
 
 

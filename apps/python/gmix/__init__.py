@@ -14,6 +14,7 @@ by gmix; units come from the files (the 'units' attribute of an observer, the 'u
 of a trajectory dataset).
 """
 from .results import Observer, Results, attr, num, parse_units
+from .stl import write_stl
 from .trajectory import Trajectory
 
-__all__ = ["Results", "Observer", "Trajectory", "attr", "num", "parse_units"]
+__all__ = ["Results", "Observer", "Trajectory", "attr", "num", "parse_units", "write_stl"]

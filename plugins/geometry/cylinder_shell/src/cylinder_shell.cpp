@@ -25,7 +25,6 @@ public:
                                       "it) and/or translation (velocity_schedule, oscillation)");
         motion_ = Motion::parse(mp);
         pose_ = motion_.at(0);
-        moving_ = motion_.active();
         if (!p.describing() && motion_.rotation().active()) {
             const Vec3& a = motion_.rotation().axis();
             if (std::hypot(a.x(), a.y()) > 1e-12)
@@ -38,14 +37,14 @@ public:
     }
     void advance(Real t, Real dt) override {
         t_ = t + dt;
-        if (moving_) pose_ = motion_.at(t_);
+        if (motion_.active()) pose_ = motion_.at(t_);
     }
     // a fixed shell has no state (its checkpoints stay as they were)
     void save_state(StateWriter& w) const override {
-        if (moving_) w.put_real("t", t_);
+        if (motion_.active()) w.put_real("t", t_);
     }
     void load_state(const StateReader& r) override {
-        if (!moving_) return;
+        if (!motion_.active()) return;
         t_ = r.real("t");
         pose_ = motion_.at(t_);
     }
@@ -62,7 +61,7 @@ public:
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         for (std::size_t k = 0; k < s.n; ++k) {
-            const Vec3 x = moving_ ? pose_.to_body(s.x[k]) : s.x[k];
+            const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
             switch (s.element[k]) {
             case 0: {
                 const Real r = std::hypot(x.x(), x.y());
@@ -78,7 +77,8 @@ public:
                 h.distance[k] = z1_ - x.z();
                 h.normal[k] = Vec3(0, 0, -1);
             }
-            if (moving_) { // the wall material at the contact point, the middle of the overlap
+            if (motion_.active()) { // the wall material at the contact point, the middle of the
+                                    // overlap
                 h.velocity[k] =
                     pose_.velocity_of(x - 0.5 * (s.radius[k] + h.distance[k]) * h.normal[k]);
                 h.normal[k] = pose_.R * h.normal[k];
@@ -90,7 +90,7 @@ public:
     bool surface_mesh(Mesh& m) const override {
         m.clear();
         m.add_cylinder(radius_, z0_, z1_, 48, plates_);
-        if (moving_)
+        if (motion_.active())
             for (auto& v : m.vertices) v = pose_.to_world(v);
         return true;
     }
@@ -99,11 +99,12 @@ public:
             "  cylinder_shell: R = {} m, z = [{}, {}] m, volume {:.5g} m^3, end plates {}{}",
             radius_, z0_, z1_, std::numbers::pi * radius_ * radius_ * (z1_ - z0_),
             plates_ ? "yes" : "no",
-            moving_ ? fmt::format(", moving (up to {:.4g} rad/s and {:.4g} m/s; fastest surface "
-                                  "point {:.4g} m/s)",
-                                  motion_.rotation().max_speed(), motion_.translation().max_speed(),
-                                  max_surface_speed())
-                    : "");
+            motion_.active()
+                ? fmt::format(", moving (up to {:.4g} rad/s and {:.4g} m/s; fastest surface "
+                              "point {:.4g} m/s)",
+                              motion_.rotation().max_speed(), motion_.translation().max_speed(),
+                              max_surface_speed())
+                : "");
     }
 
 private:
@@ -111,7 +112,6 @@ private:
     bool plates_ = true;
     Motion motion_;
     Motion::Pose pose_;
-    bool moving_ = false;
     Real t_ = 0;
 };
 } // namespace
