@@ -7,6 +7,14 @@ namespace gmix {
 
 namespace {
 
+/// An upper bound printed with four significant digits, rounded down so that the printed value
+/// itself satisfies the bound.
+std::string bound_down(Real x) {
+    if (!(x > 0) || !std::isfinite(x)) return fmt::format("{:.4g}", x);
+    const Real scale = std::pow(10.0, std::floor(std::log10(x)) - 3);
+    return fmt::format("{:.4g}", std::floor(x / scale * (1 - 1e-12)) * scale);
+}
+
 struct Builder {
     Scene::Impl& m;
     PluginRegistry& reg;
@@ -18,6 +26,8 @@ struct Builder {
     std::vector<Real> planned; // radius of every particle the run will have
     BindContext ctx;
     TimeScales ts;       // of all contact models together
+    Real squeeze_v = 0;     // speed whose reference collision peaks at time.squeeze_overlap
+    Real squeeze_omega = 0; // the coupled mode's frequency there (rad/s); 0: no squeeze check
     std::string details; // their lines for the report
     std::vector<std::pair<std::string, std::string>> obs_names;
 
@@ -335,6 +345,7 @@ struct Builder {
             }
             if (!t.detail.empty()) details += "  " + t.detail + "\n";
         }
+        squeeze_scales();
         if (m.time.rayleigh_fraction > 0) {
             if (!std::isfinite(ts.rayleigh))
                 m.time.node.fail(
@@ -346,6 +357,38 @@ struct Builder {
                                : static_cast<std::int64_t>(std::llround(*m.time.t_end / m.dt));
         if (m.time.t_end && m.total < 1) m.time.node.fail_key("end", "shorter than one time step");
         m.t_end = static_cast<Real>(m.total) * m.dt;
+    }
+    /// The models' shortest collision and fastest coupled mode at the speed v.
+    std::pair<Real, Real> overlap_and_omega(Real v) const {
+        Real coll = kInf, ov = 0, w = 0;
+        for (const auto& [cm, nm] : m.models) {
+            const TimeScales t = cm->time_scales(v);
+            w = std::max(w, t.coupled_omega);
+            if (t.collision < coll) {
+                coll = t.collision;
+                ov = t.overlap_ratio;
+            }
+        }
+        return {ov, w};
+    }
+    /// A moving wall drives force chains to overlaps that do not depend on the stiffness, much
+    /// deeper than a collision at v_ref: the coupled mode is checked again at the speed whose
+    /// reference collision reaches time.squeeze_overlap (found by bisection in log v, so the
+    /// kernel needs no law's scaling).
+    void squeeze_scales() {
+        const Real target = m.time.squeeze_overlap;
+        if (!(target > 0) || !(m.fastest_wall() > 0) || !(ts.coupled_omega > 0) ||
+            !(ts.overlap_ratio > 0) || ts.overlap_ratio >= target)
+            return;
+        Real lo = m.v_ref, hi = m.v_ref;
+        for (int k = 0; k < 40 && overlap_and_omega(hi).first < target; ++k) hi *= 4;
+        if (!(overlap_and_omega(hi).first >= target)) return;
+        for (int k = 0; k < 60 && hi > lo * (1 + 1e-9); ++k) {
+            const Real mid = std::sqrt(lo * hi);
+            (overlap_and_omega(mid).first < target ? lo : hi) = mid;
+        }
+        squeeze_v = hi;
+        squeeze_omega = overlap_and_omega(hi).second;
     }
     void time_step_report() {
         std::string r = "  time step: dt = " + fmt::format("{:.4g} s", m.dt);
@@ -367,6 +410,12 @@ struct Builder {
                              "{:.3g} (stable below 2; error above time.max_coupled_omega_dt = "
                              "{}, warning above 0.8 x that)\n",
                              ts.coupled_omega * m.dt, m.time.max_coupled_wdt);
+        if (squeeze_omega > 0)
+            r += fmt::format("  squeeze check (moving walls): at time.squeeze_overlap = {} R* (the "
+                             "reference collision at {:.3g} m/s) the coupled mode has omega dt = "
+                             "{:.3g} (error above time.max_coupled_omega_dt = {})\n",
+                             m.time.squeeze_overlap, squeeze_v, squeeze_omega * m.dt,
+                             m.time.max_coupled_wdt);
         const Real step_disp = m.v_ref * m.dt;
         if (!m.models.empty())
             r += fmt::format("  skin check: skin {:.4g} m, v_ref dt = {:.4g} m per step: a rebuild "
@@ -382,10 +431,10 @@ struct Builder {
                 const std::string msg = fmt::format(
                     "time.dt = {:.4g} s resolves the shortest collision (t_c = {:.4g} s at {:.3g} "
                     "m/s) "
-                    "with only {:.2f} steps (need >= {}): use time.dt <= {:.4g} s, soften the "
+                    "with only {:.2f} steps (need >= {}): use time.dt <= {} s, soften the "
                     "contact, or set time.dt_check: warn",
                     m.dt, ts.collision, m.v_ref, spc, m.time.min_steps,
-                    ts.collision / m.time.min_steps);
+                    bound_down(ts.collision / m.time.min_steps));
                 if (m.time.dt_check == "error")
                     throw ConfigError(fmt::format("{}: {}", R.file(), msg));
                 m.warnings.push_back(msg);
@@ -407,10 +456,10 @@ struct Builder {
                     "of the contacts (omega = {:.4g} rad/s at the peak overlap at {:.3g} m/s, "
                     "faster "
                     "than the normal mode): omega dt = {:.3g} > time.max_coupled_omega_dt = {} "
-                    "(velocity Verlet is unstable at 2): use time.dt <= {:.4g} s or set "
+                    "(velocity Verlet is unstable at 2): use time.dt <= {} s or set "
                     "time.dt_check: warn",
                     m.dt, ts.coupled_omega, m.v_ref, wdt, m.time.max_coupled_wdt,
-                    m.time.max_coupled_wdt / ts.coupled_omega);
+                    bound_down(m.time.max_coupled_wdt / ts.coupled_omega));
                 if (m.time.dt_check == "error")
                     throw ConfigError(fmt::format("{}: {}", R.file(), msg));
                 m.warnings.push_back(msg);
@@ -420,6 +469,18 @@ struct Builder {
                     "time.max_coupled_omega_dt = {}): tangential forces are resolved coarsely",
                     wdt, m.time.max_coupled_wdt));
             }
+        }
+        if (squeeze_omega > 0 && squeeze_omega * m.dt > m.time.max_coupled_wdt) {
+            const std::string msg = fmt::format(
+                "time.dt = {:.4g} s is too long for a force chain squeezed by a moving wall: at "
+                "time.squeeze_overlap = {} R* the coupled tangential/rolling/rotation mode has "
+                "omega dt = {:.3g} > time.max_coupled_omega_dt = {} (a squeezed stack gains "
+                "energy there): use time.dt <= {} s, or set time.squeeze_overlap (0: off) or "
+                "time.dt_check: warn",
+                m.dt, m.time.squeeze_overlap, squeeze_omega * m.dt, m.time.max_coupled_wdt,
+                bound_down(m.time.max_coupled_wdt / squeeze_omega));
+            if (m.time.dt_check == "error") throw ConfigError(fmt::format("{}: {}", R.file(), msg));
+            m.warnings.push_back(msg);
         }
         if (ts.overlap_ratio > m.checks.warn_overlap)
             m.warnings.push_back(
@@ -512,7 +573,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     m->root = root;
     m->reg = &reg;
     m->opt = opt;
-    Builder b{*m, reg, m->opt, m->root, opt.offline, {}, {}, {}, {}, {}, {}, {}};
+    Builder b{*m, reg, m->opt, m->root, opt.offline, {}, {}, {}, {}, {}, 0, 0, {}, {}};
     b.plugins_and_name();
     b.kernel_blocks();
     b.species();

@@ -41,6 +41,10 @@ TimeConfig TimeConfig::parse(Params& R, const TrajectoryReader* off, Real analyz
     c.max_coupled_wdt = T.get<Real>(
         "max_coupled_omega_dt", 1.0, Bound{Bound::Kind::range, 1e-3, 2.0},
         "largest omega dt of the coupled tangential/rolling/rotation mode (stability limit 2)");
+    c.squeeze_overlap = T.get<Real>(
+        "squeeze_overlap", 0.5, ge(0),
+        "overlap / R* at which the coupled mode is checked again when walls move (a moving wall "
+        "squeezes force chains to about this depth whatever the stiffness); 0: off");
     c.v_check = T.get<Real>("v_check", 1.0, gt(0),
                             "reference impact speed for the collision check (m/s); the fastest "
                             "wall speed is used when larger");

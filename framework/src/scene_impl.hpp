@@ -42,6 +42,7 @@ struct TimeConfig {
     std::optional<std::int64_t> steps;
     std::string dt_check = "error";
     Real min_steps = 8, warn_steps = 10, max_coupled_wdt = 1.0, v_check = 1.0;
+    Real squeeze_overlap = 0.5; // overlap / R* of the squeeze check (moving walls); 0: off
     static TimeConfig parse(Params& root, const TrajectoryReader* offline, Real analyze_until);
 };
 

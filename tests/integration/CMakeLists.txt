@@ -47,6 +47,11 @@ set_tests_properties(rotating_drum PROPERTIES TIMEOUT 900 FIXTURES_SETUP drum_re
 # the agitator as an STL mesh = the analytic agitator from the same state
 add_test(NAME agitator_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agitator_mesh.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/agitator_mesh)
+# hard cases at the accuracy map's edges: stiffest at the advisor's largest dt, softest at the
+# highest speed, a start from 0.9 R* overlaps: finite, inside the vessel, no energy gain
+add_test(NAME hard_cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hard_cases.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/hard_cases)
+set_tests_properties(hard_cases PROPERTIES TIMEOUT 900)
 # the Python package (apps/python/gmix) against h5py on a short run
 add_test(NAME python_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_results.py
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_results)
