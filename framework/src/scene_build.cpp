@@ -25,10 +25,10 @@ struct Builder {
     Requirements req;
     std::vector<Real> planned; // radius of every particle the run will have
     BindContext ctx;
-    TimeScales ts;       // of all contact models together
+    TimeScales ts;          // of all contact models together
     Real squeeze_v = 0;     // speed whose reference collision peaks at time.squeeze_overlap
     Real squeeze_omega = 0; // the coupled mode's frequency there (rad/s); 0: no squeeze check
-    std::string details; // their lines for the report
+    std::string details;    // their lines for the report
     std::vector<std::pair<std::string, std::string>> obs_names;
 
     /// The plugins the config names (a failure aborts before anything is built), name, seed.
