@@ -1,10 +1,10 @@
-add_executable(gmix_cli main.cpp)
+add_executable(gmix_cli main.cpp accuracy_quote.cpp)
 set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
-target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11)
+target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11 yaml-cpp)
 # the build tree mirrors the install: share/gmix links to the project's Python tools and the
 # benchmark scenes, so gmix finds them the same way in both
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gmix/bench)
-foreach(pair "plots;apps/plots" "python;apps/python" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers")
+foreach(pair "plots;apps/plots" "python;apps/python" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers" "accuracy;docs/results/accuracy")
   list(GET pair 0 dst)
   list(GET pair 1 src)
   if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/gmix/${dst})
@@ -22,5 +22,9 @@ install(FILES ../plots/gmix_plot.py ../plots/plot_transport.py ../plots/plot_lac
 install(DIRECTORY ../python/gmix DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/python
   FILES_MATCHING PATTERN "*.py")
 install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
+# the accuracy map gmix check quotes (written by apps/tools/accuracy_map.py)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/results/accuracy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/accuracy
+  FILES_MATCHING PATTERN "accuracy_map.yaml")
+install(PROGRAMS ../tools/accuracy_map.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/tools)
 install(FILES ../study/slurm/config.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)
 install(PROGRAMS ../study/slurm/slurm-status.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)

@@ -1,5 +1,6 @@
 // gmix: the command-line program. Plugins are loaded at run time; gmix links none of them.
 #include "../bench/bench.hpp"
+#include "accuracy_quote.hpp"
 
 #include <gmix/core/version.hpp>
 #include <gmix/io/trajectory.hpp>
@@ -451,6 +452,20 @@ void write_config(const std::string& path, const std::string& text) {
     }
 }
 
+/// The accuracy map gmix check quotes: $GMIX_ACCURACY_MAP, else the installed one (none: "").
+std::string accuracy_map_path() {
+    if (const char* e = std::getenv("GMIX_ACCURACY_MAP"); e && *e) {
+        if (!fs::exists(e))
+            throw ConfigError(fmt::format("GMIX_ACCURACY_MAP={}: no such file (unset it to use the "
+                                          "installed map)",
+                                          e));
+        return e;
+    }
+    const fs::path p =
+        fs::canonical("/proc/self/exe").parent_path() / "../share/gmix/accuracy/accuracy_map.yaml";
+    return fs::exists(p) ? fs::canonical(p).string() : std::string();
+}
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
@@ -478,6 +493,13 @@ int cmd_run(const Cli& cli, bool check_only) {
     std::cout << scene->composition_report();
     std::cout.flush();
     if (check_only) {
+        if (const std::string map = accuracy_map_path(); !map.empty()) {
+            try {
+                std::cout << accuracy_quote(root.resolved_yaml(), map);
+            } catch (const std::runtime_error& e) {
+                throw ConfigError(e.what());
+            }
+        }
         fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
                    scene->planned_particles(), scene->total_steps(), scene->dt());
         if (!cli.write_config.empty()) write_config(cli.write_config, root.config_yaml());

@@ -110,18 +110,36 @@ def fmt_value(v):
 def substitute(value, names, where):
     """A string with {axis} placeholders: '{rpm}' alone gives the axis value; otherwise the
     placeholders are replaced and, if the result is arithmetic ('{fill} * 2.1e-3 * 368'), it is
-    evaluated to a number, else the text is kept ('scale{scale}/f40_n40.yaml')."""
+    evaluated to a number, else the text is kept ('scale{scale}/f40_n40.yaml'). '{{' and '}}'
+    are literal braces, for YAML flow maps in a value ('[{{species: [a, b], mu_s: {mu}}}]')."""
     if not isinstance(value, str) or "{" not in value:
         return as_number(value)
-    keys = re.findall(r"\{([^{}]*)\}", value)
-    for k in keys:
-        if k not in names:
-            raise StudyError(f"{where}: '{{{k}}}' is not an axis (axes: {', '.join(names)})")
-    if re.fullmatch(r"\s*\{[^{}]*\}\s*", value):
-        return names[value.strip()[1:-1]]
-    text = value
-    for k, v in names.items():
-        text = text.replace("{" + k + "}", fmt_value(v))
+    # scan left to right: '{{' and '}}' are literal braces (YAML flow maps), '{name}' an axis
+    parts, i = [], 0  # (is_axis, text)
+    while i < len(value):
+        if value.startswith("{{", i) or value.startswith("}}", i):
+            parts.append((False, value[i]))
+            i += 2
+        elif value[i] == "{":
+            j = value.find("}", i)
+            if j < 0:
+                raise StudyError(f"{where}: unclosed '{{' in {value!r} (write '{{{{' for a "
+                                 f"literal brace)")
+            k = value[i + 1:j]
+            if k not in names:
+                raise StudyError(f"{where}: '{{{k}}}' is not an axis (axes: {', '.join(names)}; "
+                                 f"write '{{{{' and '}}}}' for literal braces)")
+            parts.append((True, k))
+            i = j + 1
+        else:
+            parts.append((False, value[i]))
+            i += 1
+    axes_used = [t for is_axis, t in parts if is_axis]
+    if len(axes_used) == 1 and not "".join(t for is_axis, t in parts if not is_axis).strip():
+        return names[axes_used[0]]
+    text = "".join(fmt_value(names[t]) if is_axis else t for is_axis, t in parts)
+    if "{" in text or "}" in text:
+        return text
     try:
         return arith(text, {}, where)
     except StudyMathError:

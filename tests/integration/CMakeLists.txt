@@ -31,7 +31,7 @@ add_test(NAME hsbr_configs_check COMMAND bash -c
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
 # every study file expands, and every case of it passes gmix check (gmix study --table-only)
 add_test(NAME study_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/study*.yaml ${PROJECT_SOURCE_DIR}/configs/examples/study_tiny.yaml; do $<TARGET_FILE:gmix_cli> study $f --table-only --out ${PROJECT_BINARY_DIR}/study_configs/$(basename $f .yaml) > ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log 2>&1 && grep -q '^  total ' ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log || { echo FAIL: $f; tail -3 ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 3 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/study*.yaml ${PROJECT_SOURCE_DIR}/configs/examples/study_tiny.yaml ${PROJECT_SOURCE_DIR}/configs/accuracy/accuracy.yaml ${PROJECT_SOURCE_DIR}/configs/examples/accuracy_tiny.yaml; do $<TARGET_FILE:gmix_cli> study $f --table-only --out ${PROJECT_BINARY_DIR}/study_configs/$(basename $f .yaml) > ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log 2>&1 && grep -q '^  total ' ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log || { echo FAIL: $f; tail -3 ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 5 ]")
 set_tests_properties(study_configs_check PROPERTIES TIMEOUT 600)
 # the transport plots run on the results of the in-situ transport test
 add_test(NAME plot_transport_smoke COMMAND bash -c
@@ -52,6 +52,10 @@ add_test(NAME agitator_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agitator_me
 add_test(NAME hard_cases COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hard_cases.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/hard_cases)
 set_tests_properties(hard_cases PROPERTIES TIMEOUT 900)
+# the accuracy-map workflow on a tiny study: gmix study, accuracy_map.py, gmix check's quote
+add_test(NAME accuracy_map COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_check.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/accuracy_check)
+set_tests_properties(accuracy_map PROPERTIES TIMEOUT 900)
 # the Python package (apps/python/gmix) against h5py on a short run
 add_test(NAME python_results COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_results.py
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_results)

@@ -1,0 +1,155 @@
+#include "accuracy_quote.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+#include <vector>
+
+namespace gmix {
+
+namespace {
+
+std::optional<YAML::Node> at(YAML::Node n, const std::string& dotted) {
+    std::stringstream ss(dotted);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+        if (!n.IsMap() || !n[part]) return std::nullopt;
+        n = n[part];
+    }
+    return n;
+}
+
+/// A composed law ("hertz_mindlin_rolling") carries the keys of each of its parts.
+bool model_matches(const YAML::Node& el, const std::string& model) {
+    if (model.empty()) return true;
+    if (!el.IsMap() || !el["model"]) return false;
+    std::stringstream parts(el["model"].as<std::string>());
+    std::string part;
+    while (std::getline(parts, part, '_'))
+        if (part == model) return true;
+    return false;
+}
+
+/// The config's values for an axis of the map (several when the block is a list).
+std::vector<YAML::Node> config_values(const YAML::Node& cfg, const std::string& block,
+                                      const std::string& model, const std::string& key) {
+    std::vector<YAML::Node> out;
+    const YAML::Node b = cfg[block];
+    if (!b) return out;
+    auto one = [&](const YAML::Node& el) {
+        if (!model_matches(el, model)) return;
+        if (key == "pairs.mu_s") { // friction on the walls: a pair entry, else the law's own
+            bool any = false;
+            if (el["pairs"] && el["pairs"].IsSequence())
+                for (const auto& p : el["pairs"])
+                    if (p["mu_s"]) {
+                        out.push_back(p["mu_s"]);
+                        any = true;
+                    }
+            if (!any && el["mu_s"]) out.push_back(el["mu_s"]);
+            return;
+        }
+        if (auto v = at(el, key)) out.push_back(*v);
+    };
+    if (b.IsSequence())
+        for (const auto& el : b) one(el);
+    else
+        one(b);
+    return out;
+}
+
+std::optional<double> number(const YAML::Node& n) {
+    if (!n.IsScalar()) return std::nullopt;
+    try {
+        return n.as<double>();
+    } catch (const YAML::Exception&) {
+        return std::nullopt;
+    }
+}
+
+struct Entry {
+    YAML::Node value;
+    std::string setting, says;
+    double rel_wall = 1;
+};
+
+} // namespace
+
+std::string accuracy_quote(const std::string& resolved_yaml, const std::string& map_path) {
+    YAML::Node map;
+    try {
+        map = YAML::LoadFile(map_path);
+    } catch (const YAML::Exception& e) {
+        throw std::runtime_error(
+            fmt::format("accuracy map '{}': cannot read it ({})", map_path, e.what()));
+    }
+    if (!map["entries"] || !map["entries"].IsSequence())
+        throw std::runtime_error(fmt::format(
+            "accuracy map '{}': no 'entries' list (write it with apps/tools/accuracy_map.py)",
+            map_path));
+    const YAML::Node cfg = YAML::Load(resolved_yaml);
+    // the map's axes in file order, each with its measured values
+    std::vector<std::tuple<std::string, std::string, std::string>> order;
+    std::map<std::tuple<std::string, std::string, std::string>, std::vector<Entry>> axes;
+    for (const auto& e : map["entries"]) {
+        const auto id =
+            std::make_tuple(e["block"].as<std::string>(""), e["model"].as<std::string>(""),
+                            e["key"].as<std::string>(""));
+        if (!axes.count(id)) order.push_back(id);
+        axes[id].push_back({e["value"], e["setting"].as<std::string>(""),
+                            e["says"].as<std::string>(""), e["relative_wall_time"].as<double>(1)});
+    }
+    std::string lines;
+    for (const auto& id : order) {
+        const auto& [block, model, key] = id;
+        auto& es = axes[id];
+        for (const auto& v : config_values(cfg, block, model, key)) {
+            const auto x = number(v);
+            const Entry* hit = nullptr;
+            for (const auto& e : es) {
+                const auto y = number(e.value);
+                if (x && y ? std::fabs(*x - *y) <= 1e-9 * std::max(std::fabs(*y), 1e-300)
+                           : v.Scalar() == e.value.Scalar())
+                    hit = &e;
+            }
+            const std::string what = key == "pairs.mu_s" ? "wall friction" : block + "." + key;
+            if (hit) {
+                lines += fmt::format("    {}: {} (wall time x {:.2f})\n", hit->setting, hit->says,
+                                     hit->rel_wall);
+                continue;
+            }
+            if (!x) {
+                lines += fmt::format("    {} = {}: not measured\n", what, v.Scalar());
+                continue;
+            }
+            const Entry *lo = nullptr, *hi = nullptr, *first = nullptr, *last = nullptr;
+            for (const auto& e : es) {
+                const auto y = number(e.value);
+                if (!y) continue;
+                if (*y < *x && (!lo || *y > *number(lo->value))) lo = &e;
+                if (*y > *x && (!hi || *y < *number(hi->value))) hi = &e;
+                if (!first || *y < *number(first->value)) first = &e;
+                if (!last || *y > *number(last->value)) last = &e;
+            }
+            if (lo && hi)
+                lines += fmt::format("    {} = {}: between {} ({}) and {} ({})\n", what, v.Scalar(),
+                                     lo->setting, lo->says, hi->setting, hi->says);
+            else if (first)
+                lines += fmt::format("    {} = {}: outside the measured range ({} ... {})\n", what,
+                                     v.Scalar(), first->setting, last->setting);
+        }
+    }
+    if (lines.empty()) return {};
+    return fmt::format("  accuracy map ({}; {}; {}):\n{}", map["scene"].as<std::string>(""),
+                       map["noise"].as<std::string>(""), map["source"].as<std::string>(map_path),
+                       lines);
+}
+
+} // namespace gmix
