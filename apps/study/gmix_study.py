@@ -486,8 +486,12 @@ def cmd_run_case(argv):
             sys.stdout.write(line)
             sys.stdout.flush()
             text.append(line)
-        rc = p.wait()
+        # wait4: the child's CPU time too (the wall time counts the waits of a shared machine)
+        _, status, ru = os.wait4(p.pid, 0)
+        rc = os.waitstatus_to_exitcode(status)
+        p.returncode = rc
         child["p"] = None
+        started["cpu"] = ru.ru_utime + ru.ru_stime
         return rc, time.monotonic() - t0, "".join(text)
 
     restart = os.path.exists(ckpt)
@@ -502,7 +506,7 @@ def cmd_run_case(argv):
         restart = False
         rc, wall, text = run(False)
     steps = re.search(r"steps\s+(\d+) \(dt", text)
-    segs.append({"started": started["at"], "wall_seconds": wall,
+    segs.append({"started": started["at"], "wall_seconds": wall, "cpu_seconds": started["cpu"],
                  "restart": restart, "exit": rc,
                  "steps": int(steps.group(1)) if steps else None})
     with open(seglog + ".tmp", "w") as f:
@@ -611,6 +615,8 @@ def summarize(results, case=None):
         segs = json.load(open(seglog)) if os.path.exists(seglog) else []
         row["segments"] = len(segs)
         row["wall_seconds"] = sum(s["wall_seconds"] for s in segs) if segs else float("nan")
+        cpu = [s.get("cpu_seconds") for s in segs]
+        row["cpu_seconds"] = sum(cpu) if segs and None not in cpu else float("nan")
     if row.get("wall_seconds", float("nan")) > 0:
         row["particle_steps_per_second"] = row["particles"] * row["steps"] / row["wall_seconds"]
     return row
@@ -642,7 +648,7 @@ ANSWERS = ["tm_z", "tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model", "
            "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
            "cycle_n", "cg_t_c", "D_einstein", "D_einstein_fixed_dt", "D_cycle", "D_model",
            "D_confinement_bound", "power", "particles", "max_overlap", "wall_seconds",
-           "particle_steps_per_second"]
+           "cpu_seconds", "particle_steps_per_second"]
 SIGMA = {"tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy",
          "tm_z_pred_einstein": "sigma_tm_z_pred_einstein",
          "tm_z_pred_cycle": "sigma_tm_z_pred_cycle", "cycle_mean": "sigma_cycle_mean",

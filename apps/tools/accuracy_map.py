@@ -5,7 +5,8 @@ usage: accuracy_map.py STUDY_OUT OUT_DIR [--source TEXT]
 
 Reads STUDY_OUT/table.csv (one row per case, written by gmix study) and writes to OUT_DIR:
   map.csv            one row per setting and answer: value, change relative to the reference
-                     mean, the reference's seed spread, significant or not, relative wall time
+                     mean, the reference's seed spread, significant or not, relative cost (the
+                     runs' CPU time when the study recorded it, else their wall time)
   map.md             the same as a Markdown table (for docs/accuracy.md)
   accuracy_map.png   |change| of each answer against the relative wall time of each setting
   accuracy_map.yaml  what gmix check quotes next to its time-step report
@@ -118,7 +119,9 @@ def main(argv):
         die(f"the reference ({ref}) needs at least two seeds for a noise floor; "
             f"found {len(refs)} finished")
     stats = {}
-    for col, _, _ in ANSWERS + [("wall_seconds", "", ""), ("particle_steps_per_second", "", "")]:
+    cost = "cpu_seconds" if all(not math.isnan(fnum(r.get("cpu_seconds"))) for r in rows) \
+        else "wall_seconds"
+    for col, _, _ in ANSWERS + [(cost, "", ""), ("particle_steps_per_second", "", "")]:
         vals = [fnum(r.get(col)) for r in refs]
         vals = [v for v in vals if not math.isnan(v)]
         n = len(vals)
@@ -126,7 +129,7 @@ def main(argv):
         sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1)) if n >= 2 else float("nan")
         stats[col] = (m, sd, n)
     os.makedirs(out, exist_ok=True)
-    wall_ref = stats["wall_seconds"][0]
+    wall_ref = stats[cost][0]
 
     def label(k, v):
         if isinstance(v, float) and v == int(v) and k in ("scale",):
@@ -142,7 +145,7 @@ def main(argv):
                          "noise": sd / abs(m) if m else float("nan"), "significant": "",
                          "relative_wall_time": 1.0, "seeds": n})
     for k, v, r in sorted(variants, key=lambda t: (list(axes).index(t[0]), str(t[1]))):
-        rel_wall = fnum(r.get("wall_seconds")) / wall_ref if wall_ref else float("nan")
+        rel_wall = fnum(r.get(cost)) / wall_ref if wall_ref else float("nan")
         for col, name, unit in ANSWERS:
             m, sd, n = stats[col]
             x = fnum(r.get(col))
@@ -162,7 +165,7 @@ def main(argv):
         for r in out_rows:
             w.writerow({c: (f"{r[c]:.6g}" if isinstance(r[c], float) else r[c]) for c in cols})
     keep = ["case"] + [f"axis:{k}" for k in list(axes) + ["seed"]] + [a for a, _, _ in ANSWERS] + [
-        "wall_seconds", "particle_steps_per_second", "particles", "steps", "dt"]
+        "wall_seconds", "cpu_seconds", "particle_steps_per_second", "particles", "steps", "dt"]
     with open(os.path.join(out, "cases.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keep, extrasaction="ignore")
         w.writeheader()
@@ -174,7 +177,8 @@ def main(argv):
                                 sorted(variants, key=lambda t: (list(axes).index(t[0]),
                                                                 str(t[1])))]
     by = {(r["setting"], r["answer"]): r for r in out_rows}
-    lines = ["| setting | wall time | " + " | ".join(SHORT[a] for a, _, _ in ANSWERS) + " |",
+    kind = "CPU" if cost == "cpu_seconds" else "wall"
+    lines = [f"| setting | {kind} time | " + " | ".join(SHORT[a] for a, _, _ in ANSWERS) + " |",
              "|---|---|" + "---|" * len(ANSWERS)]
     cells = []
     for a, _, unit in ANSWERS:
@@ -267,9 +271,9 @@ def main(argv):
     ax.axhspan(0, max(nz), color="0.9", zorder=0,
                label=f"2 x seed spread (up to {max(nz):.0f} %)")
     ax.set_xscale("log")
-    ax.set_xlabel("wall time relative to the reference")
+    ax.set_xlabel(("CPU" if cost == "cpu_seconds" else "wall") + " time relative to the reference")
     ax.set_ylabel("|change of the answer| relative to the reference mean (%)")
-    ax.set_title("What accuracy costs: HSBR 40 % / 40 rpm, scale 5, 8 s of production")
+    ax.set_title("What accuracy costs: " + S.get("description", ""), fontsize=9)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "accuracy_map.png"), dpi=120)
