@@ -593,6 +593,30 @@ int cmd_analyze(const Cli& cli) {
     return 0;
 }
 
+/// The Python that runs the project's tools: $GMIX_PYTHON, else the first python3 on PATH that
+/// imports numpy, h5py and yaml (a virtualenv or pyenv python3 first on PATH often lacks them).
+std::string find_python(const char* what, const std::string& needs) {
+    if (const char* py = std::getenv("GMIX_PYTHON"); py && *py) return py;
+    const char* path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "");
+    std::string dir;
+    std::vector<std::string> tried;
+    while (std::getline(dirs, dir, ':')) {
+        if (dir.empty()) continue;
+        const fs::path c = fs::path(dir) / "python3";
+        if (access(c.c_str(), X_OK) != 0) continue;
+        tried.push_back(c.string());
+        const std::string probe =
+            "'" + c.string() + "' -c 'import numpy, h5py, yaml' > /dev/null 2>&1";
+        if (std::system(probe.c_str()) == 0) return c.string();
+    }
+    throw ConfigError(fmt::format(
+        "gmix {}: no python3 on PATH imports numpy, h5py and yaml (tried: {}): {} (Debian: "
+        "scripts/setup), or set GMIX_PYTHON to a python3 that has them",
+        what, tried.empty() ? std::string("none found") : fmt::format("{}", fmt::join(tried, ", ")),
+        needs));
+}
+
 /// Run a Python tool of the project (build tree or share/gmix) with the remaining arguments.
 [[noreturn]] void exec_python_tool(const char* what, const std::string& rel_install,
                                    const std::string& rel_source, int argc, char** argv,
@@ -608,9 +632,7 @@ int cmd_analyze(const Cli& cli) {
     if (script.empty())
         throw ConfigError(fmt::format("gmix {}: cannot find {} (install share/gmix/{})", what,
                                       fs::path(rel_source).filename().string(), rel_install));
-    // Debian's python3 (with python3-h5py, -matplotlib, snakemake); GMIX_PYTHON picks another
-    const char* py = std::getenv("GMIX_PYTHON");
-    std::vector<std::string> args{py && *py ? py : "/usr/bin/python3", script};
+    std::vector<std::string> args{find_python(what, needs), script};
     for (int k = 2; k < argc; ++k) args.emplace_back(argv[k]);
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

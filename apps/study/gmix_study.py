@@ -1,4 +1,4 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """gmix study: a matrix of cases (fills x speeds x seeds, any config key an axis) run through
 Snakemake, locally or on a Slurm cluster, ending in one results table and figures.
 
@@ -387,7 +387,7 @@ def cmd_study(argv):
         extra.append(str(sl["extra"]))
     state = {
         "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
-        "gmix": gmix, "python": sys.executable or "/usr/bin/python3",
+        "gmix": gmix, "python": sys.executable or "python3",
         "tool": os.path.abspath(__file__), "threads": S["threads"],
         "retries": max(c["allocations"] for c in cases) + 2,
         "slurm_extra": " ".join(extra), "axes": list(S["axes"]),

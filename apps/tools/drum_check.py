@@ -3,6 +3,8 @@
 
 usage: drum_check.py TRAJECTORY.h5 --radius R --rpm N [--from T] [--ratio LO,HI]
                      [--angle LO,HI] [--json OUT]
+       drum_check.py 'DUMP_GLOB' --liggghts-dt DT --radius R --rpm N ...
+                     (LIGGGHTS custom dumps with id x y z vx vy vz radius mass; t = step x DT)
 
 For every frame at t >= T (s) (the drum at its constant speed N rev/min about +z, axis through
 x = y = 0, gravity -y):
@@ -28,6 +30,39 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..
 import gmix  # noqa: E402
 
 
+def gmix_frames(path):
+    with gmix.Trajectory(path) as tr:
+        for k in range(len(tr.times)):
+            fr = tr.frame(k, ["position", "velocity"])
+            yield float(tr.times[k]), fr["position"], fr["velocity"], fr["mass"]
+
+
+def liggghts_frames(pattern, dt):
+    """LIGGGHTS/LAMMPS custom dumps (one frame per file or several), sorted by time step."""
+    import glob
+    found = []
+    for path in sorted(glob.glob(pattern)):
+        with open(path) as f:
+            lines = f.read().split("\n")
+        i = 0
+        while i < len(lines):
+            if lines[i].startswith("ITEM: TIMESTEP"):
+                step = int(lines[i + 1])
+                n = int(lines[i + 3])
+                cols = lines[i + 8].split()[2:]
+                rows = np.array([[float(w) for w in ln.split()] for ln in lines[i + 9:i + 9 + n]])
+                c = {name: rows[:, j] for j, name in enumerate(cols)}
+                x = np.column_stack([c["x"], c["y"], c["z"]])
+                v = np.column_stack([c["vx"], c["vy"], c["vz"]])
+                found.append((step * dt, x, v, c["mass"]))
+                i += 9 + n
+            else:
+                i += 1
+    if not found:
+        sys.exit(f"drum_check: no LIGGGHTS dump frames in '{pattern}'")
+    return sorted(found, key=lambda fr: fr[0])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("trajectory")
@@ -37,30 +72,34 @@ def main():
     ap.add_argument("--ratio", help="LO,HI: required range of the solid-body ratio")
     ap.add_argument("--angle", help="LO,HI: required range of the angle of repose (degrees)")
     ap.add_argument("--json", help="write the numbers to this file")
+    ap.add_argument("--liggghts-dt", type=float,
+                    help="read LIGGGHTS custom dump files (the trajectory argument is a glob) "
+                         "written every so many steps of this dt (s)")
     a = ap.parse_args()
     w = a.rpm * 2 * math.pi / 60
     if w <= 0 or a.radius <= 0:
         ap.error("--rpm and --radius must be > 0")
     ratio, radial, angle, used = [], [], [], []
-    with gmix.Trajectory(a.trajectory) as tr:
-        for k in np.nonzero(tr.times >= a.t_from)[0]:
-            fr = tr.frame(int(k), ["position", "velocity"])
-            x, v, m = fr["position"], fr["velocity"], fr["mass"]
-            r = np.hypot(x[:, 0], x[:, 1])
-            vt = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r
-            vr = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / r
-            cx, cy = np.sum(m * x[:, 0]) / m.sum(), np.sum(m * x[:, 1]) / m.sum()
-            c = math.hypot(cx, cy)
-            # deep in the bed: the outer 30 % of the radius within 40 degrees of the centroid
-            deep = (r > 0.7 * a.radius) & ((x[:, 0] * cx + x[:, 1] * cy) > r * c * math.cos(
-                math.radians(40)))
-            if deep.sum() < 5:
-                continue
-            mb = m[deep]
-            ratio.append(np.sum(mb * vt[deep]) / np.sum(mb * w * r[deep]))
-            radial.append(np.sum(mb * vr[deep]) / (np.sum(mb) * w * a.radius))
-            angle.append(math.degrees(math.atan2(cx, -cy)))
-            used.append(float(tr.times[k]))
+    frames = liggghts_frames(a.trajectory, a.liggghts_dt) if a.liggghts_dt else \
+        gmix_frames(a.trajectory)
+    for t, x, v, m in frames:
+        if t < a.t_from:
+            continue
+        r = np.hypot(x[:, 0], x[:, 1])
+        vt = (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0]) / r
+        vr = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / r
+        cx, cy = np.sum(m * x[:, 0]) / m.sum(), np.sum(m * x[:, 1]) / m.sum()
+        c = math.hypot(cx, cy)
+        # deep in the bed: the outer 30 % of the radius within 40 degrees of the centroid
+        deep = (r > 0.7 * a.radius) & ((x[:, 0] * cx + x[:, 1] * cy) > r * c * math.cos(
+            math.radians(40)))
+        if deep.sum() < 5:
+            continue
+        mb = m[deep]
+        ratio.append(np.sum(mb * vt[deep]) / np.sum(mb * w * r[deep]))
+        radial.append(np.sum(mb * vr[deep]) / (np.sum(mb) * w * a.radius))
+        angle.append(math.degrees(math.atan2(cx, -cy)))
+        used.append(float(t))
     if not used:
         sys.exit(f"drum_check: no frame at t >= {a.t_from} s with particles deep in the bed")
     res = {"frames": len(used), "t_first": used[0], "t_last": used[-1],

@@ -25,6 +25,15 @@ bad describe_unknown 2 "no component named 'hertzz' (did you mean 'hertz'?)" des
 bad describe_without_name 2 'usage: gmix describe NAME' describe
 bad bench_unknown 2 "unknown benchmark 'speed'" bench speed
 bad plot_missing_results 2 'does not exist' plot {tmp}/none.h5
+# a PATH whose only python3 lacks numpy/h5py/yaml (and no GMIX_PYTHON): one clear line
+mkdir -p "$work/nopy"
+printf '#!/bin/sh\nexit 1\n' > "$work/nopy/python3" && chmod +x "$work/nopy/python3"
+printf '#!/bin/sh\nexec /usr/bin/env -u GMIX_PYTHON PATH=%s %s "$@"\n' "$work/nopy" "$gmix" \
+  > "$work/gmix-nopy" && chmod +x "$work/gmix-nopy"
+real_gmix=$gmix gmix=$work/gmix-nopy
+bad plot_no_python 2 'no python3 on PATH imports numpy, h5py and yaml' plot {tmp}/none.h5
+bad study_no_python 2 'or set GMIX_PYTHON to a python3 that has them' study {tmp}/none.yaml
+gmix=$real_gmix
 bad set_takes_one_value 2 "unexpected argument 'extra' for gmix check" check {base} --set time.end=1 extra
 bad option_of_other_command 2 '--markdown belongs to gmix describe, not gmix run' run {base} --markdown
 bad option_misspelt 2 "did you mean '--threads'" run {base} --thread 2

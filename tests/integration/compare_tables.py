@@ -2,7 +2,7 @@
 """Compare the study tables (table.csv, groups.csv) of two study folders value by value.
 
 usage: compare_tables.py DIR_A DIR_B
-Columns of wall time and throughput (which differ between any two runs) are not compared;
+Columns of wall and CPU time and throughput (which differ between any two runs) are not compared;
 every other value must be the same text (the tables print floats with all their digits).
 Exits 1 naming the differences.
 """
@@ -11,7 +11,7 @@ import sys
 
 
 def timing(k):
-    return k == "segments" or "wall_seconds" in k or "particle_steps_per_second" in k
+    return k == "segments" or "wall_seconds" in k or "cpu_seconds" in k or "particle_steps_per_second" in k
 
 
 def main(a, b):

@@ -57,5 +57,48 @@ print(f"offset drum: shaft torque {mean:.3g} N m on average, up to {worst:.3g} N
       f"(the sphere rides over the facets); 0.1 m x weight = {0.1 * mg:.3g} N m")
 if not (mean < 0.01 * 0.1 * mg and worst < 0.05 * 0.1 * mg):
     sys.exit("rotating_drum: FAILED: power_draw does not take the torque about the drum's axis")
-print("4 passed, 0 failed")
+PYEOF
+# the translation term of power_draw: a square plate (x = 0, normal +x) pushed at v = 0.1 m/s
+# into a free sphere (no gravity, no friction). The plate's velocity is constant, so its work is
+# v times the impulse it gives: W = m v v_after, whatever the contact law does in between.
+PYTHONPATH="$src/apps/python" "$py" - "$work/plate.stl" <<'PYEOF'
+import sys
+from gmix import write_stl
+a = 0.02
+write_stl(sys.argv[1], [((0, -a, -a), (0, a, -a), (0, a, a)), ((0, -a, -a), (0, a, a), (0, -a, a))],
+          name="plate")
+PYEOF
+cat > "$work/piston.yaml" <<EOF
+name: piston
+time: {dt: 1.0e-6, end: 0.03, v_check: 0.1}
+gravity: [0, 0, 0]
+species:
+  - {name: pp, density: 650}
+particles:
+  - {species: pp, placement: explicit, radius: 0.002, positions: [[0.0025, 0.003, -0.001]]}
+contact:
+  - {model: hertz, E: 1.0e7, nu: 0.3, stiffness_scale: 1.0, restitution: 0.5}
+geometry:
+  - {model: mesh, name: plate, file: $work/plate.stl, motion: {velocity_schedule: {t: [0], vx: [0.1]}}}
+observers:
+  - {model: power_draw, geometry: plate, every: 1}
+EOF
+"$gmix" run "$work/piston.yaml" --out "$work/piston" > "$work/piston.log" 2>&1 ||
+    { tail -5 "$work/piston.log"; exit 1; }
+"$py" - "$work/piston/results.h5" <<'PYEOF'
+import math, sys
+import h5py
+import numpy as np
+f = h5py.File(sys.argv[1], "r")
+g = f["observers/power_draw"]
+t, P = g["t"][:], g["power"][:]
+W = float(np.sum(0.5 * (P[1:] + P[:-1]) * np.diff(t)))
+m = 650 * 4 / 3 * math.pi * 0.002**3
+vx = float(f["final/velocity"][:].reshape(-1, 3)[0, 0])
+expect = m * 0.1 * vx
+print(f"piston: plate work {W:.6g} J, m v v_after = {expect:.6g} J (v_after = {vx:.5f} m/s, "
+      f"e = {vx / 0.1 - 1:.4f}); relative difference {abs(W / expect - 1):.2g}")
+if not (vx > 0.1 and abs(W / expect - 1) < 1e-9):  # Verlet: the impulse is the trapezoid
+    sys.exit("rotating_drum: FAILED: power_draw's translation term does not give the plate's work")
+print("5 passed, 0 failed")
 PYEOF
