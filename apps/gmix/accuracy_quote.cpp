@@ -77,7 +77,7 @@ std::optional<double> number(const YAML::Node& n) {
 struct Entry {
     YAML::Node value;
     std::string setting, says;
-    double rel_wall = 1;
+    double rel_cost = 1;
 };
 
 } // namespace
@@ -104,7 +104,7 @@ std::string accuracy_quote(const std::string& resolved_yaml, const std::string& 
                             e["key"].as<std::string>(""));
         if (!axes.count(id)) order.push_back(id);
         axes[id].push_back({e["value"], e["setting"].as<std::string>(""),
-                            e["says"].as<std::string>(""), e["relative_wall_time"].as<double>(1)});
+                            e["says"].as<std::string>(""), e["relative_cost"].as<double>(1)});
     }
     std::string lines;
     for (const auto& id : order) {
@@ -121,8 +121,8 @@ std::string accuracy_quote(const std::string& resolved_yaml, const std::string& 
             }
             const std::string what = key == "pairs.mu_s" ? "wall friction" : block + "." + key;
             if (hit) {
-                lines += fmt::format("    {}: {} (wall time x {:.2f})\n", hit->setting, hit->says,
-                                     hit->rel_wall);
+                lines += fmt::format("    {}: {} (cost x {:.2f})\n", hit->setting, hit->says,
+                                     hit->rel_cost);
                 continue;
             }
             if (!x) {

@@ -490,16 +490,21 @@ int cmd_run(const Cli& cli, bool check_only) {
 #endif
     auto scene = Scene::build(root, reg, opt);
     if (!cli.restart.empty()) scene->load_checkpoint(cli.restart, cli.restart_force);
-    std::cout << scene->composition_report();
-    std::cout.flush();
-    if (check_only) {
+    std::string report = scene->composition_report();
+    if (check_only) // what the accuracy map says, next to the time-step report
         if (const std::string map = accuracy_map_path(); !map.empty()) {
+            std::string quote;
             try {
-                std::cout << accuracy_quote(root.resolved_yaml(), map);
+                quote = accuracy_quote(root.resolved_yaml(), map);
             } catch (const std::runtime_error& e) {
                 throw ConfigError(e.what());
             }
+            const auto at = report.find("\n  checks every ");
+            report.insert(at == std::string::npos ? report.size() : at + 1, quote);
         }
+    std::cout << report;
+    std::cout.flush();
+    if (check_only) {
         fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
                    scene->planned_particles(), scene->total_steps(), scene->dt());
         if (!cli.write_config.empty()) write_config(cli.write_config, root.config_yaml());

@@ -143,9 +143,9 @@ def main(argv):
         out_rows.append({"setting": "reference", "axis": "", "value_of_axis": "",
                          "answer": col, "value": m, "unit": unit, "change": 0.0,
                          "noise": sd / abs(m) if m else float("nan"), "significant": "",
-                         "relative_wall_time": 1.0, "seeds": n})
+                         "relative_cost": 1.0, "seeds": n})
     for k, v, r in sorted(variants, key=lambda t: (list(axes).index(t[0]), str(t[1]))):
-        rel_wall = fnum(r.get(cost)) / wall_ref if wall_ref else float("nan")
+        rel_cost = fnum(r.get(cost)) / wall_ref if wall_ref else float("nan")
         for col, name, unit in ANSWERS:
             m, sd, n = stats[col]
             x = fnum(r.get(col))
@@ -156,9 +156,9 @@ def main(argv):
                              "answer": col, "value": x, "unit": unit, "change": ch,
                              "noise": noise,
                              "significant": "" if sig is None else ("yes" if sig else "no"),
-                             "relative_wall_time": rel_wall, "seeds": 1})
+                             "relative_cost": rel_cost, "seeds": 1})
     cols = ["setting", "axis", "value_of_axis", "answer", "value", "unit", "change", "noise",
-            "significant", "relative_wall_time", "seeds"]
+            "significant", "relative_cost", "seeds"]
     with open(os.path.join(out, "map.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
@@ -189,7 +189,7 @@ def main(argv):
     lines.append(f"| {ref_label}, {stats['tm_xy'][2]} seeds: mean ± seed sd | 1 | "
                  + " | ".join(cells) + " |")
     for s in settings[1:]:
-        row = [s, f"{by[(s, ANSWERS[0][0])]['relative_wall_time']:.2f}"]
+        row = [s, f"{by[(s, ANSWERS[0][0])]['relative_cost']:.2f}"]
         for a, _, _ in ANSWERS:
             r = by[(s, a)]
             if math.isnan(r["change"]):
@@ -222,13 +222,13 @@ def main(argv):
         e = dict(AXES[k])
         e.pop("label")
         e.update({"value": v, "setting": s,
-                  "relative_wall_time": round(by[(s, ANSWERS[0][0])]["relative_wall_time"], 3),
+                  "relative_cost": round(by[(s, ANSWERS[0][0])]["relative_cost"], 3),
                   "says": words(s)})
         entries.append(e)
     for k, v in ref.items():
         e = dict(AXES[k])
         e.pop("label")
-        e.update({"value": v, "setting": label(k, v), "relative_wall_time": 1.0,
+        e.update({"value": v, "setting": label(k, v), "relative_cost": 1.0,
                   "says": "the map's reference"})
         entries.append(e)
     noise = ", ".join(f"{SHORT[a]} {100 * stats[a][1] / abs(stats[a][0]):.0f} %"
@@ -257,14 +257,14 @@ def main(argv):
         for s in settings[1:]:
             r = by[(s, a)]
             if not math.isnan(r["change"]):
-                xs.append(r["relative_wall_time"])
+                xs.append(r["relative_cost"])
                 ys.append(100 * abs(r["change"]))
         ax.scatter(xs, ys, marker=markers[i % len(markers)], label=SHORT[a], alpha=0.8)
     for s in settings[1:]:
         r = by[(s, "tm_xy")]
         top = max(100 * abs(by[(s, a)]["change"]) for a, _, _ in ANSWERS
                   if a != "max_overlap" and not math.isnan(by[(s, a)]["change"]))
-        ax.annotate(s, (r["relative_wall_time"], top), textcoords="offset points",
+        ax.annotate(s, (r["relative_cost"], top), textcoords="offset points",
                     xytext=(4, 4), fontsize=7)
     nz = [100 * 2 * stats[a][1] / abs(stats[a][0]) for a, _, _ in ANSWERS
           if stats[a][0] and a != "max_overlap" and not math.isnan(stats[a][1] / stats[a][0])]

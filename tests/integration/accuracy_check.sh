@@ -32,7 +32,7 @@ assert abs(steps[("0.1", "0.4")] / steps[("0.2", "0.4")] - 2) < 1e-3, steps
 for r in rows:
     if r["setting"] != "reference" and r["answer"] == "power":
         ch = float(r["change"])
-        assert math.isfinite(ch) and float(r["relative_wall_time"]) > 0, r
+        assert math.isfinite(ch) and float(r["relative_cost"]) > 0, r
 print("map.csv: 2 reference seeds, 2 settings, steps ratio 2")
 PYEOF
 pass=$((pass + 1))
