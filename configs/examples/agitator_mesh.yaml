@@ -12,7 +12,8 @@ contact:
   - {model: hertz_mindlin_rolling, E: 1.0e7, stiffness_scale: 1.0, nu: 0.3, restitution: 0.5, mu_s: 0.5, mu_r: 0.05}
 geometry:
   - {model: cylinder_shell, name: vessel, radius: 0.03, z_min: 0.0, z_max: 0.04}
-  - {model: mesh, name: agitator, file: agitator_small.stl, motion: {axis: [0, 0, 1], rpm: 40}}
+  - {model: mesh, name: agitator, file: agitator_small.stl, motion: {axis: [0, 0, 1], rpm: 40},
+     side_memory: false}   # as the analytic agitator of agitator_analytic.yaml
 observers:
   - {model: power_draw, every: 10}
   - {model: progress, interval: 0.25}

@@ -36,6 +36,10 @@ public:
         feature_ = p.get<Real>("feature_angle_deg", 30.0, in_range(0, 90),
                                "neighbouring triangles whose normals differ by less than this "
                                "form one patch, one contact element (degrees)");
+        side_memory_ = p.get<bool>(
+            "side_memory", true, any(),
+            "a contact over a face keeps the side of the surface it started on: a particle "
+            "pushed past the surface is pushed back, never out of the far side (thin walls)");
         motion_ = Motion::parse(p.child(
             "motion", "prescribed motion: rotation {axis, point, rpm or rpm_schedule {t, rpm}} "
                       "and/or translation (velocity_schedule {t, vx, vy, vz}, oscillation "
@@ -116,12 +120,26 @@ public:
             h.distance[k] = c.region != 0 && owned_elsewhere(x, e, tri, c.region, best)
                                 ? std::max(d, s.radius[k])
                                 : d;
-            const Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+            Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+            // side memory: the side of the face is taken when the contact starts over a face;
+            // over a face on the other side later, the particle is pushed back (the distance
+            // counts as negative), so a thin wall is never crossed
+            if (std::uint8_t* mem = side_memory_ && s.memory ? s.memory + k : nullptr;
+                mem && c.region == 0 && d > 0 && h.distance[k] < s.radius[k]) {
+                const int now = nb.dot(m_.normal(static_cast<std::size_t>(tri))) < 0 ? -1 : 1;
+                if (!(*mem & kSideKnown))
+                    *mem |= static_cast<std::uint8_t>(kSideKnown | (now < 0 ? kSideNeg : 0));
+                else if (now != ((*mem & kSideNeg) ? -1 : 1)) {
+                    nb = -nb;
+                    h.distance[k] = -d;
+                }
+            }
             if (motion_.active()) {
                 h.normal[k] = pose_.R * nb;
                 // the wall material at the contact point, the middle of the overlap (as the
                 // analytic agitator takes it)
-                h.velocity[k] = pose_.velocity_of(x - 0.5 * (s.radius[k] + d) * nb);
+                const Real dist = h.distance[k] < 0 ? h.distance[k] : d;
+                h.velocity[k] = pose_.velocity_of(x - 0.5 * (s.radius[k] + dist) * nb);
             } else {
                 h.normal[k] = nb;
                 h.velocity[k] = Vec3::Zero();
@@ -137,10 +155,10 @@ public:
     std::string report() const override {
         return fmt::format("mesh: {} triangles, {} vertices, {} patches (feature angle {} deg), "
                            "{} open edges, {} edges with disagreeing normals; box ({:.4g}, "
-                           "{:.4g}, {:.4g})-({:.4g}, {:.4g}, {:.4g}) m",
+                           "{:.4g}, {:.4g})-({:.4g}, {:.4g}, {:.4g}) m; side memory {}",
                            m_.t.size(), m_.v.size(), m_.patches.size(), feature_, m_.open_edges,
                            m_.flipped_edges, box_.lo.x(), box_.lo.y(), box_.lo.z(), box_.hi.x(),
-                           box_.hi.y(), box_.hi.z()) +
+                           box_.hi.y(), box_.hi.z(), side_memory_ ? "on" : "off") +
                (motion_.rotation().active()
                     ? fmt::format("; rotating about ({:.4g}, {:.4g}, {:.4g}) through ({:.4g}, "
                                   "{:.4g}, {:.4g}) m, up to {:.4g} rad/s",
@@ -185,6 +203,8 @@ private:
     TriMesh m_;
     Aabb box_;
     Motion motion_;
+    bool side_memory_ = true;
+    static constexpr std::uint8_t kSideKnown = 0x10, kSideNeg = 0x20; // in kGeometryMemoryBits
     Motion::Pose pose_;
     Real t_ = 0, reach_ = 0, arm_ = 0;
     Real scale_ = 1, feature_ = 30;

@@ -216,6 +216,51 @@ geometry:
     CHECK((vm - vp).norm() <= 1e-9 * vp.norm());
 }
 
+TEST_CASE("side memory: a sphere driven deep into a thin plate comes back out on its own side; "
+          "without it, it is pushed out of the far side") {
+    Mesh plate;
+    const Real L = 0.02;
+    plate.vertices = {Vec3(-L, -L, 0), Vec3(L, -L, 0), Vec3(L, L, 0), Vec3(-L, L, 0)};
+    plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const std::string stl = write_stl("thin_plate.stl", plate);
+    auto run = [&](bool memory) {
+        const std::string yaml = fmt::format(R"(
+time: {{dt: 2.0e-6, end: 0.05, v_check: 1.0, dt_check: warn}}
+gravity: [0, 0, 0]
+species: [{{name: s, density: 2500}}]
+particles:
+  - {{species: s, placement: explicit, radius: 0.001, positions: [[0.003, 0.002, 0.0011]],
+     velocities: [[0, 0, -1.0]]}}
+contact:
+  - {{model: hertz, E: 1.0e7, nu: 0.3, stiffness_scale: 6.5e-4, restitution: 0.9}}
+geometry:
+  - {{model: mesh, file: '{}', side_memory: {}}}
+checks: {{abort_overlap: 5.0, warn_overlap: 5.0}}
+)",
+                                             stl, memory ? "true" : "false");
+        testing::Harness h(yaml);
+        Real deepest = 0; // the centre's deepest point below the plate
+        for (int k = 0; k < 25000; ++k) {
+            h.scene->advance(1);
+            deepest = std::min(deepest, h.particles().x[0].z());
+        }
+        return std::tuple{h.particles().x[0], h.particles().v[0], deepest};
+    };
+    const auto [xm, vm, dm] = run(true);
+    const auto [xn, vn, dn] = run(false);
+    MESSAGE("side memory: deepest centre " << dm << " m, end z " << xm.z() << " m, vz " << vm.z()
+                                           << " m/s; without: end z " << xn.z() << " m, vz "
+                                           << vn.z());
+    // the overlap exceeded R (= R* on a wall): the centre went past the plate's plane
+    CHECK(dm < 0);
+    CHECK(dn < 0);
+    // with the memory it comes back up, without it is pushed on downwards
+    CHECK(xm.z() > 0.001);
+    CHECK(vm.z() > 0);
+    CHECK(xn.z() < -0.001);
+    CHECK(vn.z() < 0);
+}
+
 TEST_CASE("rotation schedule: the angle is the exact integral of a piecewise-linear speed") {
     Params p =
         Params::from_string("axis: [0, 0, 2]\nrpm_schedule: {t: [0, 1, 3], rpm: [0, 60, 60]}\n");
