@@ -191,18 +191,11 @@ TriMesh::Nearest TriMesh::nearest(std::size_t e, const Vec3& x) const {
             }
             continue;
         }
-        // nearer child last, so it is searched first; between boxes that both contain x (a
-        // curved patch: the boxes of long arcs do) the one whose centre is nearer, so the first
-        // leaf reached is a near one and the rest is pruned (the result does not depend on the
-        // order: ties go to the lowest triangle index)
-        const Aabb& bl = nodes[static_cast<std::size_t>(n.left)].box;
-        const Aabb& br = nodes[static_cast<std::size_t>(n.right)].box;
-        const Real dl = box_distance2(bl, x), dr = box_distance2(br, x);
+        // nearer child last, so it is searched first
+        const Real dl = box_distance2(nodes[static_cast<std::size_t>(n.left)].box, x),
+                   dr = box_distance2(nodes[static_cast<std::size_t>(n.right)].box, x);
         if (top + 2 > 64) throw RuntimeError("mesh: box tree deeper than 64 levels");
-        const bool left_first =
-            dl < dr || (dl == dr && (x - 0.5 * (bl.lo + bl.hi)).squaredNorm() <
-                                        (x - 0.5 * (br.lo + br.hi)).squaredNorm());
-        if (left_first) {
+        if (dl < dr) {
             stack[top++] = n.right;
             stack[top++] = n.left;
         } else {
