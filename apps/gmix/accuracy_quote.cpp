@@ -98,13 +98,32 @@ std::string accuracy_quote(const std::string& resolved_yaml, const std::string& 
     // the map's axes in file order, each with its measured values
     std::vector<std::tuple<std::string, std::string, std::string>> order;
     std::map<std::tuple<std::string, std::string, std::string>, std::vector<Entry>> axes;
+    std::size_t k = 0;
     for (const auto& e : map["entries"]) {
-        const auto id =
-            std::make_tuple(e["block"].as<std::string>(""), e["model"].as<std::string>(""),
-                            e["key"].as<std::string>(""));
+        auto text = [&](const char* key, bool required) {
+            if (e.IsMap() && e[key] && e[key].IsScalar()) return e[key].Scalar();
+            if (required || (e.IsMap() && e[key]))
+                throw std::runtime_error(fmt::format(
+                    "accuracy map '{}': entries[{}] needs '{}' as text (an entry is {{block, "
+                    "model, key, value, setting, says, relative_cost}}; write the map with "
+                    "apps/tools/accuracy_map.py)",
+                    map_path, k, key));
+            return std::string();
+        };
+        const std::string block = text("block", true), model = text("model", false),
+                          key = text("key", true);
+        const auto id = std::make_tuple(block, model, key);
+        text("value", true);
+        double cost = 1;
+        try {
+            cost = e["relative_cost"] ? e["relative_cost"].as<double>() : 1.0;
+        } catch (const YAML::Exception&) {
+            throw std::runtime_error(fmt::format(
+                "accuracy map '{}': entries[{}].relative_cost must be a number", map_path, k));
+        }
         if (!axes.count(id)) order.push_back(id);
-        axes[id].push_back({e["value"], e["setting"].as<std::string>(""),
-                            e["says"].as<std::string>(""), e["relative_cost"].as<double>(1)});
+        axes[id].push_back({e["value"], text("setting", true), text("says", true), cost});
+        ++k;
     }
     std::string lines;
     for (const auto& id : order) {

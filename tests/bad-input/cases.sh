@@ -34,6 +34,9 @@ real_gmix=$gmix gmix=$work/gmix-nopy
 bad plot_no_python 2 'no python3 on PATH imports numpy, h5py and yaml' plot {tmp}/none.h5
 bad study_no_python 2 'or set GMIX_PYTHON to a python3 that has them' study {tmp}/none.yaml
 gmix=$real_gmix
+# the accuracy map gmix check quotes: missing or malformed, named in one line
+GMIX_ACCURACY_MAP="$files/none_map.yaml" bad accuracy_map_missing 2 'GMIX_ACCURACY_MAP=' check {base}
+GMIX_ACCURACY_MAP="$files/bad_map.yaml" bad accuracy_map_malformed 2 "entries[0] needs 'block' as text" check {base}
 bad set_takes_one_value 2 "unexpected argument 'extra' for gmix check" check {base} --set time.end=1 extra
 bad option_of_other_command 2 '--markdown belongs to gmix describe, not gmix run' run {base} --markdown
 bad option_misspelt 2 "did you mean '--threads'" run {base} --thread 2
