@@ -416,12 +416,12 @@ std::size_t chunk_offset(std::vector<std::size_t>& cnt, int tid, int tn, std::si
 
 /// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
 void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
-            std::vector<Index>& list) {
+            std::vector<Index>& list, std::vector<Index>& fill) {
     start.assign(np + 1, 0);
     for (Index a : idx) ++start[static_cast<std::size_t>(a) + 1];
     for (std::size_t p = 0; p < np; ++p) start[p + 1] += start[p];
     list.resize(idx.size());
-    std::vector<Index> fill(start.begin(), start.end() - 1);
+    fill.assign(start.begin(), start.end() - 1);
     for (std::size_t c = 0; c < idx.size(); ++c)
         list[static_cast<std::size_t>(fill[static_cast<std::size_t>(idx[c])]++)] =
             static_cast<Index>(c);
@@ -433,11 +433,11 @@ void ContactEngine::index_pairs(std::size_t np, const ContactStore& pp) {
     istart_.assign(np + 1, 0);
     for (Index a : pp.i) ++istart_[static_cast<std::size_t>(a) + 1];
     for (std::size_t p = 0; p < np; ++p) istart_[p + 1] += istart_[p];
-    csr_by(pp.j, np, jstart_, jlist_);
+    csr_by(pp.j, np, jstart_, jlist_, csr_fill_);
 }
 
 void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
-    csr_by(pw.i, np, wstart_, wlist_);
+    csr_by(pw.i, np, wstart_, wlist_, csr_fill_);
 }
 
 void ContactEngine::save(StateWriter& w) const {

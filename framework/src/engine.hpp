@@ -111,6 +111,7 @@ private:
     void index_pairs(std::size_t np, const ContactStore& pp);
     void index_walls(std::size_t np, const ContactStore& pw);
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
+    std::vector<Index> csr_fill_; // scratch of the CSR indexes (no allocation per rebuild)
     std::vector<std::uint8_t> flag_;
     std::vector<Index> touch_idx_; // kinematics: the touching candidates of each chunk
     std::vector<Vec3> fi_, ti_;    // assembly: force and torque of each particle's contacts as i
