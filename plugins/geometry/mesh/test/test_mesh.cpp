@@ -37,6 +37,13 @@ std::string write_stl(const std::string& name, const Mesh& m) {
     return path.string();
 }
 
+Mesh square(Real L) { // [-L, L]^2 in the plane z = 0, two triangles, normal +z
+    Mesh m;
+    m.vertices = {Vec3(-L, -L, 0), Vec3(L, -L, 0), Vec3(L, L, 0), Vec3(-L, L, 0)};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return m;
+}
+
 Mesh cube(Real a) { // [0, a]^3, outward normals
     Mesh m;
     std::array<Vec3, 8> c;
@@ -186,11 +193,7 @@ TEST_CASE("one contact per patch: a flat face of two triangles, a convex edge an
 
 TEST_CASE("a sphere bouncing on a floor of two triangles, on their shared diagonal, moves "
           "exactly as on the analytic plane") {
-    Mesh floor;
-    const Real L = 0.05;
-    floor.vertices = {Vec3(-L, -L, 0), Vec3(L, -L, 0), Vec3(L, L, 0), Vec3(-L, L, 0)};
-    floor.triangles = {{0, 1, 2}, {0, 2, 3}};
-    const std::string stl = write_stl("floor.stl", floor);
+    const std::string stl = write_stl("floor.stl", square(0.05));
     auto run = [&](const std::string& geometry) {
         const std::string yaml = fmt::format(R"(
 time: {{dt: 1.0e-6, end: 0.01}}
@@ -218,11 +221,7 @@ geometry:
 
 TEST_CASE("side memory: a sphere driven deep into a thin plate comes back out on its own side; "
           "without it, it is pushed out of the far side") {
-    Mesh plate;
-    const Real L = 0.02;
-    plate.vertices = {Vec3(-L, -L, 0), Vec3(L, -L, 0), Vec3(L, L, 0), Vec3(-L, L, 0)};
-    plate.triangles = {{0, 1, 2}, {0, 2, 3}};
-    const std::string stl = write_stl("thin_plate.stl", plate);
+    const std::string stl = write_stl("thin_plate.stl", square(0.02));
     auto run = [&](bool memory) {
         const std::string yaml = fmt::format(R"(
 time: {{dt: 2.0e-6, end: 0.05, v_check: 1.0, dt_check: warn}}
