@@ -327,7 +327,7 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
                 sc.n.resize(k);
                 sc.v.resize(k);
                 if (k == 0) continue;
-                SphereBatch sb{k, sc.x.data(), sc.r.data(), sc.e.data()};
+                SphereBatch sb{k, sc.x.data(), sc.r.data(), sc.e.data(), nullptr, skin};
                 SurfaceHits hits{sc.d.data(), sc.n.data(), sc.v.data()};
                 G[g]->query(sb, hits);
                 for (std::size_t u = 0; u < k; ++u)
@@ -336,7 +336,8 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
             }
             std::fill(qe_.begin() + static_cast<std::ptrdiff_t>(a0),
                       qe_.begin() + static_cast<std::ptrdiff_t>(a1), static_cast<Index>(e));
-            SphereBatch sb{a1 - a0, P.x.data() + a0, P.radius.data() + a0, qe_.data() + a0};
+            SphereBatch sb{a1 - a0,         P.x.data() + a0, P.radius.data() + a0,
+                           qe_.data() + a0, nullptr,         skin};
             SurfaceHits hits{qd_.data() + a0, qn_.data() + a0, qv_.data() + a0};
             G[g]->query(sb, hits);
             for (std::size_t a = a0; a < a1; ++a)
@@ -614,8 +615,8 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             for (const auto& [g0, g1] : groups_) {
                 const std::size_t lo = std::max(g0, c0), hi = std::min(g1, c1);
                 if (lo >= hi) continue;
-                SphereBatch sb{hi - lo, qx_.data() + lo, qr_.data() + lo, qe_.data() + lo,
-                               pw.touching.data() + lo};
+                SphereBatch sb{hi - lo,         qx_.data() + lo,         qr_.data() + lo,
+                               qe_.data() + lo, pw.touching.data() + lo, 0};
                 SurfaceHits hits{qd_.data() + lo, qn_.data() + lo, qv_.data() + lo};
                 G[static_cast<std::size_t>(pw.j[lo])]->query(sb, hits);
             }

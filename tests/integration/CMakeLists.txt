@@ -44,6 +44,9 @@ add_test(NAME trajectory_h5md_xdmf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/traj
 add_test(NAME rotating_drum COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rotating_drum.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/drum_check)
 set_tests_properties(rotating_drum PROPERTIES TIMEOUT 900 FIXTURES_SETUP drum_results)
+# the well-shaped drum mesh (make_drum_stl.py --edge) is closed and consistently oriented
+add_test(NAME drum_stl_edge COMMAND bash -c
+  "set -o pipefail; /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/tools/make_drum_stl.py ${PROJECT_BINARY_DIR}/drum_edge.stl --length 0.024 --edge 0.003 >/dev/null && $<TARGET_FILE:gmix_cli> check ${PROJECT_SOURCE_DIR}/configs/examples/rotating_drum_mesh.yaml --set geometry.0.file=${PROJECT_BINARY_DIR}/drum_edge.stl | grep '3 patches (feature angle 30 deg), 0 open edges, 0 edges with disagreeing normals' >/dev/null && echo '1 passed, 0 failed'")
 # the agitator as an STL mesh = the analytic agitator from the same state
 add_test(NAME agitator_mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/agitator_mesh.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/agitator_mesh)

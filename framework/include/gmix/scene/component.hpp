@@ -152,6 +152,10 @@ struct SphereBatch {
     /// kernel zeroes the byte when the contact ends and keeps it across rebuilds, sorting and
     /// checkpoints. Null when there is no contact to remember (candidate searches, analysis).
     std::uint8_t* memory = nullptr;
+    /// Only distances below radius[k] + margin matter: a geometry may report any distance of at
+    /// least radius[k] + margin for an entry farther away (a mesh then stops searching early).
+    /// The kernel sets the skin for candidate searches and 0 for the contacts of a step.
+    Real margin = kInf;
 };
 inline constexpr std::uint8_t kGeometryMemoryBits = 0xf0;
 /// Per entry: distance from the sphere centre to the element's surface (signed: negative behind a

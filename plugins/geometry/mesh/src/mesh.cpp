@@ -110,7 +110,15 @@ public:
             const auto e = static_cast<std::int32_t>(s.element[k]);
             // in the body frame (the mesh as placed at t = 0)
             const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
-            const TriMesh::Nearest nn = m_.nearest(static_cast<std::size_t>(e), x);
+            // nothing nearer than radius + margin matters: the search stops there
+            const Real reach = s.radius[k] + s.margin;
+            const TriMesh::Nearest nn = m_.nearest(static_cast<std::size_t>(e), x, reach * reach);
+            if (nn.tri < 0) {
+                h.distance[k] = reach;
+                h.normal[k] = Vec3::UnitZ();
+                h.velocity[k] = Vec3::Zero();
+                continue;
+            }
             const Real best = nn.d2;
             const Closest& c = nn.c;
             const std::int32_t tri = nn.tri;

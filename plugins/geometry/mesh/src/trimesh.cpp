@@ -122,57 +122,201 @@ Real box_distance2(const Aabb& b, const Vec3& x) {
 }
 } // namespace
 
+namespace {
+using Poly = std::array<Vec3, 12>; // a triangle clipped by up to six planes has at most 9 corners
+
+/// Keeps the part of the polygon p[0, n) with x[axis] <= s (keep_low) or >= s.
+int clip(const Poly& p, int n, int axis, Real s, bool keep_low, Poly& out) {
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+        const Vec3& a = p[static_cast<std::size_t>(k)];
+        const Vec3& b = p[static_cast<std::size_t>((k + 1) % n)];
+        const Real da = keep_low ? s - a[axis] : a[axis] - s;
+        const Real db = keep_low ? s - b[axis] : b[axis] - s;
+        if (da >= 0) out[static_cast<std::size_t>(m++)] = a;
+        if ((da >= 0) != (db >= 0)) {
+            Vec3 q = a + (da / (da - db)) * (b - a);
+            q[axis] = s;
+            out[static_cast<std::size_t>(m++)] = q;
+        }
+    }
+    return m;
+}
+
+Real half_area(const Aabb& b) {
+    const Vec3 e = (b.hi - b.lo).cwiseMax(Vec3::Zero());
+    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+}
+
+struct Ref {
+    std::int32_t tri;
+    Aabb box;
+};
+} // namespace
+
 void TriMesh::build_trees() {
+    // A tree of boxes over pieces of triangles: a node is split either by the median of the
+    // pieces' centres (each piece goes to one side) or by a plane through the middle of the
+    // node that cuts the straddling triangles in two, each part with the box of its own clipped
+    // polygon. The plane is taken when it gives the smaller sum of count x box surface, or when
+    // the median split's children overlap by more than kOverlap of the node's surface (the
+    // axis-aligned boxes of slanted slivers and of fans of triangles about a vertex overlap
+    // wholesale), as long as the pieces grow by at most kGrow per split and the patch holds at
+    // most kMaxRefsPerTriangle pieces per triangle. Boxes are padded so that rounding in the
+    // clipping never makes one smaller than its part of the triangle.
+    constexpr std::size_t kLeaf = 8, kMaxRefsPerTriangle = 32;
+    constexpr Real kOverlap = 0.1, kGrow = 2.0;
     trees.assign(patches.size(), {});
     tree_tris.assign(patches.size(), {});
     for (std::size_t p = 0; p < patches.size(); ++p) {
-        std::vector<std::int32_t>& tris = tree_tris[p];
-        tris = patches[p];
         std::vector<Node>& nodes = trees[p];
-        auto centre = [&](std::int32_t k) { return (v[t[k][0]] + v[t[k][1]] + v[t[k][2]]) / 3; };
-        // iterative median split on the longest axis of the centres
+        std::vector<std::int32_t>& leaf_tris = tree_tris[p];
+        const Real pad = 1e-12 * (patch_box[p].hi - patch_box[p].lo).norm();
+        std::vector<Ref> refs;
+        refs.reserve(patches[p].size());
+        for (std::int32_t k : patches[p]) {
+            Ref r{k, {}};
+            for (int c = 0; c < 3; ++c) r.box.expand(v[t[k][c]]);
+            refs.push_back(r);
+        }
+        std::size_t budget = kMaxRefsPerTriangle * refs.size() - refs.size();
         struct Job {
-            std::int32_t node, first, count;
+            std::int32_t node;
+            std::vector<Ref> refs;
+            int depth;
         };
         nodes.push_back({});
-        std::vector<Job> jobs{{0, 0, static_cast<std::int32_t>(tris.size())}};
+        std::vector<Job> jobs;
+        jobs.push_back({0, std::move(refs), 0});
         while (!jobs.empty()) {
-            const Job j = jobs.back();
+            Job j = std::move(jobs.back());
             jobs.pop_back();
+            std::vector<Ref>& r = j.refs;
+            const std::size_t n = r.size();
             Aabb box, cbox;
-            for (std::int32_t q = j.first; q < j.first + j.count; ++q) {
-                for (int c = 0; c < 3; ++c) box.expand(v[t[tris[q]][c]]);
-                cbox.expand(centre(tris[q]));
+            for (const Ref& q : r) {
+                box.expand(q.box.lo);
+                box.expand(q.box.hi);
+                cbox.expand(0.5 * (q.box.lo + q.box.hi));
             }
-            nodes[j.node].box = box;
-            if (j.count <= 8) {
-                nodes[j.node].first = j.first;
-                nodes[j.node].count = j.count;
+            nodes[static_cast<std::size_t>(j.node)].box = box;
+            auto make_leaf = [&] {
+                Node& leaf = nodes[static_cast<std::size_t>(j.node)];
+                leaf.first = static_cast<std::int32_t>(leaf_tris.size());
+                leaf.count = static_cast<std::int32_t>(n);
+                for (const Ref& q : r) leaf_tris.push_back(q.tri);
+            };
+            if (n <= kLeaf || j.depth >= 60) {
+                make_leaf();
                 continue;
             }
-            const Vec3 ext = cbox.hi - cbox.lo;
+            // object split: the median of the centres on their longest axis
+            const Vec3 cext = cbox.hi - cbox.lo;
             int axis = 0;
-            if (ext[1] > ext[axis]) axis = 1;
-            if (ext[2] > ext[axis]) axis = 2;
-            const std::int32_t half = j.count / 2;
-            std::nth_element(tris.begin() + j.first, tris.begin() + j.first + half,
-                             tris.begin() + j.first + j.count, [&](std::int32_t a, std::int32_t b) {
-                                 const Real ca = centre(a)[axis], cb = centre(b)[axis];
-                                 return ca < cb || (ca == cb && a < b);
-                             });
+            if (cext[1] > cext[axis]) axis = 1;
+            if (cext[2] > cext[axis]) axis = 2;
+            const std::size_t half = n / 2;
+            auto centre_less = [axis](const Ref& a, const Ref& b) {
+                const Real ca = a.box.lo[axis] + a.box.hi[axis],
+                           cb = b.box.lo[axis] + b.box.hi[axis];
+                return ca < cb || (ca == cb && a.tri < b.tri);
+            };
+            std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(half), r.end(),
+                             centre_less);
+            Aabb ol, orr;
+            for (std::size_t q = 0; q < n; ++q) {
+                Aabb& side = q < half ? ol : orr;
+                side.expand(r[q].box.lo);
+                side.expand(r[q].box.hi);
+            }
+            const Real cost_object = half_area(ol) * static_cast<Real>(half) +
+                                     half_area(orr) * static_cast<Real>(n - half);
+            // spatial split: the middle of the node's longest axis
+            std::vector<Ref> left, right;
+            if (budget > 0) {
+                const Vec3 ext = box.hi - box.lo;
+                int sa = 0;
+                if (ext[1] > ext[sa]) sa = 1;
+                if (ext[2] > ext[sa]) sa = 2;
+                const Real s = 0.5 * (box.lo[sa] + box.hi[sa]);
+                Aabb sl, sr;
+                for (const Ref& q : r) {
+                    if (q.box.hi[sa] <= s) {
+                        left.push_back(q);
+                    } else if (q.box.lo[sa] >= s) {
+                        right.push_back(q);
+                    } else {
+                        // the triangle's part inside the piece's box, then either side of s
+                        Poly a{}, b{};
+                        for (int c = 0; c < 3; ++c) a[static_cast<std::size_t>(c)] = v[t[q.tri][c]];
+                        int m = 3;
+                        for (int ax = 0; ax < 3 && m > 0; ++ax) {
+                            m = clip(a, m, ax, q.box.hi[ax] + pad, true, b);
+                            m = m > 0 ? clip(b, m, ax, q.box.lo[ax] - pad, false, a) : 0;
+                        }
+                        for (int sideno = 0; sideno < 2; ++sideno) {
+                            const int k = m > 0 ? clip(a, m, sa, s, sideno == 0, b) : 0;
+                            Ref piece{q.tri, {}};
+                            for (int c = 0; c < k; ++c)
+                                piece.box.expand(b[static_cast<std::size_t>(c)]);
+                            if (k == 0) { // rounding: keep the piece's box, cut at s
+                                piece.box = q.box;
+                                (sideno == 0 ? piece.box.hi : piece.box.lo)[sa] = s;
+                            }
+                            piece.box.lo = piece.box.lo.cwiseMax(q.box.lo) - Vec3::Constant(pad);
+                            piece.box.hi = piece.box.hi.cwiseMin(q.box.hi) + Vec3::Constant(pad);
+                            (sideno == 0 ? left : right).push_back(piece);
+                        }
+                    }
+                }
+                for (const Ref& q : left) {
+                    sl.expand(q.box.lo);
+                    sl.expand(q.box.hi);
+                }
+                for (const Ref& q : right) {
+                    sr.expand(q.box.lo);
+                    sr.expand(q.box.hi);
+                }
+                const std::size_t extra = left.size() + right.size() - n;
+                const Real cost_spatial = half_area(sl) * static_cast<Real>(left.size()) +
+                                          half_area(sr) * static_cast<Real>(right.size());
+                // the object split's children overlap much (slanted slivers, fans)
+                Aabb both;
+                both.lo = ol.lo.cwiseMax(orr.lo);
+                both.hi = ol.hi.cwiseMin(orr.hi);
+                const bool overlapping =
+                    both.valid() && half_area(both) > kOverlap * half_area(box);
+                if (!((cost_spatial < cost_object || overlapping) && extra <= budget &&
+                      (left.size() < n || right.size() < n) &&
+                      static_cast<Real>(left.size() + right.size()) <=
+                          kGrow * static_cast<Real>(n))) {
+                    left.clear();
+                    right.clear();
+                } else {
+                    budget -= extra;
+                }
+            }
+            if (left.empty() && right.empty()) {
+                left.assign(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(half));
+                right.assign(r.begin() + static_cast<std::ptrdiff_t>(half), r.end());
+            }
             const auto l = static_cast<std::int32_t>(nodes.size());
             nodes.push_back({});
             nodes.push_back({});
-            nodes[j.node].left = l;
-            nodes[j.node].right = l + 1;
-            jobs.push_back({l, j.first, half});
-            jobs.push_back({l + 1, j.first + half, j.count - half});
+            nodes[static_cast<std::size_t>(j.node)].left = l;
+            nodes[static_cast<std::size_t>(j.node)].right = l + 1;
+            const int depth = j.depth + 1;
+            r.clear();
+            r.shrink_to_fit();
+            jobs.push_back({l + 1, std::move(right), depth});
+            jobs.push_back({l, std::move(left), depth});
         }
     }
 }
 
-TriMesh::Nearest TriMesh::nearest(std::size_t e, const Vec3& x) const {
+TriMesh::Nearest TriMesh::nearest(std::size_t e, const Vec3& x, Real max_d2) const {
     Nearest best;
+    best.d2 = max_d2;
     const std::vector<Node>& nodes = trees[e];
     const std::vector<std::int32_t>& tris = tree_tris[e];
     std::int32_t stack[64];

@@ -30,7 +30,8 @@ struct TriMesh {
     std::vector<std::vector<std::int32_t>> patches;   // triangles of each patch
     std::vector<Aabb> patch_box;
     std::size_t open_edges = 0, flipped_edges = 0;
-    /// A bounding-box tree over the triangles of each patch (leaves of a few triangles).
+    /// A bounding-box tree over the triangles of each patch (leaves of a few triangles or
+    /// pieces of triangles; a long triangle may be listed in several leaves).
     struct Node {
         Aabb box;
         std::int32_t left = -1, right = -1; // children; -1: a leaf
@@ -41,13 +42,14 @@ struct TriMesh {
 
     /// The nearest point of patch e to x: its triangle (the lowest index among exact ties, as a
     /// scan of the patch in index order would find), the point and where it lies, the squared
-    /// distance.
+    /// distance. Only points nearer than sqrt(max_d2) are sought: if there is none, tri is -1
+    /// and d2 is max_d2.
     struct Nearest {
         std::int32_t tri = -1;
         Closest c;
         Real d2 = kInf;
     };
-    Nearest nearest(std::size_t e, const Vec3& x) const;
+    Nearest nearest(std::size_t e, const Vec3& x, Real max_d2 = kInf) const;
 
     /// Topology and patches; throws ConfigError on degenerate triangles (area below
     /// min_area) or edges shared by more than two triangles.

@@ -317,32 +317,105 @@ TEST_CASE("a rotating mesh: at time t it is the static mesh turned by the schedu
     CHECK(w.g->max_surface_speed() == doctest::Approx(std::numbers::pi * std::hypot(0.005, 0.005)));
 }
 
-TEST_CASE("the box tree of a patch finds exactly the triangle and distance a full scan finds") {
+namespace {
+/// The nearest triangle of patch e by a full scan: the lowest index among exact ties.
+TriMesh::Nearest scan(const TriMesh& m, std::size_t e, const Vec3& x) {
+    TriMesh::Nearest best;
+    for (std::int32_t k : m.patches[e]) {
+        const auto& w = m.t[static_cast<std::size_t>(k)];
+        const Closest c = closest_on_triangle(x, m.v[w[0]], m.v[w[1]], m.v[w[2]]);
+        const Real d2 = (x - c.q).squaredNorm();
+        if (d2 < best.d2) best = {k, c, d2};
+    }
+    return best;
+}
+
+Mesh fan(Real R, int n) { // a disc in z = 0 of n slivers about its centre, normal +z
+    Mesh m;
+    m.vertices.push_back(Vec3::Zero());
+    for (int k = 0; k < n; ++k) {
+        const Real a = 2 * std::numbers::pi * k / n;
+        m.vertices.emplace_back(R * std::cos(a), R * std::sin(a), 0);
+    }
+    for (int k = 0; k < n; ++k) m.triangles.push_back({0, 1 + k, 1 + (k + 1) % n});
+    return m;
+}
+} // namespace
+
+TEST_CASE("the box tree of a patch finds exactly the triangle and distance a full scan finds, "
+          "also where it cuts long triangles into pieces, and stops at a cutoff") {
     Mesh cyl;
     cyl.add_cylinder(0.05, 0, 0.1, 400, false); // 800 facets, one patch
-    TriMesh m = read_stl(write_stl("cylinder.stl", cyl));
-    m.build(30, 1e-20);
-    REQUIRE(m.patches.size() == 1);
-    REQUIRE(m.trees[0].size() > 100);
-    std::mt19937_64 rng(4);
-    std::uniform_real_distribution<Real> u(-0.07, 0.07), uz(-0.02, 0.12);
-    for (int trial = 0; trial < 300; ++trial) {
-        const Vec3 x(u(rng), u(rng), uz(rng));
-        const TriMesh::Nearest n = m.nearest(0, x);
-        Real best = kInf;
-        std::int32_t tri = -1;
-        for (std::int32_t k : m.patches[0]) {
-            const auto& w = m.t[static_cast<std::size_t>(k)];
-            const Real d2 =
-                (x - closest_on_triangle(x, m.v[w[0]], m.v[w[1]], m.v[w[2]]).q).squaredNorm();
-            if (d2 < best) {
-                best = d2;
-                tri = k;
+    struct Case {
+        const char* name;
+        Mesh mesh;
+        Real half; // points in [-half, half]^2 x [zlo, zhi]
+        Real zlo, zhi;
+    };
+    const std::vector<Case> cases{{"cylinder.stl", cyl, 0.07, -0.02, 0.12},
+                                  {"fan.stl", fan(0.04, 3000), 0.05, -0.01, 0.01}};
+    for (const Case& c : cases) {
+        CAPTURE(c.name);
+        TriMesh m = read_stl(write_stl(c.name, c.mesh));
+        m.build(30, 1e-20);
+        REQUIRE(m.patches.size() == 1);
+        REQUIRE(m.trees[0].size() > 100);
+        // the fan's slivers overlap wholesale: the tree holds them in pieces, within the budget
+        if (std::string(c.name) == "fan.stl") {
+            CHECK(m.tree_tris[0].size() > 2 * m.patches[0].size());
+            CHECK(m.tree_tris[0].size() <= 32 * m.patches[0].size());
+        }
+        std::mt19937_64 rng(4);
+        std::uniform_real_distribution<Real> u(-c.half, c.half), uz(c.zlo, c.zhi);
+        for (int trial = 0; trial < 600; ++trial) {
+            Vec3 x(u(rng), u(rng), uz(rng));
+            if (trial % 10 == 0) x.head<2>() *= 1e-3; // over the fan's centre: exact ties
+            const TriMesh::Nearest n = m.nearest(0, x), want = scan(m, 0, x);
+            CHECK(n.tri == want.tri);
+            CHECK(n.d2 == want.d2);
+            CHECK(n.c.region == want.c.region);
+            // with a cutoff: the same answer inside it, none beyond it
+            const Real cut2 = want.d2 * (trial % 2 ? 1.5 : 0.9);
+            const TriMesh::Nearest k = m.nearest(0, x, cut2);
+            if (want.d2 < cut2) {
+                CHECK(k.tri == want.tri);
+                CHECK(k.d2 == want.d2);
+            } else {
+                CHECK(k.tri == -1);
+                CHECK(k.d2 == cut2);
             }
         }
-        CHECK(n.tri == tri);
-        CHECK(n.d2 == best);
     }
+}
+
+TEST_CASE("a mesh query with a margin reports the same contact within radius + margin and at "
+          "least radius + margin beyond it") {
+    Wall w(write_stl("fan_query.stl", fan(0.04, 500)));
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<Real> u(-0.025, 0.025), uz(0.0005, 0.01);
+    int near = 0, far = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const Vec3 x(u(rng), u(rng), uz(rng));
+        const Real r = 0.002, margin = 0.001;
+        Index el = 0;
+        Real d_all = 0, d_cut = 0;
+        Vec3 n_all, n_cut, v;
+        SphereBatch all{1, &x, &r, &el}, cut{1, &x, &r, &el, nullptr, margin};
+        SurfaceHits ha{&d_all, &n_all, &v}, hc{&d_cut, &n_cut, &v};
+        w.g->query(all, ha);
+        w.g->query(cut, hc);
+        CHECK(d_all == doctest::Approx(std::fabs(x.z())).epsilon(1e-12));
+        if (d_all < r + margin) {
+            ++near;
+            CHECK(d_cut == d_all);
+            CHECK(n_cut == n_all);
+        } else {
+            ++far;
+            CHECK(d_cut >= r + margin);
+        }
+    }
+    CHECK(near > 50);
+    CHECK(far > 50);
 }
 
 TEST_CASE("translation: displacement and velocity of a velocity schedule plus an oscillation are "
