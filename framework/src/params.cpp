@@ -734,6 +734,12 @@ void check_duplicates(const YAML::Node& n, const std::string& file,
     if (n.IsMap()) {
         std::vector<std::pair<std::string, YAML::Mark>> seen;
         for (const auto& kv : n) {
+            if (kv.first.IsMap() || kv.first.IsSequence())
+                throw ConfigError(fmt::format(
+                    "{}:{}:{}: a key is a {} ('? ...' or '{{...}}: ...'); keys are plain names "
+                    "such as 'radius'",
+                    file, kv.first.Mark().line + 1, kv.first.Mark().column + 1,
+                    kv.first.IsMap() ? "map" : "list"));
             if (kv.first.IsScalar()) {
                 const std::string k = kv.first.Scalar();
                 for (const auto& [s, m] : seen)
@@ -991,6 +997,8 @@ void Params::set_override(const std::string& assignment) {
                                           "[ ] and {{ }}?)",
                                           assignment));
         val = YAML::Load(value);
+        std::set<std::pair<int, int>> done;
+        check_duplicates(val, fmt::format("--set '{}'", assignment), done);
     } catch (const YAML::Exception& e) {
         throw ConfigError(
             fmt::format("--set '{}': the value is not valid YAML ({})", assignment, e.msg));

@@ -79,6 +79,9 @@ bad set_list_by_key 2 "'species' is a list; give an index (0 to 0) or a name (pp
 bad yaml_unterminated_quote 2 'unterminated_quote.yaml' check {files}/unterminated_quote.yaml
 bad yaml_duplicate_key 2 "duplicate key 'dt'" check {files}/duplicate_key.yaml
 bad yaml_two_documents 2 'second YAML document' check {files}/two_documents.yaml
+bad yaml_list_key 2 'list_key.yaml:4:3: a key is a list' check {files}/list_key.yaml
+bad yaml_map_key 2 'map_key.yaml:3:3: a key is a map' check {files}/map_key.yaml
+bad set_list_key 2 "--set 'time={[end]: 1}':1:2: a key is a list" check {base} --set 'time={[end]: 1}'
 bad yaml_nul_byte 2 'NUL' check {files}/nul_byte.yaml
 bad yaml_invalid_utf8 2 'UTF-8' check {files}/invalid_utf8.yaml
 bad yaml_empty 2 "missing required block 'time:'" check {files}/empty.yaml

@@ -1,0 +1,4 @@
+name: x
+time:
+  dt: 1e-5
+  [end, steps]: 1
