@@ -128,13 +128,13 @@ public:
             h.distance[k] = c.region != 0 && owned_elsewhere(x, e, tri, c.region, best)
                                 ? std::max(d, s.radius[k])
                                 : d;
-            Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.normal(static_cast<std::size_t>(tri));
+            Vec3 nb = d > 0 ? Vec3((x - c.q) / d) : m_.patch_normal(static_cast<std::size_t>(tri));
             // side memory: the side of the face is taken when the contact starts over a face;
             // over a face on the other side later, the particle is pushed back (the distance
             // counts as negative), so a thin wall is never crossed
             if (std::uint8_t* mem = side_memory_ && s.memory ? s.memory + k : nullptr;
                 mem && c.region == 0 && d > 0 && h.distance[k] < s.radius[k]) {
-                const int now = nb.dot(m_.normal(static_cast<std::size_t>(tri))) < 0 ? -1 : 1;
+                const int now = nb.dot(m_.patch_normal(static_cast<std::size_t>(tri))) < 0 ? -1 : 1;
                 if (!(*mem & kSideKnown))
                     *mem |= static_cast<std::uint8_t>(kSideKnown | (now < 0 ? kSideNeg : 0));
                 else if (now != ((*mem & kSideNeg) ? -1 : 1)) {

@@ -38,6 +38,10 @@ Vec3 TriMesh::normal(std::size_t k) const {
     return n.normalized();
 }
 
+Vec3 TriMesh::patch_normal(std::size_t k) const {
+    return flip[k] ? Vec3(-normal(k)) : normal(k);
+}
+
 void TriMesh::build(Real feature_angle_deg, Real min_area) {
     const std::size_t nt = t.size();
     for (std::size_t k = 0; k < nt; ++k) {
@@ -107,6 +111,30 @@ void TriMesh::build(Real feature_angle_deg, Real min_area) {
             }
         }
         std::sort(patches[id].begin(), patches[id].end());
+    }
+    // one orientation per patch: a triangle whose winding disagrees with the neighbour it was
+    // reached from is flipped (a patch is reached from its lowest triangle, which keeps its own)
+    flip.assign(nt, 0);
+    std::vector<char> seen(nt, 0);
+    for (const auto& patch : patches) {
+        std::vector<std::int32_t> stack{patch.front()};
+        seen[static_cast<std::size_t>(patch.front())] = 1;
+        while (!stack.empty()) {
+            const std::int32_t k = stack.back();
+            stack.pop_back();
+            for (int e = 0; e < 3; ++e) {
+                const std::int32_t o = nb[k][e];
+                if (o < 0 || seen[o] || patch_of[o] != patch_of[k]) continue;
+                // k runs the shared edge a -> b; o agrees when it runs b -> a
+                const std::int32_t a = t[k][e], b = t[k][(e + 1) % 3];
+                bool same_way = false;
+                for (int f = 0; f < 3; ++f)
+                    if (t[o][f] == a && t[o][(f + 1) % 3] == b) same_way = true;
+                flip[o] = static_cast<char>(flip[k] ^ (same_way ? 1 : 0));
+                seen[o] = 1;
+                stack.push_back(o);
+            }
+        }
     }
     patch_box.assign(patches.size(), Aabb{});
     for (std::size_t p = 0; p < patches.size(); ++p)

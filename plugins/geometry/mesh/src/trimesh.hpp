@@ -29,6 +29,7 @@ struct TriMesh {
     std::vector<std::int32_t> patch_of;               // per triangle
     std::vector<std::vector<std::int32_t>> patches;   // triangles of each patch
     std::vector<Aabb> patch_box;
+    std::vector<char> flip; // per triangle: its winding is turned to agree with its patch
     std::size_t open_edges = 0, flipped_edges = 0;
     /// A bounding-box tree over the triangles of each patch (leaves of a few triangles or
     /// pieces of triangles; a long triangle may be listed in several leaves).
@@ -55,6 +56,9 @@ struct TriMesh {
     /// min_area) or edges shared by more than two triangles.
     void build(Real feature_angle_deg, Real min_area);
     Vec3 normal(std::size_t tri) const;
+    /// The normal of tri turned to the orientation its patch agrees on (the winding of the
+    /// patch's lowest triangle), so neighbours that disagree in the file still agree here.
+    Vec3 patch_normal(std::size_t tri) const;
 
 private:
     void build_trees();

@@ -260,6 +260,36 @@ checks: {{abort_overlap: 5.0, warn_overlap: 5.0}}
     CHECK(vn.z() < 0);
 }
 
+TEST_CASE("side memory holds across triangles of a patch whose orientations disagree") {
+    Mesh m = square(0.02);
+    m.triangles[1] = {0, 3, 2}; // the second triangle's normal points down
+    Wall w(write_stl("flipped_square.stl", m));
+    REQUIRE(w.g->elements() == 1);
+    CHECK(w.g->report().find("1 edges with disagreeing normals") != std::string::npos);
+    const Real r = 0.001;
+    Index el = 0;
+    std::uint8_t memory = 0;
+    auto distance = [&](const Vec3& x) {
+        Real d = 0;
+        Vec3 n, v;
+        SphereBatch sb{1, &x, &r, &el, &memory, 0};
+        SurfaceHits h{&d, &n, &v};
+        w.g->query(sb, h);
+        return std::pair{d, n};
+    };
+    // the contact starts above triangle 0 (x > y) and slides over the diagonal onto triangle 1
+    const auto [d0, n0] = distance(Vec3(0.01, -0.005, 0.0008));
+    CHECK(d0 == doctest::Approx(0.0008));
+    CHECK(n0.z() == doctest::Approx(1));
+    const auto [d1, n1] = distance(Vec3(-0.01, 0.005, 0.0008));
+    CHECK(d1 == doctest::Approx(0.0008));
+    CHECK(n1.z() == doctest::Approx(1));
+    // pushed below the plate while the contact lasts, it is still pushed back up
+    const auto [d2, n2] = distance(Vec3(-0.01, 0.005, -0.0003));
+    CHECK(d2 == doctest::Approx(-0.0003));
+    CHECK(n2.z() == doctest::Approx(1));
+}
+
 TEST_CASE("rotation schedule: the angle is the exact integral of a piecewise-linear speed") {
     Params p =
         Params::from_string("axis: [0, 0, 2]\nrpm_schedule: {t: [0, 1, 3], rpm: [0, 60, 60]}\n");
