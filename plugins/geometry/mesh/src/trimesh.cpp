@@ -89,8 +89,11 @@ void TriMesh::build(Real feature_angle_deg, Real min_area) {
         for (int e = 0; e < 3; ++e) at_vertex[t[k][e]].push_back(static_cast<std::int32_t>(k));
     // patches: flood fill across edges whose normals differ by less than the feature angle
     // (the angle between unoriented normals, so a flipped triangle still joins its patch)
+    // and one orientation per patch: a triangle whose winding disagrees with the neighbour it is
+    // reached from is flipped (the patch's lowest triangle, where the fill starts, keeps its own)
     const Real cos_feature = std::cos(feature_angle_deg * 3.14159265358979323846 / 180);
     patch_of.assign(nt, -1);
+    flip.assign(nt, 0);
     patches.clear();
     for (std::size_t s = 0; s < nt; ++s) {
         if (patch_of[s] >= 0) continue;
@@ -107,34 +110,16 @@ void TriMesh::build(Real feature_angle_deg, Real min_area) {
                 if (o < 0 || patch_of[o] >= 0) continue;
                 if (std::fabs(normal(k).dot(normal(o))) < cos_feature) continue;
                 patch_of[o] = id;
-                stack.push_back(o);
-            }
-        }
-        std::sort(patches[id].begin(), patches[id].end());
-    }
-    // one orientation per patch: a triangle whose winding disagrees with the neighbour it was
-    // reached from is flipped (a patch is reached from its lowest triangle, which keeps its own)
-    flip.assign(nt, 0);
-    std::vector<char> seen(nt, 0);
-    for (const auto& patch : patches) {
-        std::vector<std::int32_t> stack{patch.front()};
-        seen[static_cast<std::size_t>(patch.front())] = 1;
-        while (!stack.empty()) {
-            const std::int32_t k = stack.back();
-            stack.pop_back();
-            for (int e = 0; e < 3; ++e) {
-                const std::int32_t o = nb[k][e];
-                if (o < 0 || seen[o] || patch_of[o] != patch_of[k]) continue;
                 // k runs the shared edge a -> b; o agrees when it runs b -> a
                 const std::int32_t a = t[k][e], b = t[k][(e + 1) % 3];
                 bool same_way = false;
                 for (int f = 0; f < 3; ++f)
                     if (t[o][f] == a && t[o][(f + 1) % 3] == b) same_way = true;
                 flip[o] = static_cast<char>(flip[k] ^ (same_way ? 1 : 0));
-                seen[o] = 1;
                 stack.push_back(o);
             }
         }
+        std::sort(patches[id].begin(), patches[id].end());
     }
     patch_box.assign(patches.size(), Aabb{});
     for (std::size_t p = 0; p < patches.size(); ++p)
@@ -169,6 +154,11 @@ int clip(const Poly& p, int n, int axis, Real s, bool keep_low, Poly& out) {
         }
     }
     return m;
+}
+
+void grow(Aabb& into, const Aabb& b) {
+    into.expand(b.lo);
+    into.expand(b.hi);
 }
 
 Real half_area(const Aabb& b) {
@@ -223,19 +213,15 @@ void TriMesh::build_trees() {
             const std::size_t n = r.size();
             Aabb box, cbox;
             for (const Ref& q : r) {
-                box.expand(q.box.lo);
-                box.expand(q.box.hi);
+                grow(box, q.box);
                 cbox.expand(0.5 * (q.box.lo + q.box.hi));
             }
             nodes[static_cast<std::size_t>(j.node)].box = box;
-            auto make_leaf = [&] {
+            if (n <= kLeaf || j.depth >= 60) {
                 Node& leaf = nodes[static_cast<std::size_t>(j.node)];
                 leaf.first = static_cast<std::int32_t>(leaf_tris.size());
                 leaf.count = static_cast<std::int32_t>(n);
                 for (const Ref& q : r) leaf_tris.push_back(q.tri);
-            };
-            if (n <= kLeaf || j.depth >= 60) {
-                make_leaf();
                 continue;
             }
             // object split: the median of the centres on their longest axis
@@ -252,11 +238,7 @@ void TriMesh::build_trees() {
             std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(half), r.end(),
                              centre_less);
             Aabb ol, orr;
-            for (std::size_t q = 0; q < n; ++q) {
-                Aabb& side = q < half ? ol : orr;
-                side.expand(r[q].box.lo);
-                side.expand(r[q].box.hi);
-            }
+            for (std::size_t q = 0; q < n; ++q) grow(q < half ? ol : orr, r[q].box);
             const Real cost_object = half_area(ol) * static_cast<Real>(half) +
                                      half_area(orr) * static_cast<Real>(n - half);
             // spatial split: the middle of the node's longest axis
@@ -297,14 +279,8 @@ void TriMesh::build_trees() {
                         }
                     }
                 }
-                for (const Ref& q : left) {
-                    sl.expand(q.box.lo);
-                    sl.expand(q.box.hi);
-                }
-                for (const Ref& q : right) {
-                    sr.expand(q.box.lo);
-                    sr.expand(q.box.hi);
-                }
+                for (const Ref& q : left) grow(sl, q.box);
+                for (const Ref& q : right) grow(sr, q.box);
                 const std::size_t extra = left.size() + right.size() - n;
                 const Real cost_spatial = half_area(sl) * static_cast<Real>(left.size()) +
                                           half_area(sr) * static_cast<Real>(right.size());

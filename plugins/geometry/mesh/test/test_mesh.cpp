@@ -62,18 +62,23 @@ struct Wall {
         c = reg.create(Kind::geometry, "mesh", p);
         g = static_cast<Geometry*>(c.get());
     }
+    /// Distance and normal of one sphere to element e (with the contact's memory byte and the
+    /// query's margin, if given).
+    std::pair<Real, Vec3> hit(const Vec3& x, Real r, int e = 0, std::uint8_t* memory = nullptr,
+                              Real margin = kInf) const {
+        Real d = 0;
+        Vec3 n, v;
+        const Index el = e;
+        SphereBatch sb{1, &x, &r, &el, memory, margin};
+        SurfaceHits h{&d, &n, &v};
+        g->query(sb, h);
+        return {d, n};
+    }
     /// Elements the sphere touches.
     std::vector<int> touching(const Vec3& x, Real r) const {
         std::vector<int> out;
-        for (int e = 0; e < g->elements(); ++e) {
-            Real d = 0;
-            Vec3 n, v;
-            Index el = e;
-            SphereBatch sb{1, &x, &r, &el};
-            SurfaceHits h{&d, &n, &v};
-            g->query(sb, h);
-            if (r - d > 0) out.push_back(e);
-        }
+        for (int e = 0; e < g->elements(); ++e)
+            if (r - hit(x, r, e).first > 0) out.push_back(e);
         return out;
     }
 };
@@ -174,13 +179,7 @@ TEST_CASE("one contact per patch: a flat face of two triangles, a convex edge an
     // the normal of the edge contact points from the edge to the centre
     {
         const std::vector<int> e = w.touching(Vec3(0.5 * a, a + s, a + s), r);
-        const Vec3 x(0.5 * a, a + s, a + s);
-        Real d = 0;
-        Vec3 n, v;
-        Index el = e[0];
-        SphereBatch sb{1, &x, &r, &el};
-        SurfaceHits h{&d, &n, &v};
-        w.g->query(sb, h);
+        const auto [d, n] = w.hit(Vec3(0.5 * a, a + s, a + s), r, e[0]);
         CHECK(d == doctest::Approx(0.9 * r));
         CHECK(n.y() == doctest::Approx(1 / std::sqrt(2.0)));
         CHECK(n.z() == doctest::Approx(1 / std::sqrt(2.0)));
@@ -267,16 +266,8 @@ TEST_CASE("side memory holds across triangles of a patch whose orientations disa
     REQUIRE(w.g->elements() == 1);
     CHECK(w.g->report().find("1 edges with disagreeing normals") != std::string::npos);
     const Real r = 0.001;
-    Index el = 0;
     std::uint8_t memory = 0;
-    auto distance = [&](const Vec3& x) {
-        Real d = 0;
-        Vec3 n, v;
-        SphereBatch sb{1, &x, &r, &el, &memory, 0};
-        SurfaceHits h{&d, &n, &v};
-        w.g->query(sb, h);
-        return std::pair{d, n};
-    };
+    auto distance = [&](const Vec3& x) { return w.hit(x, r, 0, &memory, 0); };
     // the contact starts above triangle 0 (x > y) and slides over the diagonal onto triangle 1
     const auto [d0, n0] = distance(Vec3(0.01, -0.005, 0.0008));
     CHECK(d0 == doctest::Approx(0.0008));
@@ -427,13 +418,8 @@ TEST_CASE("a mesh query with a margin reports the same contact within radius + m
     for (int trial = 0; trial < 400; ++trial) {
         const Vec3 x(u(rng), u(rng), uz(rng));
         const Real r = 0.002, margin = 0.001;
-        Index el = 0;
-        Real d_all = 0, d_cut = 0;
-        Vec3 n_all, n_cut, v;
-        SphereBatch all{1, &x, &r, &el}, cut{1, &x, &r, &el, nullptr, margin};
-        SurfaceHits ha{&d_all, &n_all, &v}, hc{&d_cut, &n_cut, &v};
-        w.g->query(all, ha);
-        w.g->query(cut, hc);
+        const auto [d_all, n_all] = w.hit(x, r);
+        const auto [d_cut, n_cut] = w.hit(x, r, 0, nullptr, margin);
         CHECK(d_all == doctest::Approx(std::fabs(x.z())).epsilon(1e-12));
         if (d_all < r + margin) {
             ++near;
