@@ -176,7 +176,7 @@ def load_study(path):
     if not isinstance(S, dict):
         raise StudyError(f"{path}: expected a mapping with study:, base:, axes:")
     known = {"study", "description", "base", "out", "axes", "matrix", "set", "threads",
-             "throughput", "slurm", "figures", "reports", "protocol"}
+             "throughput", "slurm", "figures", "reports", "protocol", "keep"}
     for k in S:
         if k not in known:
             raise StudyError(f"{path}: unknown key '{k}' (known: {', '.join(sorted(known))})")
@@ -221,6 +221,12 @@ def load_study(path):
     pss = as_number(tp.get("particle_steps_per_second", 3.0e6))
     if not isinstance(pss, (int, float)) or pss <= 0:
         raise StudyError(f"{path}: throughput.particle_steps_per_second must be > 0")
+    keep = S.get("keep")
+    if keep is not None and (not isinstance(keep, str) or not keep.strip()):
+        raise StudyError(f"{path}: 'keep' must name a folder (relative to the study file) that "
+                         f"receives each finished case's small results")
+    if keep is not None and not os.path.isabs(keep):
+        keep = os.path.join(os.path.dirname(os.path.abspath(path)), keep)
     slurm = S.get("slurm") or {}
     if not isinstance(slurm, dict):
         raise StudyError(f"{path}: 'slurm' must be a mapping")
@@ -235,6 +241,7 @@ def load_study(path):
                        "source": str(tp.get("source", "gmix's default planning value"))},
         "slurm": slurm, "figures": S.get("figures") or {}, "reports": bool(S.get("reports", True)),
         "protocol": check_protocol(S.get("protocol") or {}, axes, path),
+        "keep": os.path.normpath(keep) if keep else None,
     }
 
 
@@ -349,6 +356,9 @@ def cmd_study(argv):
     ap.add_argument("--table-only", action="store_true",
                     help="print the case table and stop")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--keep", default=None,
+                    help="a folder that receives each finished case's small results (config, "
+                         "summary, attempts) and supplies them to later calls; overrides keep:")
     rest = []
     if "--" in argv:
         i = argv.index("--")
@@ -363,6 +373,9 @@ def cmd_study(argv):
     out = os.path.abspath(a.out or S["out"] or os.path.join("out", S["study"]))
     gmix = gmix_exe()
     cases = expand_cases(S, a.study)
+    keep = os.path.abspath(a.keep) if a.keep else S["keep"]
+    if keep and os.path.exists(keep) and not os.path.isdir(keep):
+        raise StudyError(f"keep folder '{keep}' is a file: name a folder")
     os.makedirs(out, exist_ok=True)
     pss = S["throughput"]["particle_steps_per_second"]
     sl = S["slurm"]
@@ -378,6 +391,10 @@ def cmd_study(argv):
         c["runtime_min"] = max(tmin, min(tmax, need))
         c["allocations"] = max(1, math.ceil(need / c["runtime_min"]))
         c["mem_mb"] = max(mmin, int(math.ceil(c["memory_mb"] * mf)))
+    proto_ids = [c["id"] for c in cases if S["protocol"] and all(
+        c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())]
+    for c in cases:
+        c["kept"] = kept_case(keep, out, c, c["id"] in proto_ids)
     extra = []
     if sl.get("partition"):
         extra.append(f"--partition={sl['partition']}")
@@ -393,8 +410,7 @@ def cmd_study(argv):
         "slurm_extra": " ".join(extra), "axes": list(S["axes"]),
         "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
         "cases": cases, "protocol": S["protocol"],
-        "protocol_cases": [c["id"] for c in cases if S["protocol"] and all(
-            c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())],
+        "protocol_cases": proto_ids, "keep": keep,
     }
     text = json.dumps(state, indent=1, sort_keys=True) + "\n"
     sj = os.path.join(out, "study.json")
@@ -424,7 +440,9 @@ def cmd_study(argv):
     done = sum(os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
     part = sum(os.path.exists(os.path.join(out, "cases", c["id"], "checkpoint.h5")) and not
                os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
-    print(f"  finished {done}, with a checkpoint {part}, to run {len(cases) - done - part}")
+    kept = sum(bool(c["kept"]) for c in cases)
+    print(f"  finished {done}" + (f" (and {kept} kept in {keep})" if kept else "") +
+          f", with a checkpoint {part}, to run {len(cases) - done - part - kept}")
     if a.table_only:
         return 0
     snake = shutil.which("snakemake")
@@ -446,6 +464,44 @@ def cmd_study(argv):
     cmd += rest
     print("  " + " ".join(cmd), flush=True)
     os.execv(snake, cmd)
+
+
+# ---- kept results: what survives the study folder -------------------------------------------
+# With keep: (or --keep), every finished case's config.yaml, summary.json, segments.json (and the
+# short-run protocol's short.json) are copied to KEEP/cases/<id>/. A later call whose study folder
+# lacks the case's results takes its answers from there instead of running it again, as long as
+# the kept config equals the one this call generates (a changed config runs the case anew).
+
+KEPT_FILES = ["config.yaml", "summary.json", "segments.json"]
+
+
+def kept_case(keep, out, c, protocol):
+    if not keep:
+        return None
+    d = os.path.join(keep, "cases", c["id"])
+    need = KEPT_FILES + (["short.json"] if protocol else [])
+    if os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")):
+        return None
+    if not all(os.path.isfile(os.path.join(d, f)) for f in need):
+        return None
+    with open(os.path.join(d, "config.yaml"), "rb") as f1, \
+            open(os.path.join(out, c["config"]), "rb") as f2:
+        if f1.read() != f2.read():
+            return None
+    return d
+
+
+def keep_files(st, case_dir, names):
+    keep = st.get("keep")
+    if not keep:
+        return
+    d = os.path.join(keep, "cases", os.path.basename(os.path.normpath(case_dir)))
+    os.makedirs(d, exist_ok=True)
+    for n in names:
+        src = os.path.join(case_dir, n)
+        if os.path.isfile(src):
+            shutil.copyfile(src, os.path.join(d, n + ".tmp"))
+            os.replace(os.path.join(d, n + ".tmp"), os.path.join(d, n))
 
 
 # ---- run one case (Snakemake's run rule) ------------------------------------------------------
@@ -639,6 +695,7 @@ def cmd_summarize(argv):
     with open(a.output + ".tmp", "w") as f:
         json.dump(row, f, indent=1, sort_keys=True)
     os.replace(a.output + ".tmp", a.output)
+    keep_files(st, a.case, ["config.yaml", "segments.json", os.path.basename(a.output)])
     return 0
 
 
@@ -964,6 +1021,7 @@ def cmd_short(argv):
     ap.add_argument("--case", required=True)
     ap.add_argument("--windows", required=True, help="production windows T (s), comma-separated")
     ap.add_argument("--output", required=True)
+    ap.add_argument("--study", default=None, help="study.json (for its keep folder)")
     a = ap.parse_args(argv)
     import h5py
     import yaml
@@ -1010,6 +1068,8 @@ def cmd_short(argv):
     with open(a.output + ".tmp", "w") as f:
         json.dump(res, f, indent=1, sort_keys=True)
     os.replace(a.output + ".tmp", a.output)
+    if a.study:
+        keep_files(json.load(open(a.study)), a.case, [os.path.basename(a.output)])
     return 0
 
 

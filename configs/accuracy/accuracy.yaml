@@ -44,6 +44,7 @@ set:
   observers.4.alpha_range: [0.25, 2.5]
   observers.9.interval: 1.0                         # s between trajectory frames
   checkpoint.wall_minutes: 10
+keep: ../../docs/results/accuracy       # each finished case's config, summary and attempts
 threads: 1
 throughput: {particle_steps_per_second: 1.9e6, source: "the here-run of the HSBR study, one case per core, 2026-12-17"}
 reports: false

@@ -24,6 +24,7 @@ set:
   observers.einstein.einstein_dt: 5.0                      # s: Einstein window for a 30 s run
   observers.einstein.alpha_range: [1.0, 10.0]
   checkpoint.wall_minutes: 10
+keep: ../../docs/results/study       # each finished case's config, summary and attempts
 threads: 1
 throughput: {particle_steps_per_second: 3.6e6, source: "the HSBR demo on one core of the development machine, 2026-12-14"}
 figures: {x: rpm, group: fill, froude: {radius: 0.067}, where: {time.end: 31.3}}

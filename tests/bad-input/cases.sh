@@ -381,6 +381,8 @@ bad analyze_truncated 2 'truncated.h5' analyze "$work/truncated.h5" --config {ba
 bad plot_checkpoint 2 'gmix plot' plot "$work/truncated.h5"
 bad study_threads_zero 2 "'threads' must be a whole number >= 1" study {files}/study_threads_zero.yaml --table-only --out {tmp}/s
 bad study_slurm_unknown 2 'unknown key slurm.queue' study {files}/study_slurm_unknown.yaml --table-only --out {tmp}/s
+bad study_keep_list 2 "'keep' must name a folder" study {files}/study_keep_list.yaml --table-only --out {tmp}/s
+bad study_keep_file 2 "is a file: name a folder" study {src}/configs/examples/study_tiny.yaml --table-only --out {tmp}/s --keep {files}/study_keep_list.yaml
 bad study_protocol_windows 2 'protocol.windows must list production windows' study {files}/study_protocol_windows.yaml --table-only --out {tmp}/s
 bad study_protocol_where 2 'protocol.where.fill is not an axis' study {files}/study_protocol_where.yaml --table-only --out {tmp}/s
 bad study_matrix_axis 2 'matrix[0].fill is not an axis' study {files}/study_matrix_axis.yaml --table-only --out {tmp}/s

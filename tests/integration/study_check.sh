@@ -3,6 +3,7 @@
 # seeds of a small stirred bed), through Snakemake, nothing mocked:
 #  1. local: gmix study --cores 2 produces the table (8 cases, 4 groups with the seed spread),
 #     the figures page and a report per case;
+#  1b. with --keep, a new study folder takes the finished cases' answers from the keep folder;
 #  2. a second call reruns nothing; a changed override reruns only the cases whose config it
 #     changes;
 #  3. a case stopped by SIGTERM mid-run is retried by Snakemake and continues from its
@@ -45,7 +46,7 @@ running_case() {
 if [ "$mode" = local ]; then
   # 1. local run
   A="$d/A"
-  "$gmix" study "$study" --out "$A" --cores 2 >"$d/A.log" 2>&1
+  "$gmix" study "$study" --out "$A" --cores 2 --keep "$d/kept" >"$d/A.log" 2>&1
   rc=$?
   if [ $rc -eq 0 ] && [ "$(rows "$A/table.csv")" = 8 ] && [ "$(rows "$A/groups.csv")" = 4 ] &&
     [ -f "$A/table.h5" ] && [ -f "$A/figures/index.html" ] && [ -f "$A/figures/tm_xy.png" ] &&
@@ -79,6 +80,30 @@ EOF
   if grep -q "predicted" "$d/A.log" && grep -q "fill0.5_rpm60_seed2" "$d/A.log"; then
     ok "case table with particles, steps and predicted time"
   else bad "case table missing"; fi
+
+  # 1b. the keep folder: a new study folder takes every answer from it and runs nothing; a
+  # kept case whose config differs from the generated one runs again
+  K="$d/kept" B="$d/B"
+  if [ "$(ls "$K"/cases/*/summary.json | wc -l)" = 8 ] && [ "$(ls "$K"/cases/*/config.yaml | wc -l)" = 8 ] &&
+    [ "$(ls "$K"/cases/*/segments.json | wc -l)" = 8 ] && [ "$(ls "$K"/cases/*/short.json | wc -l)" = 4 ]; then
+    ok "keep folder: 8 configs, summaries and attempt logs, 4 short-run results"
+  else bad "keep folder incomplete"; ls -R "$K" | head -20; fi
+  "$gmix" study "$study" --out "$B" --cores 2 --keep "$K" >"$d/B.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && [ "$(grep -c "^rule run:" "$d/B.log")" = 0 ] && grep -q "8 kept in" "$d/B.log" &&
+    $py "$src/tests/integration/compare_tables.py" "$A" "$B" >"$d/cmpB.log" 2>&1 &&
+    cmp -s "$A/protocol.csv" "$B/protocol.csv" && [ -f "$B/figures/index.html" ]; then
+    ok "a new study folder with the keep folder runs nothing; same table, protocol and figures"
+  else bad "study from the keep folder (rc $rc)"; tail -5 "$d/B.log"; cat "$d/cmpB.log"; fi
+  echo "# edited" >>"$K/cases/fill0.3_rpm30_seed1/config.yaml"
+  "$gmix" study "$study" --out "$B" --cores 2 --keep "$K" >"$d/B2.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && [ "$(grep -c "^rule run:" "$d/B2.log")" = 1 ] &&
+    grep -q "case=fill0.3_rpm30_seed1" "$d/B2.log" &&
+    cmp -s "$B/cases/fill0.3_rpm30_seed1/config.yaml" "$K/cases/fill0.3_rpm30_seed1/config.yaml" &&
+    $py "$src/tests/integration/compare_tables.py" "$A" "$B" >"$d/cmpB2.log" 2>&1; then
+    ok "a kept case with another config ran again (only it), and was kept anew; same table"
+  else bad "kept case with another config (rc $rc)"; grep "rule run\|case=" "$d/B2.log" | head; cat "$d/cmpB2.log"; fi
 
   # 2. nothing reruns; a changed override reruns only the cases it changes
   stamp() { stat -c %Y "$A"/cases/*/results.h5 | md5sum; }
