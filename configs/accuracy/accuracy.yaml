@@ -46,5 +46,5 @@ set:
   checkpoint.wall_minutes: 10
 keep: ../../docs/results/accuracy       # each finished case's config, summary and attempts
 threads: 1
-throughput: {particle_steps_per_second: 1.9e6, source: "the here-run of the HSBR study, one case per core, 2026-12-17"}
+throughput: {particle_steps_per_second: 3.5e6, source: "the accuracy study, one case per core: 3.44e9 particle-steps in 978 s of CPU, 2026-12-17"}
 reports: false
