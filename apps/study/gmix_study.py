@@ -439,7 +439,8 @@ def cmd_study(argv):
           f"({human_time(tot_s * S['threads'])} core time)")
     done = sum(os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
     part = sum(os.path.exists(os.path.join(out, "cases", c["id"], "checkpoint.h5")) and not
-               os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) for c in cases)
+               os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")) and
+               not c["kept"] for c in cases)
     kept = sum(bool(c["kept"]) for c in cases)
     print(f"  finished {done}" + (f" (and {kept} kept in {keep})" if kept else "") +
           f", with a checkpoint {part}, to run {len(cases) - done - part - kept}")
