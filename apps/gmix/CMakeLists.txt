@@ -24,7 +24,7 @@ install(DIRECTORY ../python/gmix DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/pytho
 install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
 # the accuracy map gmix check quotes (written by apps/tools/accuracy_map.py)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/results/accuracy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/accuracy
-  FILES_MATCHING PATTERN "accuracy_map.yaml")
+  FILES_MATCHING PATTERN "accuracy_map.yaml" PATTERN "cases" EXCLUDE)
 install(PROGRAMS ../tools/accuracy_map.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/tools)
 install(FILES ../study/slurm/config.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)
 install(PROGRAMS ../study/slurm/slurm-status.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study/slurm)
