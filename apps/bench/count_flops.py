@@ -108,15 +108,11 @@ def parse_callgrind(path):
                 continue
             c = line[0]
             if c.isdigit() or c in "+-*":
+                parts = line.split()
+                last = resolve(parts[:len(positions)], last)
                 if skip_next:  # the inclusive cost of a call: not self cost
                     skip_next = False
-                    parts = line.split()
-                    pos = parts[:len(positions)]
-                    last = resolve(pos, last)
                     continue
-                parts = line.split()
-                pos = parts[:len(positions)]
-                last = resolve(pos, last)
                 ir = int(parts[len(positions)]) if len(parts) > len(positions) else 0
                 cost[(ob, fn, last[0])] += ir
                 continue

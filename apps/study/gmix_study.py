@@ -696,7 +696,7 @@ def cmd_summarize(argv):
     with open(a.output + ".tmp", "w") as f:
         json.dump(row, f, indent=1, sort_keys=True)
     os.replace(a.output + ".tmp", a.output)
-    keep_files(st, a.case, ["config.yaml", "segments.json", os.path.basename(a.output)])
+    keep_files(st, a.case, KEPT_FILES)
     return 0
 
 
