@@ -239,10 +239,61 @@ def load_study(path):
         "out": S.get("out"), "axes": axes, "matrix": matrix, "set": sets, "threads": threads,
         "throughput": {"particle_steps_per_second": float(pss),
                        "source": str(tp.get("source", "gmix's default planning value"))},
-        "slurm": slurm, "figures": S.get("figures") or {}, "reports": bool(S.get("reports", True)),
+        "slurm": slurm, "figures": check_figures(S.get("figures"), axes, path),
+        "reports": bool(S.get("reports", True)),
         "protocol": check_protocol(S.get("protocol") or {}, axes, path),
         "keep": os.path.normpath(keep) if keep else None,
     }
+
+
+FIGURE_KEYS = ("x", "group", "froude", "where", "name")
+
+
+def check_figures(F, axes, path):
+    """The figure sets of a study: one mapping or a list of them (x, group, froude, where,
+    name), each checked against the axes now, not when the last case has finished."""
+    if F is None:
+        F = [{}]
+    if isinstance(F, dict):
+        F = [F]
+    if not isinstance(F, list) or not F or not all(isinstance(f, dict) for f in F):
+        raise StudyError(f"{path}: 'figures' must be a mapping (x:, group:, froude:, where:) or "
+                         f"a list of them, one per set of figures")
+    plain = [k for k in axes if not is_seed_axis(k)]
+    out, names = [], set()
+    for i, f in enumerate(F):
+        at = "figures" if len(F) == 1 else f"figures[{i}]"
+        for k in f:
+            if k not in FIGURE_KEYS:
+                raise StudyError(f"{path}: unknown key {at}.{k} ({', '.join(FIGURE_KEYS)})")
+        x = f.get("x", plain[0] if plain else None)
+        if x not in plain:
+            raise StudyError(f"{path}: {at}.x = {x!r} is not an axis of the study (axes other "
+                             f"than the seed: {', '.join(plain) or 'none'})")
+        grp = f.get("group", next((k for k in plain if k != x), None))
+        if grp is not None and (grp not in plain or grp == x):
+            raise StudyError(f"{path}: {at}.group = {grp!r} must be another axis than x "
+                             f"({', '.join(k for k in plain if k != x) or 'none'})")
+        where = f.get("where") or {}
+        if not isinstance(where, dict):
+            raise StudyError(f"{path}: {at}.where must map axes to one value each")
+        for k in where:
+            if k not in plain:
+                raise StudyError(f"{path}: {at}.where.{k} is not an axis (axes other than the "
+                                 f"seed: {', '.join(plain)})")
+        fr = f.get("froude")
+        if fr is not None and not isinstance(fr, dict):
+            raise StudyError(f"{path}: {at}.froude must be a mapping (radius: m, g: m/s^2)")
+        name = f.get("name", "" if i == 0 else f"vs_{x}")
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_-]*", name):
+            raise StudyError(f"{path}: {at}.name must be letters, digits, _ and - (it names "
+                             f"the PNG files)")
+        if name in names:
+            raise StudyError(f"{path}: {at}.name {name!r} is used twice: give each set of "
+                             f"figures its own name")
+        names.add(name)
+        out.append({"x": x, "group": grp, "froude": fr, "where": where, "name": name})
+    return out
 
 
 def check_protocol(P, axes, path):
@@ -412,14 +463,18 @@ def cmd_study(argv):
         "cases": cases, "protocol": S["protocol"],
         "protocol_cases": proto_ids, "keep": keep,
     }
-    text = json.dumps(state, indent=1, sort_keys=True) + "\n"
-    sj = os.path.join(out, "study.json")
-    old = open(sj).read() if os.path.exists(sj) else None
-    if old != text:
-        with open(sj + ".tmp", "w") as f:
-            f.write(text)
-        os.replace(sj + ".tmp", sj)
+    # study.json for the rules; figures.json, the figure sets alone, so that a changed set
+    # redraws the figures (and nothing else); each written only when its text changes
+    for name, obj in (("study.json", state), ("figures.json", S["figures"])):
+        text = json.dumps(obj, indent=1, sort_keys=True) + "\n"
+        fp = os.path.join(out, name)
+        old = open(fp).read() if os.path.exists(fp) else None
+        if old != text:
+            with open(fp + ".tmp", "w") as f:
+                f.write(text)
+            os.replace(fp + ".tmp", fp)
     # the case table
+    sj = os.path.join(out, "study.json")
     names = list(S["axes"])
     print(f"study '{S['study']}': {len(cases)} cases, {S['threads']} thread(s) per case, "
           f"out {out}")
@@ -865,80 +920,78 @@ def cmd_figures(argv):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     st = json.load(open(a.study))
-    cfg = st.get("figures") or {}
-    axes = [k for k in st["axes"] if not is_seed_axis(k)]
-    x = cfg.get("x", axes[0] if axes else None)
-    grp = cfg.get("group", next((k for k in axes if k != x), None))
-    if x not in axes:
-        raise StudyError(f"figures.x = {x!r} is not an axis of the study ({', '.join(axes)})")
-    if grp is not None and grp not in axes:
-        raise StudyError(f"figures.group = {grp!r} is not an axis ({', '.join(axes)})")
-    rows = list(csv.DictReader(open(os.path.join(a.table, "groups.csv"))))
+    sets = check_figures(st.get("figures"), st["axes"], a.study)
+    all_rows = list(csv.DictReader(open(os.path.join(a.table, "groups.csv"))))
     cases = list(csv.DictReader(open(os.path.join(a.table, "table.csv"))))
-    where = cfg.get("where") or {}  # plot only the groups with these axis values
-    for k, v in where.items():
-        if k not in axes:
-            raise StudyError(f"figures.where.{k} is not an axis ({', '.join(axes)})")
-        rows = [r for r in rows if fnum(r.get(f"axis:{k}")) == fnum(v) or
-                r.get(f"axis:{k}") == str(v)]
     os.makedirs(a.out, exist_ok=True)
-    fr = cfg.get("froude")  # {radius: R_v (m), g: 9.81}: x is a speed in rpm
-    xs_all = [("", x, lambda v: v)]
-    if fr:
-        R = float(as_number(fr.get("radius", 0.067)))
-        g = float(as_number(fr.get("g", 9.81)))
-        om = lambda n: (2 * math.pi * n / 60) ** 2
-        xs_all += [("_Fr", "Fr = Omega^2 R/g", lambda n: om(n) * R / g),
-                   ("_Frpaper", "Fr_paper = Omega^2 D/g", lambda n: om(n) * 2 * R / g)]
-    pngs, trends = [], []
-    groups = sorted({r.get(f"axis:{grp}") for r in rows}, key=fnum) if grp else [None]
-    for key, label in FIGS:
-        if all(math.isnan(fnum(r.get(key))) for r in rows):
-            continue
-        for suffix, xlabel, xf in xs_all:
-            fig, ax = plt.subplots(figsize=(5.2, 3.8))
-            for gv in groups:
-                rs = [r for r in rows if grp is None or r.get(f"axis:{grp}") == gv]
-                rs.sort(key=lambda r: fnum(r[f"axis:{x}"]))
-                X = [xf(fnum(r[f"axis:{x}"])) for r in rs]
-                Y = [fnum(r.get(key)) for r in rs]
-                se = [fnum(r.get(f"se_{key}")) for r in rs]
-                fs = [fnum(r.get(f"mean_fit_sigma_{key}")) for r in rs]
-                E = [s if not math.isnan(s) else (f if not math.isnan(f) else 0.0)
-                     for s, f in zip(se, fs)]
-                lab = f"{grp} = {gv}" if grp else None
-                ax.errorbar(X, Y, yerr=E, marker="o", capsize=3, label=lab)
-                if suffix == "":
-                    t = trend(X, Y, E)
-                    if t:
-                        trends.append((label, gv, t[0], t[1], len([y for y in Y
-                                                                    if not math.isnan(y)])))
-            ax.set_xlabel(xlabel if suffix else x)
-            ax.set_ylabel(label)
-            if grp:
-                ax.legend(fontsize=8)
-            ax.set_title("error bars: s.e. over seeds (else the mean fit sigma)", fontsize=8)
-            fig.tight_layout()
-            name = f"{key}{suffix}.png"
-            fig.savefig(os.path.join(a.out, name), dpi=110)
-            plt.close(fig)
-            pngs.append(name)
+    pngs, trends = [], []  # trends: (x, group axis, answer, group, slope, se, points)
+    for fs in sets:
+        x, grp, where = fs["x"], fs["group"], fs["where"]
+        rows = [r for r in all_rows if all(fnum(r.get(f"axis:{k}")) == fnum(v) or
+                                           r.get(f"axis:{k}") == str(v)
+                                           for k, v in where.items())]
+        fr = fs["froude"]  # {radius: R_v (m), g: 9.81}: x is a speed in rpm
+        xs_all = [("", x, lambda v: v)]
+        if fr:
+            R = float(as_number(fr.get("radius", 0.067)))
+            g = float(as_number(fr.get("g", 9.81)))
+            om = lambda n: (2 * math.pi * n / 60) ** 2
+            xs_all += [("_Fr", "Fr = Omega^2 R/g", lambda n: om(n) * R / g),
+                       ("_Frpaper", "Fr_paper = Omega^2 D/g", lambda n: om(n) * 2 * R / g)]
+        groups = sorted({r.get(f"axis:{grp}") for r in rows}, key=fnum) if grp else [None]
+        stem = f"_{fs['name']}" if fs["name"] else ""
+        for key, label in FIGS:
+            if all(math.isnan(fnum(r.get(key))) for r in rows):
+                continue
+            for suffix, xlabel, xf in xs_all:
+                fig, ax = plt.subplots(figsize=(5.2, 3.8))
+                for gv in groups:
+                    rs = [r for r in rows if grp is None or r.get(f"axis:{grp}") == gv]
+                    rs.sort(key=lambda r: fnum(r[f"axis:{x}"]))
+                    X = [xf(fnum(r[f"axis:{x}"])) for r in rs]
+                    Y = [fnum(r.get(key)) for r in rs]
+                    se = [fnum(r.get(f"se_{key}")) for r in rs]
+                    fsig = [fnum(r.get(f"mean_fit_sigma_{key}")) for r in rs]
+                    E = [s if not math.isnan(s) else (f if not math.isnan(f) else 0.0)
+                         for s, f in zip(se, fsig)]
+                    lab = f"{grp} = {gv}" if grp else None
+                    ax.errorbar(X, Y, yerr=E, marker="o", capsize=3, label=lab)
+                    if suffix == "":
+                        t = trend(X, Y, E)
+                        if t:
+                            trends.append((x, grp, label, gv, t[0], t[1],
+                                           len([y for y in Y if not math.isnan(y)])))
+                ax.set_xlabel(xlabel if suffix else x)
+                ax.set_ylabel(label)
+                if grp:
+                    ax.legend(fontsize=8)
+                ax.set_title("error bars: s.e. over seeds (else the mean fit sigma)", fontsize=8)
+                fig.tight_layout()
+                name = f"{key}{stem}{suffix}.png"
+                fig.savefig(os.path.join(a.out, name), dpi=110)
+                plt.close(fig)
+                pngs.append(name)
+    for f in os.listdir(a.out):  # PNGs of sets or answers no longer drawn
+        if f.endswith(".png") and f not in pngs:
+            os.remove(os.path.join(a.out, f))
     # the HTML page
     import html
     h = [f"<html><head><meta charset='utf-8'><title>study {html.escape(st['study'])}</title>"
          "<style>body{font-family:sans-serif}td,th{padding:2px 6px;border-bottom:1px solid #ddd}"
          "</style></head><body>", f"<h1>Study {html.escape(st['study'])}</h1>",
          f"<p>{html.escape(st.get('description', ''))}</p>",
-         f"<p>{len(cases)} cases, {len(rows)} groups over the axes "
+         f"<p>{len(cases)} cases, {len(all_rows)} groups over the axes "
          f"{html.escape(', '.join(st['axes']))}; error bars are standard errors over seeds where "
          "a group has two or more, else the mean fit sigma.</p>",
-         "<h2>Trends</h2><table><tr><th>answer</th><th>group</th><th>slope per unit of "
-         f"{html.escape(str(x))}</th><th>s.e.</th><th>points</th><th>sign</th></tr>"]
-    for label, gv, b, se, n in trends:
+         "<h2>Trends</h2><table><tr><th>answer</th><th>against</th><th>group</th>"
+         "<th>slope per unit of x</th><th>s.e.</th><th>points</th><th>sign</th></tr>"]
+    for x, grp, label, gv, b, se, n in trends:
         sig = "significant" if se > 0 and abs(b) > 2 * se else "not significant (|slope| < 2 s.e.)"
         sign = "+" if b > 0 else "-"
-        h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(gv))}</td>"
-                 f"<td>{b:.4g}</td><td>{se:.2g}</td><td>{n}</td><td>{sign}, {sig}</td></tr>")
+        g = f"{grp} = {gv}" if grp else "all"
+        h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(x))}</td>"
+                 f"<td>{html.escape(g)}</td><td>{b:.4g}</td><td>{se:.2g}</td><td>{n}</td>"
+                 f"<td>{sign}, {sig}</td></tr>")
     h.append("</table><h2>Figures</h2>")
     for p in pngs:
         h.append(f"<img src='{p}' style='max-width:48%'>")
@@ -960,10 +1013,11 @@ def cmd_figures(argv):
     os.replace(os.path.join(a.out, "index.html.tmp"), os.path.join(a.out, "index.html"))
     with open(os.path.join(a.out, "trends.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["answer", f"group ({grp})", f"slope per unit of {x}", "se", "points",
+        w.writerow(["answer", "x", "group axis", "group", "slope per unit of x", "se", "points",
                     "significant (|slope| > 2 se)"])
-        for label, gv, b, se, n in trends:
-            w.writerow([label, gv, repr(b), repr(se), n, "yes" if abs(b) > 2 * se else "no"])
+        for x, grp, label, gv, b, se, n in trends:
+            w.writerow([label, x, grp or "", "" if gv is None else gv, repr(b), repr(se), n,
+                        "yes" if abs(b) > 2 * se else "no"])
     return 0
 
 

@@ -13,6 +13,8 @@ set:
 threads: 1
 throughput: {particle_steps_per_second: 3.0e6, source: "study_tiny_scene on one core of the development machine, 2026-12-16"}
 slurm: {time_factor: 3, min_minutes: 2}
-figures: {x: rpm, group: fill, froude: {radius: 0.03}}
+figures:                  # two sets: against speed per fill, and against fill per speed
+  - {x: rpm, group: fill, froude: {radius: 0.03}}
+  - {x: fill, group: rpm, name: vs_fill}
 reports: true
 protocol: {windows: [0.3, 0.6], where: {rpm: 60}}   # the short-run protocol on the 60 rpm cases

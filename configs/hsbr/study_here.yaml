@@ -27,6 +27,8 @@ set:
 keep: ../../docs/results/study       # each finished case's config, summary and attempts
 threads: 1
 throughput: {particle_steps_per_second: 3.5e6, source: "the accuracy study, one case per core: 3.44e9 particle-steps in 978 s of CPU, 2026-12-17"}
-figures: {x: rpm, group: fill, froude: {radius: 0.067}, where: {time.end: 31.3}}
+figures:                             # against speed at 40 % fill; against fill at 40 rpm
+  - {x: rpm, group: fill, froude: {radius: 0.067}, where: {time.end: 31.3}}
+  - {x: fill, group: rpm, where: {time.end: 31.3, rpm: 40}, name: vs_fill}
 reports: true
 protocol: {windows: [10, 20, 40], where: {time.end: 61.3}}   # short-run protocol on the 60 s reference

@@ -388,6 +388,7 @@ bad study_protocol_where 2 'protocol.where.fill is not an axis' study {files}/st
 bad study_matrix_axis 2 'matrix[0].fill is not an axis' study {files}/study_matrix_axis.yaml --table-only --out {tmp}/s
 bad study_throughput_zero 2 'throughput.particle_steps_per_second must be > 0' study {files}/study_throughput_zero.yaml --table-only --out {tmp}/s
 bad study_no_axes 2 "'axes' must map each axis name" study {files}/study_no_axes.yaml --table-only --out {tmp}/s
+bad study_figures_x 2 "figures[1].x = 'speed' is not an axis" study {files}/study_figures_x.yaml --table-only --out {tmp}/s
 bad study_div_zero 2 "'10 / 0' cannot be evaluated (division by zero)" study {files}/study_div_zero.yaml --table-only --out {tmp}/s
 bad study_bad_yaml 2 'not valid YAML' study {files}/study_bad_yaml.yaml --table-only --out {tmp}/s
 bad study_slurm_and_profile 2 'not both' study {files}/study_unknown_key.yaml --slurm --profile x

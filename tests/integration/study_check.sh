@@ -50,8 +50,9 @@ if [ "$mode" = local ]; then
   rc=$?
   if [ $rc -eq 0 ] && [ "$(rows "$A/table.csv")" = 8 ] && [ "$(rows "$A/groups.csv")" = 4 ] &&
     [ -f "$A/table.h5" ] && [ -f "$A/figures/index.html" ] && [ -f "$A/figures/tm_xy.png" ] &&
+    [ -f "$A/figures/tm_xy_vs_fill.png" ] && [ -f "$A/figures/tm_xy_Fr.png" ] &&
     [ "$(ls "$A"/cases/*/plots/report.html | wc -l)" = 8 ]; then
-    ok "local study: 8 cases, 4 groups, table.h5, figures, 8 reports"
+    ok "local study: 8 cases, 4 groups, table.h5, both sets of figures, 8 reports"
   else
     bad "local study (rc $rc)"
     tail -20 "$d/A.log"
@@ -63,6 +64,23 @@ g = list(csv.DictReader(open(sys.argv[1])))
 assert all(r["replicates"] == "2" for r in g), [r["replicates"] for r in g]
 assert all(float(r["se_tm_xy"]) > 0 and math.isfinite(float(r["se_tm_xy"])) for r in g)
 assert all(float(r["particles"]) > 0 for r in g)
+EOF
+  # the trend table has both sets: tm_xy against rpm per fill and against fill per rpm,
+  # each slope from the group means of its two points
+  if $py - "$A/figures/trends.csv" "$A/groups.csv" <<'EOF'; then ok "trends.csv: tm_xy slopes against rpm per fill and against fill per rpm match the group means"; else bad "trends.csv lacks a set or a slope is wrong"; fi
+import csv, sys
+t = [r for r in csv.DictReader(open(sys.argv[1])) if r["answer"].startswith("cross-section")]
+g = list(csv.DictReader(open(sys.argv[2])))
+assert sorted((r["x"], r["group axis"], r["group"]) for r in t) == [
+    ("fill", "rpm", "30"), ("fill", "rpm", "60"), ("rpm", "fill", "0.3"), ("rpm", "fill", "0.5")], t
+m = {(float(r["axis:fill"]), float(r["axis:rpm"])): float(r["tm_xy"]) for r in g}
+for r in t:
+    v = float(r["group"])
+    if r["x"] == "rpm":
+        want = (m[(v, 60.0)] - m[(v, 30.0)]) / 30.0
+    else:
+        want = (m[(0.5, v)] - m[(0.3, v)]) / 0.2
+    assert abs(float(r["slope per unit of x"]) - want) <= 1e-9 * abs(want), (r, want)
 EOF
   # the short-run protocol: the observers again on the first 0.3 and 0.6 s of the 60 rpm cases;
   # over the whole trajectory the offline Lacey fit equals the in-situ one exactly
@@ -112,6 +130,15 @@ EOF
   if grep -q "Nothing to be done" "$d/A2.log" && [ "$(stamp)" = "$before" ]; then
     ok "a second call reruns nothing"
   else bad "a second call reran something"; tail -5 "$d/A2.log"; fi
+  # a changed set of figures redraws the figures and nothing else
+  mkdir -p "$d/figs"
+  cp "$src/configs/examples/study_tiny_scene.yaml" "$d/figs/"
+  grep -v "name: vs_fill" "$study" >"$d/figs/study.yaml"
+  "$gmix" study "$d/figs/study.yaml" --out "$A" --cores 2 >"$d/A2f.log" 2>&1
+  if [ "$(grep -c "^localrule figures:" "$d/A2f.log")" = 1 ] && [ "$(grep -c "^rule run:\|^localrule table:" "$d/A2f.log")" = 0 ] &&
+    [ -f "$A/figures/tm_xy.png" ] && [ ! -e "$A/figures/tm_xy_vs_fill.png" ] && [ "$(stamp)" = "$before" ]; then
+    ok "a changed set of figures redrew the figures only (and removed the dropped set's PNGs)"
+  else bad "changed figure sets"; grep "rule " "$d/A2f.log"; ls "$A/figures" | head -3; fi
   # time.v_check = rpm / 60: 0.5 (unchanged) at 30 rpm, 1.0 at 60 rpm
   mkdir -p "$d/changed"
   cp "$src/configs/examples/study_tiny_scene.yaml" "$d/changed/"
