@@ -31,4 +31,4 @@ figures:                             # against speed at 40 % fill; against fill 
   - {x: rpm, group: fill, froude: {radius: 0.067}, where: {time.end: 31.3}}
   - {x: fill, group: rpm, where: {time.end: 31.3, rpm: 40}, name: vs_fill}
 reports: true
-protocol: {windows: [10, 20, 40], where: {time.end: 61.3}}   # short-run protocol on the 60 s reference
+protocol: {windows: [10, 20, 30, 40], where: {time.end: 61.3}}   # short-run protocol on the 60 s reference (30: the other cases' production)
