@@ -871,6 +871,11 @@ def cmd_table(argv):
     rows = [json.load(open(s)) for s in a.summaries]
     order = {c["id"]: i for i, c in enumerate(st["cases"])}
     rows.sort(key=lambda r: order.get(r["case"], 1 << 30))
+    # the axis values come from the study, not the summary: a case kept before an axis was
+    # added to the study has the same config but lacks that axis's column in its summary
+    for r in rows:
+        if r["case"] in order:
+            r.update({f"axis:{k}": v for k, v in st["cases"][order[r["case"]]]["axes"].items()})
     groups = group_rows(rows, st["axes"])
     write_csv(os.path.join(a.out, "table.csv"), rows)
     write_csv(os.path.join(a.out, "groups.csv"), groups)
@@ -888,9 +893,11 @@ FIGS = [("tm_z", "axial mixing time tm_z (s)"), ("tm_xy", "cross-section mixing 
 
 
 def trend(xs, ys, errs=None):
-    """Slope of y on x with its standard error. With an error for every point (seed s.e. or
-    fit sigma), a weighted fit with those errors as known (2 points suffice); otherwise an
-    unweighted fit whose error comes from the residuals (3 points or more). None if neither."""
+    """Slope of y on x with its standard error and the reduced chi^2 of the line. With an
+    error for every point (seed s.e. or fit sigma), a weighted fit with those errors as known
+    (2 points suffice), its s.e. widened by sqrt(chi^2/dof) where the points scatter about the
+    line more than their errors allow (a curved dependence); otherwise an unweighted fit whose
+    error comes from the residuals (3 points or more). None if neither."""
     known = errs is not None and all(e > 0 for e in errs)
     pts = [(x, y, 1 / e ** 2 if known else 1.0) for x, y, e in
            zip(xs, ys, errs or [1.0] * len(xs)) if not (math.isnan(x) or math.isnan(y))]
@@ -903,11 +910,28 @@ def trend(xs, ys, errs=None):
     if sxx <= 0:
         return None
     b = sum(p[2] * (p[0] - xm) * (p[1] - ym) for p in pts) / sxx
-    if known:
-        return b, math.sqrt(1 / sxx)
     a0 = ym - b * xm
     res = sum(p[2] * (p[1] - a0 - b * p[0]) ** 2 for p in pts)
-    return b, math.sqrt(res / (len(pts) - 2) / sxx)
+    dof = len(pts) - 2
+    if known:
+        chi2 = res / dof if dof > 0 else float("nan")
+        return b, math.sqrt(1 / sxx) * math.sqrt(max(1.0, chi2 if dof > 0 else 1.0)), chi2
+    return b, math.sqrt(res / dof / sxx), float("nan")
+
+
+def steps(xs, ys, errs):
+    """The sign of each step between neighbouring points along x, '+' or '-', in brackets where
+    the step is smaller than twice its error (the two points' errors combined), followed by '?'
+    where a point has no error to judge it by."""
+    pts = sorted((x, y, e) for x, y, e in zip(xs, ys, errs) if not (math.isnan(x) or math.isnan(y)))
+    out = []
+    for (x0, y0, e0), (x1, y1, e1) in zip(pts, pts[1:]):
+        sgn = "+" if y1 > y0 else "-"
+        if not (e0 > 0 and e1 > 0):
+            out.append(sgn + "?")
+        else:
+            out.append(sgn if abs(y1 - y0) > 2 * math.hypot(e0, e1) else f"({sgn})")
+    return " ".join(out)
 
 
 def cmd_figures(argv):
@@ -959,7 +983,7 @@ def cmd_figures(argv):
                     if suffix == "":
                         t = trend(X, Y, E)
                         if t:
-                            trends.append((x, grp, label, gv, t[0], t[1],
+                            trends.append((x, grp, label, gv, t[0], t[1], t[2], steps(X, Y, E),
                                            len([y for y in Y if not math.isnan(y)])))
                 ax.set_xlabel(xlabel if suffix else x)
                 ax.set_ylabel(label)
@@ -984,15 +1008,20 @@ def cmd_figures(argv):
          f"{html.escape(', '.join(st['axes']))}; error bars are standard errors over seeds where "
          "a group has two or more, else the mean fit sigma.</p>",
          "<h2>Trends</h2><table><tr><th>answer</th><th>against</th><th>group</th>"
-         "<th>slope per unit of x</th><th>s.e.</th><th>points</th><th>sign</th></tr>"]
-    for x, grp, label, gv, b, se, n in trends:
+         "<th>slope per unit of x</th><th>s.e.</th><th>chi&sup2;/dof</th><th>points</th>"
+         "<th>sign</th><th>steps</th></tr>"]
+    for x, grp, label, gv, b, se, chi2, st_, n in trends:
         sig = "significant" if se > 0 and abs(b) > 2 * se else "not significant (|slope| < 2 s.e.)"
         sign = "+" if b > 0 else "-"
         g = f"{grp} = {gv}" if grp else "all"
         h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(x))}</td>"
-                 f"<td>{html.escape(g)}</td><td>{b:.4g}</td><td>{se:.2g}</td><td>{n}</td>"
-                 f"<td>{sign}, {sig}</td></tr>")
-    h.append("</table><h2>Figures</h2>")
+                 f"<td>{html.escape(g)}</td><td>{b:.4g}</td><td>{se:.2g}</td><td>{chi2:.3g}</td>"
+                 f"<td>{n}</td><td>{sign}, {sig}</td><td>{html.escape(st_)}</td></tr>")
+    h.append("</table><p>The slope is a weighted line through the points (the error bars as "
+             "weights), its s.e. widened by sqrt(chi&sup2;/dof) where the points scatter about "
+             "the line more than their error bars allow; steps: the sign of each step along x, "
+             "in brackets where it is within twice its error, with ? where a point has no error "
+             "bar.</p><h2>Figures</h2>")
     for p in pngs:
         h.append(f"<img src='{p}' style='max-width:48%'>")
     h.append("<h2>Cases</h2><table><tr><th>case</th>" +
@@ -1014,10 +1043,10 @@ def cmd_figures(argv):
     with open(os.path.join(a.out, "trends.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["answer", "x", "group axis", "group", "slope per unit of x", "se", "points",
-                    "significant (|slope| > 2 se)"])
-        for x, grp, label, gv, b, se, n in trends:
+                    "significant (|slope| > 2 se)", "chi2/dof", "steps"])
+        for x, grp, label, gv, b, se, chi2, st_, n in trends:
             w.writerow([label, x, grp or "", "" if gv is None else gv, repr(b), repr(se), n,
-                        "yes" if abs(b) > 2 * se else "no"])
+                        "yes" if abs(b) > 2 * se else "no", repr(chi2), st_])
     return 0
 
 

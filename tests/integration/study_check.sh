@@ -3,7 +3,8 @@
 # seeds of a small stirred bed), through Snakemake, nothing mocked:
 #  1. local: gmix study --cores 2 produces the table (8 cases, 4 groups with the seed spread),
 #     the figures page and a report per case;
-#  1b. with --keep, a new study folder takes the finished cases' answers from the keep folder;
+#  1b. with --keep, a new study folder takes the finished cases' answers from the keep folder
+#      (also from a summary without the axis columns);
 #  2. a second call reruns nothing; a changed override reruns only the cases whose config it
 #     changes;
 #  3. a case stopped by SIGTERM mid-run is retried by Snakemake and continues from its
@@ -67,8 +68,8 @@ assert all(float(r["particles"]) > 0 for r in g)
 EOF
   # the trend table has both sets: tm_xy against rpm per fill and against fill per rpm,
   # each slope from the group means of its two points
-  if $py - "$A/figures/trends.csv" "$A/groups.csv" <<'EOF'; then ok "trends.csv: tm_xy slopes against rpm per fill and against fill per rpm match the group means"; else bad "trends.csv lacks a set or a slope is wrong"; fi
-import csv, sys
+  if $py - "$A/figures/trends.csv" "$A/groups.csv" <<'EOF'; then ok "trends.csv: tm_xy slopes and steps against rpm per fill and against fill per rpm match the group means"; else bad "trends.csv lacks a set or a slope is wrong"; fi
+import csv, math, sys
 t = [r for r in csv.DictReader(open(sys.argv[1])) if r["answer"].startswith("cross-section")]
 g = list(csv.DictReader(open(sys.argv[2])))
 assert sorted((r["x"], r["group axis"], r["group"]) for r in t) == [
@@ -81,6 +82,33 @@ for r in t:
     else:
         want = (m[(0.5, v)] - m[(0.3, v)]) / 0.2
     assert abs(float(r["slope per unit of x"]) - want) <= 1e-9 * abs(want), (r, want)
+    # one step: its sign is the slope's, in brackets when within twice the combined s.e.
+    e = {(float(q["axis:fill"]), float(q["axis:rpm"])): float(q["se_tm_xy"]) for q in g}
+    pair = [(v, 30.0), (v, 60.0)] if r["x"] == "rpm" else [(0.3, v), (0.5, v)]
+    sgn = "+" if want > 0 else "-"
+    d = abs(m[pair[1]] - m[pair[0]])
+    assert r["steps"] == (sgn if d > 2 * math.hypot(e[pair[0]], e[pair[1]]) else f"({sgn})"), r
+EOF
+  # the trend fit against numpy's weighted polyfit: the unscaled covariance for points on a
+  # line within their errors, the chi^2-scaled one for points that scatter more (a curve)
+  if PYTHONDONTWRITEBYTECODE=1 $py - "$src/apps/study" <<'EOF'; then ok "trend slopes and s.e. equal numpy's weighted polyfit, widened by chi^2/dof"; else bad "trend fit"; fi
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import gmix_study as g
+x = [10.0, 40.0, 60.0, 80.0]
+e = [0.3, 0.2, 0.4, 0.3]
+for y in ([30.1, 21.0, 15.1, 8.8], [30.0, 18.0, 17.0, 20.0]):
+    b, se, chi2 = g.trend(x, y, e)
+    p, cs = np.polyfit(x, y, 1, w=[1 / s for s in e], cov="unscaled")
+    _, cv = np.polyfit(x, y, 1, w=[1 / s for s in e], cov=True)
+    r = np.array(y) - np.polyval(p, x)
+    want_chi2 = float(np.sum((r / np.array(e)) ** 2) / 2)
+    assert abs(b - p[0]) < 1e-12 * abs(p[0]) and abs(chi2 - want_chi2) < 1e-9 * want_chi2, (b, p, chi2)
+    want = np.sqrt(cs[0, 0]) if want_chi2 <= 1 else np.sqrt(cv[0, 0])
+    assert abs(se - want) < 1e-9 * want, (y, se, want, chi2)
+assert g.steps(x, [30.0, 18.0, 17.9, 20.0], e) == "- (-) +"
+assert g.steps(x, [30.0, 18.0, 17.9, 20.0], [0.3, 0.2, 0.0, 0.3]) == "- -? +?"
 EOF
   # the short-run protocol: the observers again on the first 0.3 and 0.6 s of the 60 rpm cases;
   # over the whole trajectory the offline Lacey fit equals the in-situ one exactly
@@ -106,6 +134,11 @@ EOF
     [ "$(ls "$K"/cases/*/segments.json | wc -l)" = 8 ] && [ "$(ls "$K"/cases/*/short.json | wc -l)" = 4 ]; then
     ok "keep folder: 8 configs, summaries and attempt logs, 4 short-run results"
   else bad "keep folder incomplete"; ls -R "$K" | head -20; fi
+  # a case kept by an older version of the study, before its axes were added, has the same
+  # config but no axis columns in its summary: the table takes them from the study
+  $py -c 'import json, sys; s = json.load(open(sys.argv[1]));
+json.dump({k: v for k, v in s.items() if not k.startswith("axis:")}, open(sys.argv[1], "w"))' \
+    "$K/cases/fill0.3_rpm60_seed2/summary.json"
   "$gmix" study "$study" --out "$B" --cores 2 --keep "$K" >"$d/B.log" 2>&1
   rc=$?
   if [ $rc -eq 0 ] && [ "$(grep -c "^rule run:" "$d/B.log")" = 0 ] && grep -q "8 kept in" "$d/B.log" &&
