@@ -914,8 +914,10 @@ def trend(xs, ys, errs=None):
     res = sum(p[2] * (p[1] - a0 - b * p[0]) ** 2 for p in pts)
     dof = len(pts) - 2
     if known:
-        chi2 = res / dof if dof > 0 else float("nan")
-        return b, math.sqrt(1 / sxx) * math.sqrt(max(1.0, chi2 if dof > 0 else 1.0)), chi2
+        if dof == 0:
+            return b, math.sqrt(1 / sxx), float("nan")
+        chi2 = res / dof
+        return b, math.sqrt(max(1.0, chi2) / sxx), chi2
     return b, math.sqrt(res / dof / sxx), float("nan")
 
 
