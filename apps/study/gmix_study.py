@@ -873,9 +873,9 @@ def cmd_table(argv):
     rows.sort(key=lambda r: order.get(r["case"], 1 << 30))
     # the axis values come from the study, not the summary: a case kept before an axis was
     # added to the study has the same config but lacks that axis's column in its summary
+    axes = {c["id"]: c["axes"] for c in st["cases"]}
     for r in rows:
-        if r["case"] in order:
-            r.update({f"axis:{k}": v for k, v in st["cases"][order[r["case"]]]["axes"].items()})
+        r.update({f"axis:{k}": v for k, v in axes.get(r["case"], {}).items()})
     groups = group_rows(rows, st["axes"])
     write_csv(os.path.join(a.out, "table.csv"), rows)
     write_csv(os.path.join(a.out, "groups.csv"), groups)
