@@ -470,6 +470,10 @@ int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
     Params root = Params::from_file(cli.config);
+    if (root.has("study") && root.has("base") && root.has("axes"))
+        throw ConfigError(fmt::format("{}: this is a study file (it has study:, base: and axes:), "
+                                      "not a scene; run it with: gmix study {}",
+                                      cli.config, cli.config));
     for (const auto& s : cli.sets) root.set_override(s);
     PluginRegistry reg;
     load_plugins(reg);
@@ -551,6 +555,11 @@ int cmd_run(const Cli& cli, bool check_only) {
                    q.name, std::max(q.max_pp, q.max_pw), q.max_pp, q.max_pw,
                    scene->overlap_count_above(), q.deep_pp, dw,
                    where.empty() ? "" : " (" + where + ")");
+        fmt::print("      contact-steps {:.4g}: {:.3g} above {} R*, {:.3g} above {} R*; mean depth "
+                   "{:.3g} R* (pairs {:.3g}, walls {:.3g})\n",
+                   static_cast<double>(q.contact_steps[0] + q.contact_steps[1]),
+                   q.fraction_above(false), scene->overlap_count_above(), q.fraction_above(true),
+                   scene->overlap_deep_above(), q.mean_depth(), q.mean_depth(0), q.mean_depth(1));
         if (!q.where_pp.empty()) fmt::print("      deepest pair  {}\n", q.where_pp);
         if (!q.where_pw.empty()) fmt::print("      deepest wall  {}\n", q.where_pw);
     }

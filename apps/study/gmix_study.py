@@ -51,15 +51,37 @@ _FUNCS = {"sqrt": math.sqrt, "pi": math.pi, "round": round, "int": int, "float":
           "min": min, "max": max}
 
 
+MAX_EXPONENT = 64        # |b| of a ** b in a study's arithmetic
+MAX_MAGNITUDE = 1e300    # |result| of any step (a larger integer is refused, not computed)
+
+
+def _bounded(op, a, b, expr, where):
+    """One binary step of the arithmetic, refusing what would take forever or mean nothing."""
+    if op is ast.Pow:
+        if isinstance(b, (int, float)) and abs(b) > MAX_EXPONENT:
+            raise StudyMathError(f"{where}: '{expr}' cannot be evaluated (exponent {b:g} is "
+                                 f"larger than {MAX_EXPONENT})")
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)) and a != 0 and \
+                abs(b) * math.log10(abs(a)) > 300:
+            raise StudyMathError(f"{where}: '{expr}' cannot be evaluated (the result is larger "
+                                 f"than 1e300)")
+    r = _OPS[op](a, b)
+    if isinstance(r, (int, float)) and not isinstance(r, bool) and abs(r) > MAX_MAGNITUDE:
+        raise StudyMathError(f"{where}: '{expr}' cannot be evaluated (an intermediate result is "
+                             f"larger than 1e300)")
+    return r
+
+
 def arith(expr, names, where):
-    """Evaluate +-*/** arithmetic over numbers, the axis values and a few functions."""
+    """Evaluate +-*/** arithmetic over numbers, the axis values and a few functions, with
+    bounded exponents and intermediate results (no expression can hang the study)."""
     def ev(n):
         if isinstance(n, ast.Expression):
             return ev(n.body)
         if isinstance(n, ast.Constant) and isinstance(n.value, (int, float)):
             return n.value
         if isinstance(n, ast.BinOp) and type(n.op) in _OPS:
-            return _OPS[type(n.op)](ev(n.left), ev(n.right))
+            return _bounded(type(n.op), ev(n.left), ev(n.right), expr, where)
         if isinstance(n, ast.UnaryOp) and type(n.op) in _OPS:
             return _OPS[type(n.op)](ev(n.operand))
         if isinstance(n, ast.Name):
@@ -77,10 +99,14 @@ def arith(expr, names, where):
         tree = ast.parse(expr, mode="eval")
     except SyntaxError:
         raise StudyError(f"{where}: '{expr}' is not a valid expression")
+    except (RecursionError, MemoryError):
+        raise StudyError(f"{where}: '{expr[:40]}...' is nested too deeply")
     try:
         return ev(tree)
     except (ZeroDivisionError, OverflowError, ValueError, TypeError) as e:
         raise StudyMathError(f"{where}: '{expr}' cannot be evaluated ({e})")
+    except RecursionError:
+        raise StudyError(f"{where}: '{expr[:40]}...' is nested too deeply")
 
 
 def as_number(v):
@@ -195,6 +221,7 @@ def load_study(path):
         if not isinstance(v, list) or not v:
             raise StudyError(f"{path}: axes.{k} must be a non-empty list of values")
         axes[k] = [as_number(x) for x in v]
+        check_distinct(axes[k], f"{path}: axes.{k}")
     matrix = S.get("matrix")
     if matrix is None:
         matrix = [{}]
@@ -208,6 +235,7 @@ def load_study(path):
             if not isinstance(v, list) or not v:
                 raise StudyError(f"{path}: matrix[{i}].{k} must be a non-empty list")
             m[k] = [as_number(x) for x in v]
+            check_distinct(m[k], f"{path}: matrix[{i}].{k}")
     sets = S.get("set") or {}
     if not isinstance(sets, dict):
         raise StudyError(f"{path}: 'set' must map config keys (a.b.0.c) to values")
@@ -246,12 +274,26 @@ def load_study(path):
     }
 
 
+def check_distinct(values, where):
+    """An axis value given twice would make two cases of one name, one overwriting the other."""
+    seen = set()
+    for v in values:
+        key = fmt_value(v)
+        if key in seen:
+            raise StudyError(f"{where} lists {key} twice: every value of an axis must be "
+                             f"different (remove the repeat)")
+        seen.add(key)
+
+
 FIGURE_KEYS = ("x", "group", "froude", "where", "name")
 
 
 def check_figures(F, axes, path):
     """The figure sets of a study: one mapping or a list of them (x, group, froude, where,
     name), each checked against the axes now, not when the last case has finished."""
+    plain = [k for k in axes if not is_seed_axis(k)]
+    if F is None and not plain:
+        return []  # replicates of one case: the table and groups.csv give mean and spread
     if F is None:
         F = [{}]
     if isinstance(F, dict):
@@ -259,7 +301,6 @@ def check_figures(F, axes, path):
     if not isinstance(F, list) or not F or not all(isinstance(f, dict) for f in F):
         raise StudyError(f"{path}: 'figures' must be a mapping (x:, group:, froude:, where:) or "
                          f"a list of them, one per set of figures")
-    plain = [k for k in axes if not is_seed_axis(k)]
     out, names = [], set()
     for i, f in enumerate(F):
         at = "figures" if len(F) == 1 else f"figures[{i}]"
@@ -386,6 +427,34 @@ def check_case(gmix, study_dir, out, c, S):
     return c
 
 
+MAX_CASES = 1000      # gmix study refuses more cases unless --max-cases says otherwise
+TABLE_SAMPLE = 64     # --table-only checks at most this many cases (evenly spread)
+
+
+def sample_cases(cases):
+    """The cases --table-only checks: all of a small study, else TABLE_SAMPLE evenly spread
+    ones (the first and the last among them)."""
+    if len(cases) <= TABLE_SAMPLE:
+        return cases
+    step = (len(cases) - 1) / (TABLE_SAMPLE - 1)
+    return [cases[round(k * step)] for k in range(TABLE_SAMPLE)]
+
+
+def estimate_unchecked(cases, sample):
+    """Cases --table-only did not check take the numbers of the last checked case before them
+    (marked estimated); nothing is written for them."""
+    checked = {id(c) for c in sample}
+    last = sample[0]
+    for c in cases:
+        if id(c) in checked:
+            last = c
+            continue
+        for k in ("particles", "steps", "dt", "memory_mb", "particle_steps"):
+            c[k] = last[k]
+        c["config"] = os.path.join("cases", c["id"], "config.yaml")
+        c["estimated"] = True
+
+
 def human_time(s):
     if s < 90:
         return f"{s:.0f} s"
@@ -407,6 +476,8 @@ def cmd_study(argv):
     ap.add_argument("--table-only", action="store_true",
                     help="print the case table and stop")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--max-cases", type=int, default=MAX_CASES,
+                    help=f"refuse a study of more cases than this (default {MAX_CASES})")
     ap.add_argument("--keep", default=None,
                     help="a folder that receives each finished case's small results (config, "
                          "summary, attempts) and supplies them to later calls; overrides keep:")
@@ -419,11 +490,19 @@ def cmd_study(argv):
         raise StudyError(f"--cores {a.cores}: give a whole number >= 1")
     if a.slurm and a.profile:
         raise StudyError("give --slurm (the project's Slurm profile) or --profile DIR, not both")
+    if a.max_cases < 1:
+        raise StudyError(f"--max-cases {a.max_cases}: give a whole number >= 1")
     S = load_study(a.study)
     study_dir = os.path.dirname(os.path.abspath(a.study))
     out = os.path.abspath(a.out or S["out"] or os.path.join("out", S["study"]))
     gmix = gmix_exe()
+    n_max = sum(math.prod(len(m.get(k, S["axes"][k])) for k in S["axes"]) for m in S["matrix"])
+    if n_max > a.max_cases:
+        raise StudyError(f"{a.study}: the axes give {n_max} cases, more than --max-cases "
+                         f"{a.max_cases}: shorten the axes (or a matrix:), or raise --max-cases")
     cases = expand_cases(S, a.study)
+    print(f"study '{S['study']}': {len(cases)} cases; checking them with gmix check ...",
+          flush=True)
     keep = os.path.abspath(a.keep) if a.keep else S["keep"]
     if keep and os.path.exists(keep) and not os.path.isdir(keep):
         raise StudyError(f"keep folder '{keep}' is a file: name a folder")
@@ -435,8 +514,12 @@ def cmd_study(argv):
     tmax = int(as_number(sl.get("max_minutes", 1440)))
     mf = float(as_number(sl.get("mem_factor", 4)))
     mmin = int(as_number(sl.get("min_mem_mb", 1000)))
-    for c in cases:
+    sample = sample_cases(cases) if a.table_only else cases
+    for c in sample:
         check_case(gmix, study_dir, out, c, S)
+    if len(sample) < len(cases):
+        estimate_unchecked(cases, sample)
+    for c in cases:
         c["predicted_s"] = c["particle_steps"] / pss
         need = math.ceil(c["predicted_s"] * tf / 60)
         c["runtime_min"] = max(tmin, min(tmax, need))
@@ -466,6 +549,8 @@ def cmd_study(argv):
     # study.json for the rules; figures.json, the figure sets alone, so that a changed set
     # redraws the figures (and nothing else); each written only when its text changes
     for name, obj in (("study.json", state), ("figures.json", S["figures"])):
+        if len(sample) < len(cases):
+            break  # a sampled --table-only writes nothing the workflow would read
         text = json.dumps(obj, indent=1, sort_keys=True) + "\n"
         fp = os.path.join(out, name)
         old = open(fp).read() if os.path.exists(fp) else None
@@ -478,6 +563,9 @@ def cmd_study(argv):
     names = list(S["axes"])
     print(f"study '{S['study']}': {len(cases)} cases, {S['threads']} thread(s) per case, "
           f"out {out}")
+    if len(sample) < len(cases):
+        print(f"  --table-only: {len(sample)} of the {len(cases)} cases checked; the others "
+              f"(marked ~) take the particles and steps of the nearest checked case before them")
     print(f"  predicted wall time from {pss:.3g} particle-steps/s per case "
           f"({S['throughput']['source']})")
     head = "  " + " ".join(f"{short_name(n):>8}" for n in names) + \
@@ -486,8 +574,9 @@ def cmd_study(argv):
     tot_ps, tot_s = 0, 0.0
     for c in cases:
         vals = " ".join(f"{fmt_value(c['axes'][n]):>8}" for n in names)
+        mark = "~" if c.get("estimated") else " "
         print(f"  {vals} {c['particles']:>10} {c['steps']:>10} {c['particle_steps']:>11.3g} "
-              f"{human_time(c['predicted_s']):>10}  {c['id']}")
+              f"{human_time(c['predicted_s']):>10} {mark}{c['id']}")
         tot_ps += c["particle_steps"]
         tot_s += c["predicted_s"]
     print(f"  total {tot_ps:.3g} particle-steps, {human_time(tot_s)} of one case's cores "
@@ -667,6 +756,11 @@ def summarize(results, case=None):
             for ph in ov:
                 row[f"max_overlap_{ph}"] = _num(ov[ph], "max")
                 row[f"contacts_over_{ph}"] = int(_num(ov[ph], "deep_pp") + _num(ov[ph], "deep_pw"))
+                # the deep-contact measure: shares of the contact-steps deeper than count_above
+                # (0.3 R*) and deep_above (0.5 R*), and the contact-time-weighted mean depth
+                row[f"frac_above_{ph}"] = _num(ov[ph], "fraction_above")
+                row[f"frac_deep_{ph}"] = _num(ov[ph], "fraction_deep")
+                row[f"mean_depth_{ph}"] = _num(ov[ph], "mean_depth")
         obs = f.get("observers", {})
         for name in obs:
             g = obs[name]

@@ -103,12 +103,18 @@ void ContactEngine::make_grid(const ParticleStore& P) {
         auto dims_for = [&](Real hh) {
             std::array<std::int64_t, 3> d{};
             for (int k = 0; k < 3; ++k)
-                d[k] = std::max<std::int64_t>(1, static_cast<std::int64_t>(ext[k] / hh) + 1);
+                d[k] = std::max<std::int64_t>(
+                    1, static_cast<std::int64_t>(std::min<Real>(ext[k] / hh, 1e15)) + 1);
             return d;
         };
         auto d = dims_for(h);
         const std::int64_t cap = std::max<std::int64_t>(64, 8 * static_cast<std::int64_t>(n));
-        while (d[0] * d[1] * d[2] > cap) {
+        // the product in double: a few particles in a huge box overflow it in integers
+        auto cells = [](const std::array<std::int64_t, 3>& e) {
+            return static_cast<double>(e[0]) * static_cast<double>(e[1]) *
+                   static_cast<double>(e[2]);
+        };
+        while (cells(d) > static_cast<double>(cap)) {
             h *= 1.26;
             d = dims_for(h);
         }
@@ -472,6 +478,13 @@ void ContactEngine::load(const StateReader& r, const ParticleStore& P, std::size
 }
 
 namespace {
+/// Depth of one contact-step into the family's counters (see OverlapStats).
+inline void note_depth(Real ratio, Real l1, Real l2, std::int64_t& above1, std::int64_t& above2,
+                       std::int64_t& sum) {
+    above1 += ratio > l1;
+    above2 += ratio > l2;
+    sum += static_cast<std::int64_t>(ratio * ContactEngine::kDepthUnit);
+}
 /// Overlap bookkeeping of one touching contact: the largest ratio and its batch position w, the
 /// touching flag set, and true the first time the contact is deeper than deep (bit 2 marks it).
 inline bool note_overlap(Real ratio, Real deep, std::size_t w, Real& mx, std::int64_t& at,
@@ -502,6 +515,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
         q.at_pp = q.at_pw = -1;
         q.deep_pp = 0;
         q.deep_pw.assign(G.size(), 0);
+        q.touching = q.above1 = q.above2 = q.depth_sum = {};
     }
     // ---- particle-particle: pass 1 marks the overlapping candidates and ends contacts, pass 2
     // writes each overlapping one at its position in candidate order (independent of threads)
@@ -536,7 +550,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
             Real mx = 0; // kept local: no shared cache line written per contact
-            std::int64_t at = -1;
+            std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0;
             for (std::size_t t = 0; t < m; ++t) {
                 const auto c = static_cast<std::size_t>(touching[t]);
                 const std::size_t a = static_cast<std::size_t>(pp.i[c]);
@@ -549,6 +563,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Real rstar = P.radius[a] * P.radius[b] / rs;
                 const Real ratio = delta / rstar;
                 if (note_overlap(ratio, deep_ratio, w, mx, at, pp.touching[c])) ++st.deep_pp;
+                note_depth(ratio, deep_ratio, deep_ratio2, n1, n2, dsum);
                 m_pp_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
                 B.j[w] = static_cast<Index>(b);
@@ -571,6 +586,10 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             }
             st.max_pp = mx;
             st.at_pp = at;
+            st.touching[0] = static_cast<std::int64_t>(m);
+            st.above1[0] = n1;
+            st.above2[0] = n2;
+            st.depth_sum[0] = dsum;
             if (fuse)
                 run_models(*fuse, B, false, dt, pp, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
@@ -633,7 +652,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
             Real mx = 0; // kept local: no shared cache line written per contact
-            std::int64_t at = -1;
+            std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0;
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
                     m_pw_[c] = -1;
@@ -645,6 +664,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 const Real ratio = delta / P.radius[a];
                 if (note_overlap(ratio, deep_ratio, w, mx, at, pw.touching[c]))
                     ++st.deep_pw[static_cast<std::size_t>(g)];
+                note_depth(ratio, deep_ratio, deep_ratio2, n1, n2, dsum);
                 const Vec3 nrm = qn_[c];
                 m_pw_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
@@ -666,6 +686,10 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             }
             st.max_pw = mx;
             st.at_pw = at;
+            st.touching[1] = static_cast<std::int64_t>(m);
+            st.above1[1] = n1;
+            st.above2[1] = n2;
+            st.depth_sum[1] = dsum;
             if (fuse)
                 run_models(*fuse, B, true, dt, pw, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
@@ -675,6 +699,7 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
     ostats_.at_pp = ostats_.at_pw = -1;
     ostats_.deep_pp = 0;
     ostats_.deep_pw.assign(G.size(), 0);
+    ostats_.touching = ostats_.above1 = ostats_.above2 = ostats_.depth_sum = {};
     for (const auto& q : tstats_) {
         // threads hold consecutive chunks in order: a strictly larger value wins, so a tie
         // keeps the first contact in candidate order whatever the thread count
@@ -688,6 +713,12 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
         }
         ostats_.deep_pp += q.deep_pp;
         for (std::size_t g = 0; g < G.size(); ++g) ostats_.deep_pw[g] += q.deep_pw[g];
+        for (std::size_t f = 0; f < 2; ++f) {
+            ostats_.touching[f] += q.touching[f];
+            ostats_.above1[f] += q.above1[f];
+            ostats_.above2[f] += q.above2[f];
+            ostats_.depth_sum[f] += q.depth_sum[f];
+        }
     }
 }
 

@@ -62,13 +62,18 @@ public:
     /// family, and the contacts that became deeper than deep_ratio during it (each contact is
     /// counted once in its lifetime: bit 2 of its touching flag remembers it), walls per
     /// geometry. Independent of the thread count (a max and integer sums).
+    /// Depth of every contact-step: per family (0 pairs, 1 walls), the touching contacts, those
+    /// deeper than deep_ratio and than deep_ratio2, and the sum of their delta / R* in fixed
+    /// point (units of 2^-32: integer sums, so exact and independent of the thread count).
     struct OverlapStats {
         Real max_pp = 0, max_pw = 0;
         std::int64_t at_pp = -1, at_pw = -1; // batch position of the deepest contact (-1: none)
         std::int64_t deep_pp = 0;
         std::vector<std::int64_t> deep_pw; // per geometry
+        std::array<std::int64_t, 2> touching{}, above1{}, above2{}, depth_sum{};
     };
-    Real deep_ratio = 0.3;
+    Real deep_ratio = 0.3, deep_ratio2 = 0.5;
+    static constexpr Real kDepthUnit = 4294967296.0; // 2^32: depth_sum / kDepthUnit = sum of ratios
     const OverlapStats& overlap_stats() const { return ostats_; }
 
     /// Checkpoint: the positions and times of the last builds and the rebuild counters; load()

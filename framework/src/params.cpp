@@ -2,6 +2,7 @@
 #include <gmix/config/params.hpp>
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -567,6 +568,38 @@ std::string Params::choice(std::string_view key, std::string_view def,
     return s;
 }
 
+std::string Params::word_or_real(std::string_view key, std::string_view def,
+                                 const std::vector<std::string>& words, Real& value, Bound b,
+                                 std::string_view doc) {
+    Impl& im = *impl_;
+    std::string list;
+    for (const auto& w : words) list += w + " | ";
+    list += "a number";
+    record(im, key, "word or real", std::string(def), list, doc);
+    im.read.insert(std::string(key));
+    if (im.describe) return std::string(def);
+    require_map(*this, im);
+    YAML::Node v = lookup(im.node, key);
+    if (!present(v)) {
+        im.resolved[std::string(key)] = std::string(def);
+        return std::string(def);
+    }
+    if (v.IsScalar() && std::find(words.begin(), words.end(), v.Scalar()) != words.end())
+        return v.Scalar();
+    if (v.IsScalar()) {
+        try {
+            (void)v.as<double>();
+        } catch (const YAML::Exception&) {
+            const std::string n = nearest(v.Scalar(), words);
+            fail_key(key, fmt::format("expected {}, got '{}'{}", list, v.Scalar(),
+                                      n.empty() ? "" : fmt::format("; did you mean '{}'?", n)));
+        }
+    }
+    value = to_real(*this, v, key);
+    check_bound(*this, key, value, b);
+    return "";
+}
+
 Params Params::child(std::string_view key, std::string_view doc) {
     Impl& im = *impl_;
     record(im, key, "map", "", "", doc);
@@ -826,6 +859,11 @@ Params Params::from_string(const std::string& text, const std::string& file) {
         d->root = docs.empty() ? YAML::Node() : docs.front();
         std::set<std::pair<int, int>> done;
         check_duplicates(d->root, file, done);
+    } catch (const YAML::DeepRecursion& e) {
+        throw ConfigError(fmt::format("{}:{}:{}: the YAML nesting is too deep (more than the "
+                                      "parser's limit of about 2000 levels; a configuration "
+                                      "needs a few): check the brackets and indentation",
+                                      file, e.mark.line + 1, e.mark.column + 1));
     } catch (const YAML::Exception& e) {
         throw ConfigError(yaml_error(file, e));
     }

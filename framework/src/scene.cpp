@@ -154,6 +154,10 @@ const std::vector<PhaseOverlap>& Scene::overlap_phases() const {
     return impl_->phases;
 }
 
+Real Scene::overlap_deep_above() const {
+    return impl_->eng.deep_ratio2;
+}
+
 Real Scene::overlap_count_above() const {
     return impl_->eng.deep_ratio;
 }

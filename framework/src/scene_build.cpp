@@ -61,6 +61,7 @@ struct Builder {
         m.limits.available_bytes = available_memory_bytes();
         m.limits.warnings = &m.warnings;
         m.eng.deep_ratio = m.checks.count_above;
+        m.eng.deep_ratio2 = m.checks.deep_above;
         m.phases = m.checks.phases;
         m.ck = CheckpointConfig::parse(R);
         m.g =
@@ -132,6 +133,10 @@ struct Builder {
         if (R.has("contact")) {
             Params C = R.child("contact", "contact model(s)");
             std::vector<Params> items = C.is_sequence() ? C.elements() : std::vector<Params>{C};
+            if (items.empty())
+                R.fail_key("contact", "the list composes no contact law, so particles would pass "
+                                      "through each other and the walls; give at least a normal "
+                                      "model, e.g. contact: [{model: hertz}]");
             unsigned used = 0;
             std::vector<std::pair<int, std::pair<ContactModel*, std::string>>> tmp;
             for (Params cp : items) {
@@ -160,6 +165,9 @@ struct Builder {
             for (auto& e : tmp) m.models.push_back(e.second);
             if (!m.models.empty() && !(used & slot_normal))
                 C.fail("no contact model fills the 'normal' slot");
+        } else if (!off) {
+            m.warnings.push_back("no contact: block, so no contact law is composed: particles "
+                                 "pass through each other and the walls");
         }
     }
     void integrator() {
@@ -353,6 +361,18 @@ struct Builder {
                     "hertz); give time.dt in s instead");
             m.dt = m.time.rayleigh_fraction * ts.rayleigh;
         }
+        // a count no run could finish (10^12 steps of one particle take days at 10^7
+        // particle-steps/s) is a typo in time.end, time.steps or time.dt, not a plan
+        constexpr double kMaxSteps = 1e12;
+        const double want = m.time.steps ? static_cast<double>(*m.time.steps)
+                                         : static_cast<double>(*m.time.t_end / m.dt);
+        if (!(want <= kMaxSteps))
+            m.time.node.fail_key(m.time.steps ? "steps" : "end",
+                                 fmt::format("{:.3g} steps of {:.3g} s is more than 1e12, which "
+                                             "no run finishes (days per particle at 1e7 "
+                                             "particle-steps/s): check time.end, time.steps and "
+                                             "time.dt",
+                                             want, m.dt));
         m.total = m.time.steps ? *m.time.steps
                                : static_cast<std::int64_t>(std::llround(*m.time.t_end / m.dt));
         if (m.time.t_end && m.total < 1) m.time.node.fail_key("end", "shorter than one time step");

@@ -128,6 +128,13 @@ void Scene::Impl::save_counters(StateWriter& w) const {
                 ph.push_back(g < q.deep_pw.size() ? static_cast<Real>(q.deep_pw[g]) : 0);
         }
         w.put("scene/phase_overlaps", ph);
+        std::vector<Real> depth;
+        for (const auto& q : phases)
+            for (std::size_t f = 0; f < 2; ++f)
+                depth.insert(depth.end(), {static_cast<Real>(q.contact_steps[f]),
+                                           static_cast<Real>(q.steps_above[f]),
+                                           static_cast<Real>(q.steps_deep[f]), q.depth_sum[f]});
+        w.put("scene/phase_depth", depth);
         for (std::size_t k = 0; k < phases.size(); ++k) {
             w.put(fmt::format("scene/phase_where_pp/{}", k), phases[k].where_pp);
             w.put(fmt::format("scene/phase_where_pw/{}", k), phases[k].where_pw);
@@ -268,6 +275,19 @@ void load_counters(Scene::Impl& m, const StateReader& r, std::int64_t step) {
             q.where_pw = r.string(fmt::format("scene/phase_where_pw/{}", k));
             if (q.steps > 0) m.phase_now = k;
         }
+    }
+    if (r.has("scene/phase_depth")) { // absent in checkpoints written before the depth record
+        const std::vector<Real> d = r.reals("scene/phase_depth");
+        if (d.size() != 8 * m.phases.size())
+            r.fail("scene/phase_depth", "does not match the configuration's phases");
+        for (std::size_t k = 0; k < m.phases.size(); ++k)
+            for (std::size_t f = 0; f < 2; ++f) {
+                const Real* v = d.data() + 8 * k + 4 * f;
+                m.phases[k].contact_steps[f] = static_cast<std::int64_t>(v[0]);
+                m.phases[k].steps_above[f] = static_cast<std::int64_t>(v[1]);
+                m.phases[k].steps_deep[f] = static_cast<std::int64_t>(v[2]);
+                m.phases[k].depth_sum[f] = v[3];
+            }
     }
 }
 

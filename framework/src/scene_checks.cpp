@@ -97,9 +97,26 @@ void Scene::Impl::record_overlaps() {
     ph.deep_pp += o.deep_pp;
     ph.deep_pw.resize(o.deep_pw.size(), 0);
     for (std::size_t g = 0; g < o.deep_pw.size(); ++g) ph.deep_pw[g] += o.deep_pw[g];
+    for (std::size_t f = 0; f < 2; ++f) {
+        ph.contact_steps[f] += o.touching[f];
+        ph.steps_above[f] += o.above1[f];
+        ph.steps_deep[f] += o.above2[f];
+        ph.depth_sum[f] += static_cast<Real>(o.depth_sum[f]) / ContactEngine::kDepthUnit;
+    }
     const Real mx = std::max(o.max_pp, o.max_pw);
     max_overlap_seen = std::max(max_overlap_seen, mx);
     if (mx > checks.abort_overlap) run_checks(); // names the contact and stops
+}
+
+std::string Scene::Impl::depth_warning() const {
+    if (phases.empty()) return "";
+    const PhaseOverlap& q = phases.back();
+    const Real f = q.fraction_above(true);
+    if (q.steps == 0 || !(f > checks.warn_deep_fraction)) return "";
+    return fmt::format("{:.3g} of the contact-steps of phase '{}' were deeper than {} R* (more "
+                       "than checks.warn_deep_fraction = {:.3g}; mean depth {:.3g} R*): the "
+                       "answers may depend on the contact stiffness, see the accuracy map",
+                       f, q.name, checks.deep_above, checks.warn_deep_fraction, q.mean_depth());
 }
 
 void Scene::Impl::run_checks() {

@@ -67,7 +67,15 @@ ChecksConfig ChecksConfig::parse(Params& R) {
                  "(about 2.5 KiB per particle): stop at check (error) or only warn") == "error";
     c.count_above = K.get<Real>(
         "count_above", 0.3, gt(0),
-        "count the contacts (once each) whose overlap / R* ever exceeds this, per phase");
+        "count the contacts (once each) whose overlap / R* ever exceeds this, per phase, and "
+        "the share of contact-steps deeper than this");
+    c.deep_above = K.get<Real>("deep_above", 0.5, gt(0),
+                               "the share of contact-steps deeper than this overlap / R* is "
+                               "recorded per phase (the deep-contact fraction)");
+    c.warn_deep_fraction = K.get<Real>(
+        "warn_deep_fraction", 1e-3, in_range(0, 1),
+        "warn at the end of a run when more than this share of the last phase's contact-steps "
+        "(the production) was deeper than deep_above");
     Real from = 0;
     for (Params q : K.list("phases", "named phases of the run for the overlap record, e.g. "
                                      "[{name: filling, until: 1.0}, {name: production}]")) {

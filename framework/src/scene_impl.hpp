@@ -51,7 +51,8 @@ struct ChecksConfig {
     std::int64_t every = 100;
     Real warn_overlap = 0.1, abort_overlap = 0.5, max_speed_factor = 20;
     bool memory_error = true;
-    Real count_above = 0.3;
+    Real count_above = 0.3, deep_above = 0.5;
+    Real warn_deep_fraction = 1e-3; // of the last phase's contact-steps above deep_above
     std::vector<PhaseOverlap> phases;
     static ChecksConfig parse(Params& root);
 };
@@ -148,6 +149,9 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     std::size_t phase_now = 0;
     void record_overlaps();
     void run_checks();
+    /// At the end of a run: the warning when the last phase ran deep (checks.warn_deep_fraction),
+    /// or "" (printed to stderr and written to results.h5 as /run/overlap warning).
+    std::string depth_warning() const;
     void dump_state(const std::string& why) const;
     std::string report;
     std::vector<std::string> warnings;

@@ -26,9 +26,16 @@ void write_provenance(ResultSink& sink, const Scene::Impl& m) {
 /// The overlap record of every phase of the run.
 void write_overlaps(ResultSink& sink, const Scene::Impl& m) {
     sink.attr("/run/overlap", "count_above", m.eng.deep_ratio);
+    sink.attr("/run/overlap", "deep_above", m.eng.deep_ratio2);
+    sink.attr("/run/overlap", "warn_deep_fraction", m.checks.warn_deep_fraction);
+    sink.attr("/run/overlap", "warning", m.depth_warning());
     sink.attr("/run/overlap", "units",
               std::string("max_*: overlap / R*; deep_*: contacts whose overlap ever exceeded "
-                          "count_above R* (each counted once); t_from, t_to: s"));
+                          "count_above R* (each counted once); contact_steps*: touching "
+                          "contacts summed over the steps; fraction_above*, fraction_deep*: "
+                          "share of those contact-steps deeper than count_above, deep_above R*; "
+                          "mean_depth*: contact-time-weighted mean overlap / R*; suffix _pp "
+                          "particle pairs, _pw walls, none both; t_from, t_to: s"));
     for (const auto& q : m.phases) {
         const std::string g = "/run/overlap/" + q.name;
         sink.attr(g, "t_from", q.t_from);
@@ -46,6 +53,16 @@ void write_overlaps(ResultSink& sink, const Scene::Impl& m) {
         sink.attr(g, "deep_pw", dw);
         sink.attr(g, "deepest_pp", q.where_pp);
         sink.attr(g, "deepest_pw", q.where_pw);
+        const char* fam[] = {"_pp", "_pw", ""};
+        for (int f = -1; f < 2; ++f) {
+            const std::string sfx = fam[f < 0 ? 2 : f];
+            const std::int64_t n =
+                f < 0 ? q.contact_steps[0] + q.contact_steps[1] : q.contact_steps[f];
+            sink.attr(g, "contact_steps" + sfx, static_cast<Real>(n));
+            sink.attr(g, "fraction_above" + sfx, q.fraction_above(false, f));
+            sink.attr(g, "fraction_deep" + sfx, q.fraction_above(true, f));
+            sink.attr(g, "mean_depth" + sfx, q.mean_depth(f));
+        }
     }
 }
 

@@ -231,6 +231,8 @@ RunSummary Scene::run() {
     S.max_contacts = maxc;
     m.summary = S;
     if (S.stopped) return S;
+    if (const std::string w = m.depth_warning(); !w.empty())
+        std::fprintf(stderr, "gmix: warning: %s\n", w.c_str());
     auto o0 = clock::now();
     if (!m.opt.out_dir.empty()) m.write_results(S);
     ph[static_cast<std::size_t>(Phase::output)] += secs(o0, clock::now());

@@ -169,7 +169,7 @@ bad history_rotation_unknown 2 "'history_rotation'" check {base} --set contact.1
 bad tangential_damping_number 2 "'tangential_damping'" check {base} --set contact.1.tangential_damping=2
 bad rolling_damping_negative 2 "'rolling_damping_factor'" check {base} --set contact.2.rolling_damping_factor=-1
 bad rolling_lever_unknown 2 "'rolling_lever'" check {base} --set contact.2.rolling_lever=R
-bad contact_empty_list 2 'needs a contact model with a Rayleigh time' check {base} --set 'contact=[]'
+bad contact_empty_list 2 'the list composes no contact law' check {base} --set 'contact=[]'
 bad contact_scalar 2 "got a single value in contact from --set 'contact=hertz'" check {base} --set contact=hertz
 bad contact_without_model 2 "missing required key 'model' (contact plugin name)" check {base} --set 'contact.1={mu_s: 0.5}'
 bad contact_two_normal_laws 2 'already filled by another model' check {base} --set 'contact.1={model: hertz}'
@@ -243,7 +243,7 @@ bad lacey_label_source_unknown 2 "'label_source'" check {base} --set observers.l
 bad lacey_split_range_reversed 2 "'split_range'" check {base} --set 'observers.lacey_axial.split_range=[0.04, 0]'
 bad lacey_split_range_short 2 "'split_range'" check {base} --set 'observers.lacey_axial.split_range=[0.04]'
 bad lacey_split_outside 2 'lies outside split_range' check {base} --set observers.lacey_axial.split=5
-bad lacey_split_word 2 'expected midplane, mass_median or a coordinate' check {base} --set observers.lacey_axial.split=left
+bad lacey_split_word 2 "expected midplane | mass_median | a number, got 'left'" check {base} --set observers.lacey_axial.split=left
 bad lacey_red_species_unknown 2 "unknown red_species 'glass'" check {base} --set observers.lacey_axial.label_source=species --set observers.lacey_axial.red_species=glass
 bad lacey_column_unknown 2 "no per-particle column 'nothere'" check {base} --set observers.lacey_axial.label_source=column --set observers.lacey_axial.label_column=nothere
 bad lacey_denominator_unknown 2 "'denominator'" check {base} --set observers.lacey_axial.denominator=N
@@ -342,6 +342,16 @@ bad data_nan_position 2 "nan_position.data:7: expected 'id type diameter density
 bad data_short_row 2 "expected 'id type diameter density x y z'" check {files}/data_scene.yaml --set particles.0.file=short_row.data
 bad data_unknown_velocity 2 'velocity of unknown atom id 7' check {files}/data_scene.yaml --set particles.0.file=unknown_velocity.data
 bad data_no_atoms 2 "no 'Atoms' rows" check {files}/data_scene.yaml --set particles.0.file=no_atoms.data
+bad data_same_position 2 'atom id 1 (line 7) and atom id 2 (line 8) overlap by 4 R*' check {files}/data_scene.yaml --set particles.0.file=same_position.data
+bad data_two_types 2 'two_types.data:8: atom 2 has type 2, the atom on line 7 type 1: the file holds several atom types; give each its own particles group with atom_type: N' check {files}/data_scene.yaml --set particles.0.file=two_types.data
+bad data_type_absent 2 'no atoms of type 3 in data file' check {files}/data_scene.yaml --set particles.0.file=two_types.data --set particles.0.atom_type=3
+bad data_huge_velocity 2 'huge_velocity.data:13: atom 2 has velocity (1e+300, 0, 0) m/s' check {files}/data_scene.yaml --set particles.0.file=huge_velocity.data
+bad initial_velocity_huge 2 'velocity' check {base} --set 'particles.0.velocity=[1e300, 0, 0]'
+bad region_cylinder_zero 2 'cylinder_radius' check {base} --set particles.0.region.cylinder_radius=0
+bad lacey_split_nan_word 2 "a number, got 'nan'" check {base} --set observers.lacey_axial.split=nan
+bad lacey_split_dotnan 2 "expected a finite number, got '.nan'" check {base} --set observers.lacey_axial.split=.nan
+bad lacey_split_junk 2 "expected midplane | mass_median | a number, got '0.07abc'" check {base} --set observers.lacey_axial.split=0.07abc
+bad h5md_label_split_junk 2 "got '0.07abc'" check {src}/configs/examples/trajectory_box.yaml --set observers.0.label_split=0.07abc
 bad data_missing_file 2 'cannot open data file' check {files}/data_scene.yaml --set particles.0.file=nothere.data
 bad data_is_directory 2 'not a regular file' check {files}/data_scene.yaml --set particles.0.file=.
 bad data_atom_behind_wall 2 'atom id 2 at (0.01, 0, -0.01) m lies behind a wall' check {files}/data_scene.yaml --set particles.0.file=behind_wall.data
@@ -392,6 +402,13 @@ bad study_figures_x 2 "figures[1].x = 'speed' is not an axis" study {files}/stud
 bad study_div_zero 2 "'10 / 0' cannot be evaluated (division by zero)" study {files}/study_div_zero.yaml --table-only --out {tmp}/s
 bad study_bad_yaml 2 'not valid YAML' study {files}/study_bad_yaml.yaml --table-only --out {tmp}/s
 bad study_slurm_and_profile 2 'not both' study {files}/study_unknown_key.yaml --slurm --profile x
+bad study_power_hang 2 "exponent 1e+10 is larger than 64" study {files}/study_power_hang.yaml --table-only --out {tmp}/s
+bad study_repeated_value 2 'axes.rpm lists 40 twice: every value of an axis must be different' study {files}/study_repeated_value.yaml --table-only --out {tmp}/s
+bad study_million_cases 2 'the axes give 1000000 cases, more than --max-cases 1000' study {files}/study_million.yaml --table-only --out {tmp}/s
+bad study_max_cases 2 'the axes give 200 cases, more than --max-cases 100' study {files}/study_many_cases.yaml --table-only --out {tmp}/s --max-cases 100
+bad study_max_cases_zero 2 '--max-cases 0: give a whole number >= 1' study {files}/study_many_cases.yaml --table-only --max-cases 0
+bad study_file_to_run 2 'this is a study file (it has study:, base: and axes:), not a scene; run it with: gmix study' run {src}/configs/examples/study_tiny.yaml --out {tmp}/o
+bad study_file_to_check 2 'run it with: gmix study' check {src}/configs/examples/study_tiny.yaml
 bad plot_bad_times 2 '--times expects numbers' plot "$ck/results.h5" --times soon --out {tmp}/p
 
 # ---- damaged checkpoints and trajectories (copies of the good ones, one thing broken) -------
@@ -430,7 +447,10 @@ head -c 17000000 /dev/zero | tr '\0' ' ' >"$work/huge.yaml"
 { for k in $(seq 2000); do printf '['; done; for k in $(seq 2000); do printf ']'; done; echo; } >"$work/deep.yaml"
 bad config_too_large 2 'MiB' check "$work/huge.yaml"
 bad config_alias_bomb 2 'alias_bomb.yaml' check "$work/alias_bomb.yaml"
-bad config_deep_nesting 2 'deep.yaml' check "$work/deep.yaml"
+bad config_deep_nesting 2 'the YAML nesting is too deep' check "$work/deep.yaml"
+{ for k in $(seq 2500); do printf '%*sa:\n' $k ''; done; printf '%*s1\n' 2501 ''; } >"$work/deep_map.yaml"
+bad config_deep_map 2 'the YAML nesting is too deep' check "$work/deep_map.yaml"
+bad time_steps_absurd 2 'more than 1e12, which no run finishes' check {base} --set time.steps=9223372036854775807 --set time.end=null
 bad plugin_missing 2 'nothere.so' check {base} --set 'plugins=[nothere.so]'
 bad plugin_not_elf 2 'garbage.so' check {base} --set 'plugins=[{files}/garbage.so]'
 bad plugins_not_list 2 "plugin file" check {base} --set 'plugins=3'
@@ -444,3 +464,14 @@ bad plugin_directory 2 'Is a directory' check {base} --set 'plugins=[{abi}]'
 bad plugin_constructor_throws 2 'failed to construct' check {base} --set 'plugins=[{abi}/libgmix_thrower.so]' --set 'observers=[{model: thrower}]'
 bad plugin_key_misspelt 2 "did you mean 'alpha'?" check {base} --set 'plugins=[{abi}/libgmix_strict.so]' --set 'observers=[{model: strict, alpah: 1}]'
 bad plugin_model_not_loaded 2 "unknown observer model 'thrower'" check {base} --set 'observers=[{model: thrower}]'
+# ---- good input that must not be refused --------------------------------------------------------
+# a study whose only axis is the seed (replicates of one case) runs: its case table, no figures
+n=$((n + 1))
+if (cd "$work" && timeout -s KILL 60 "$gmix" study "$files/study_seed_only.yaml" --table-only \
+      --out "$work/seeds" >"$work/seeds.out" 2>&1) && grep -q "3 cases" "$work/seeds.out"; then
+  pass=$((pass + 1))
+else
+  fail=$((fail + 1))
+  echo "FAILED study_seed_only: a seed-only study was refused"
+  tail -3 "$work/seeds.out" | sed 's/^/    /'
+fi

@@ -27,12 +27,16 @@ add_test(NAME plot_lacey_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/mixing_box.yaml --out ${PROJECT_BINARY_DIR}/plot_smoke --set particles.0.count=40 --set particles.1.count=40 --set time.end=0.05 >/dev/null 2>&1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_lacey.py ${PROJECT_BINARY_DIR}/plot_smoke/results.h5 ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && test -s ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && echo '1 passed, 0 failed'")
 # every paper config (and the base and demo) passes gmix check
 add_test(NAME hsbr_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do case $f in */study*.yaml) continue;; esac; $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do case $f in */study*.yaml|*/tipgap*.yaml) continue;; esac; $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
 # every study file expands, and every case of it passes gmix check (gmix study --table-only)
 add_test(NAME study_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/study*.yaml ${PROJECT_SOURCE_DIR}/configs/examples/study_tiny.yaml ${PROJECT_SOURCE_DIR}/configs/accuracy/accuracy.yaml ${PROJECT_SOURCE_DIR}/configs/examples/accuracy_tiny.yaml; do $<TARGET_FILE:gmix_cli> study $f --table-only --out ${PROJECT_BINARY_DIR}/study_configs/$(basename $f .yaml) > ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log 2>&1 && grep -q '^  total ' ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log || { echo FAIL: $f; tail -3 ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 5 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/study*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/tipgap_scale5.yaml ${PROJECT_SOURCE_DIR}/configs/examples/study_tiny.yaml ${PROJECT_SOURCE_DIR}/configs/accuracy/accuracy.yaml ${PROJECT_SOURCE_DIR}/configs/examples/accuracy_tiny.yaml; do $<TARGET_FILE:gmix_cli> study $f --table-only --out ${PROJECT_BINARY_DIR}/study_configs/$(basename $f .yaml) > ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log 2>&1 && grep -q '^  total ' ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log || { echo FAIL: $f; tail -3 ${PROJECT_BINARY_DIR}/study_configs_$(basename $f .yaml).log; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 6 ]")
 set_tests_properties(study_configs_check PROPERTIES TIMEOUT 600)
+# the study file's arithmetic fuzzed: every expression gives a number or one clear error, fast
+add_test(NAME fuzz_study_arith COMMAND /usr/bin/python3
+  ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_study_arith.py ${PROJECT_SOURCE_DIR} 3000)
+set_tests_properties(fuzz_study_arith PROPERTIES TIMEOUT 300)
 # the transport plots run on the results of the in-situ transport test
 add_test(NAME plot_transport_smoke COMMAND bash -c
   "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_transport.py ${PROJECT_BINARY_DIR}/transport_insitu/results.h5 ${PROJECT_BINARY_DIR}/transport_insitu/plots && n=$(ls ${PROJECT_BINARY_DIR}/transport_insitu/plots/*.png | wc -l) && [ $n -eq 4 ] && echo '4 passed, 0 failed'")

@@ -729,3 +729,56 @@ TEST_CASE("hard case: a contact that ends and re-forms starts from zero history"
     CHECK(contacts >= 2);
     CHECK(checked > 100);
 }
+
+TEST_CASE("the deep-contact measure: prescribed overlaps give the exact fractions per phase") {
+    // a sphere pressed onto a plate and a pair pressed together, held at prescribed overlaps (no
+    // gravity, v = f = 0 before every step, so the integrator leaves the centres where they are)
+    // for known numbers of steps; phase 'a' is the first 50 steps, 'b' the next 50.
+    //   wall: 40 steps at 0.2 R*, 30 at 0.4, 20 at 0.6, 10 apart; pair: 50 at 0.1 R*, 50 at 0.55
+    const Real R = 1e-3, dt = 1e-6;
+    const std::string extra =
+        std::string(kPlane) + fmt::format("checks: {{phases: [{{name: a, until: {:.17g}}}, {{name: "
+                                          "b}}], abort_overlap: 3}}\n",
+                                          50.5 * dt);
+    testing::Harness h(scene(dt,
+                             {{Vec3(0, R, 0), Vec3::Zero(), R},
+                              {Vec3(0.01, 0.01, 0), Vec3::Zero(), R},
+                              {Vec3(0.01 + 2 * R, 0.01, 0), Vec3::Zero(), R}},
+                             kFull, extra));
+    auto& P = h.particles();
+    for (int s = 1; s <= 100; ++s) {
+        const Real dw = s <= 40 ? 0.2 : s <= 70 ? 0.4 : s <= 90 ? 0.6 : -0.5; // wall, in R* = R
+        const Real dp = s <= 50 ? 0.1 : 0.55;                                 // pair, R* = R/2
+        P.x[0] = Vec3(0, R * (1 - dw), 0);
+        P.x[2] = P.x[1] + Vec3(2 * R - dp * 0.5 * R, 0, 0);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            P.v[a].setZero();
+            P.f[a].setZero();
+            P.omega[a].setZero();
+        }
+        h.scene->advance(1);
+    }
+    const auto& ph = h.scene->overlap_phases();
+    REQUIRE(ph.size() == 2);
+    const PhaseOverlap &a = ph[0], &b = ph[1];
+    CHECK(a.steps == 50);
+    CHECK(b.steps == 50);
+    CHECK(a.contact_steps[0] == 50);
+    CHECK(a.contact_steps[1] == 50);
+    CHECK(b.contact_steps[0] == 50);
+    CHECK(b.contact_steps[1] == 40);
+    // above 0.3 R*: a: the 10 wall steps at 0.4; b: all 90; above 0.5 R*: a none; b 20 + 50
+    CHECK(a.fraction_above(false) == doctest::Approx(10.0 / 100).epsilon(1e-12));
+    CHECK(a.fraction_above(true) == 0.0);
+    CHECK(b.fraction_above(false) == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(b.fraction_above(true) == doctest::Approx(70.0 / 90).epsilon(1e-12));
+    CHECK(b.fraction_above(true, 0) == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(b.fraction_above(true, 1) == doctest::Approx(20.0 / 40).epsilon(1e-12));
+    // contact-time-weighted mean depth, to 1e-5: the integrator still moves each centre by
+    // about 1e-7 of the overlap during a step (the force of the step before)
+    CHECK(a.mean_depth() == doctest::Approx((40 * 0.2 + 10 * 0.4 + 50 * 0.1) / 100).epsilon(1e-5));
+    CHECK(b.mean_depth() == doctest::Approx((20 * 0.4 + 20 * 0.6 + 50 * 0.55) / 90).epsilon(1e-5));
+    CHECK(a.mean_depth(1) == doctest::Approx((40 * 0.2 + 10 * 0.4) / 50).epsilon(1e-5));
+    CHECK(b.mean_depth(0) == doctest::Approx(0.55).epsilon(1e-5));
+    CHECK(b.max_pw == doctest::Approx(0.6).epsilon(1e-9));
+}

@@ -46,5 +46,5 @@ observers:
   - {model: progress}
 checkpoint: {wall_minutes: 30, at_end: true}   # and at SIGINT/SIGTERM; continue with --restart out/.../checkpoint.h5
 checks:
-  abort_overlap: 0.5
+  abort_overlap: 3.0   # a guard against numerical blow-up, not a physics gate: the paper's soft contact locks short chains between a blade and a wall at 0.5-1.5 R*; how deep a run goes is measured per phase (docs/hsbr.md)
   phases: [{name: filling, until: 2.0}, {name: settling, until: 3.0}, {name: production}]

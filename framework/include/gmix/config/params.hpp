@@ -79,6 +79,13 @@ public:
     std::string choice(std::string_view key, std::string_view def,
                        const std::vector<std::string>& choices, std::string_view doc = "");
 
+    /// A key that is one of some words or else a number (SI units), e.g. split: midplane |
+    /// mass_median | 0.07. Returns the word, or "" with value set to the number, parsed as every
+    /// real-valued key is (finite, no trailing text) and checked against b.
+    std::string word_or_real(std::string_view key, std::string_view def,
+                             const std::vector<std::string>& words, Real& value, Bound b = {},
+                             std::string_view doc = "");
+
     bool has(std::string_view key) const;
     /// Sub-map (a missing key gives an empty map, so its defaults apply).
     Params child(std::string_view key, std::string_view doc = "");

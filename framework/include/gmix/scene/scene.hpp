@@ -54,6 +54,25 @@ struct PhaseOverlap {
     std::int64_t deep_pp = 0;          // particle contacts deeper than checks.count_above
     std::vector<std::int64_t> deep_pw; // wall contacts deeper than that, per geometry
     std::string where_pp, where_pw;    // the deepest contact of each family: who, where, when
+    /// How deep the phase ran, per family (0: particle pairs, 1: walls): contact-steps (one
+    /// touching contact during one step), those deeper than checks.count_above and than
+    /// checks.deep_above, and the sum of delta / R* over the contact-steps.
+    std::array<std::int64_t, 2> contact_steps{}, steps_above{}, steps_deep{};
+    std::array<Real, 2> depth_sum{};
+    /// Fraction of the contact-steps (both families, f < 0: pairs and walls) above count_above
+    /// (deep = false) or deep_above (deep = true); 0 when there were none.
+    Real fraction_above(bool deep, int f = -1) const {
+        const auto& a = deep ? steps_deep : steps_above;
+        const std::int64_t n = f < 0 ? contact_steps[0] + contact_steps[1] : contact_steps[f];
+        const std::int64_t k = f < 0 ? a[0] + a[1] : a[f];
+        return n > 0 ? static_cast<Real>(k) / static_cast<Real>(n) : 0;
+    }
+    /// Contact-time-weighted mean overlap / R* (both families, f < 0); 0 without contacts.
+    Real mean_depth(int f = -1) const {
+        const std::int64_t n = f < 0 ? contact_steps[0] + contact_steps[1] : contact_steps[f];
+        const Real s = f < 0 ? depth_sum[0] + depth_sum[1] : depth_sum[f];
+        return n > 0 ? s / static_cast<Real>(n) : 0;
+    }
 };
 
 struct BuildOptions {
@@ -105,6 +124,8 @@ public:
     /// depth above which contacts are counted (checks.count_above, in R*).
     const std::vector<PhaseOverlap>& overlap_phases() const;
     Real overlap_count_above() const;
+    /// The depth above which contact-steps count as deep (checks.deep_above, in R*).
+    Real overlap_deep_above() const;
 
     SceneView view() const;
     /// The composition report (text, also stored in results.h5).

@@ -290,8 +290,7 @@ public:
                 d = shapes::rounded_box_distance(loc, Vec3(b.r_in, -0.5 * b.thickness, b.z0),
                                                  Vec3(b.r_out, 0.5 * b.thickness, b.z1), b.edge, nl,
                                                  1, side);
-                if (mem && side == 0 && s.radius[k] - d > 0)
-                    *mem |= static_cast<std::uint8_t>(kSideKnown | (loc.y() < 0 ? kSideNeg : 0));
+                if (mem) remember_side(*mem, side, loc, b, s.radius[k] - d > 0);
                 n = Vec3(c * nl.x() - sn * nl.y(), sn * nl.x() + c * nl.y(), nl.z());
             }
             h.distance[k] = d;
@@ -363,6 +362,17 @@ private:
     int sign_ = 1;
     Real t_ = 0, rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067, spin_up_ = 0;
     bool side_memory_ = true;
+    /// Side memory of a blade contact: set at the first touch from the centre's side of the
+    /// blade's mid-plane, then moved with a centre that goes around an edge or the tip.
+    static void remember_side(std::uint8_t& mem, int side, const Vec3& loc, const Blade& b,
+                              bool touching) {
+        int now = shapes::box_side_after(loc, Vec3(b.r_in, -0.5 * b.thickness, b.z0),
+                                         Vec3(b.r_out, 0.5 * b.thickness, b.z1), b.edge, 1, side);
+        if (now == 0 && touching) now = loc.y() < 0 ? -1 : 1;
+        if (now == side || (side == 0 && !touching)) return;
+        mem = static_cast<std::uint8_t>((mem & ~(kSideKnown | kSideNeg)) | kSideKnown |
+                                        (now < 0 ? kSideNeg : 0));
+    }
     std::string gap_check_ = "warn";
     std::vector<Blade> blades_;
     std::vector<Gap> gaps_;

@@ -281,6 +281,67 @@ TEST_CASE("side memory: a particle pressed into a turning blade to 2 R* stays on
     }
 }
 
+namespace {
+/// A point of the path that goes once around the tip of a blade of half-thickness h with tip
+/// radius u_tip at a distance rho from the sharp box, in the blade frame (u radial, v
+/// tangential): from (u_tip - len, h + rho) out to the tip, around both tip corners, across the
+/// tip face and back in to (u_tip - len, -h - rho). s in [0, 1] along the path's length.
+std::pair<Real, Real> around_tip(Real s, Real u_tip, Real h, Real rho, Real len) {
+    const Real arc = 0.5 * std::numbers::pi * rho, total = 2 * len + 2 * arc + 2 * h;
+    Real l = s * total;
+    if (l <= len) return {u_tip - len + l, h + rho};
+    l -= len;
+    if (l <= arc) {
+        const Real a = l / rho; // around the corner (u_tip, h) from +v to +u
+        return {u_tip + rho * std::sin(a), h + rho * std::cos(a)};
+    }
+    l -= arc;
+    if (l <= 2 * h) return {u_tip + rho, h - l};
+    l -= 2 * h;
+    if (l <= arc) {
+        const Real a = l / rho; // around the corner (u_tip, -h) from +u to -v
+        return {u_tip + rho * std::cos(a), -h - rho * std::sin(a)};
+    }
+    l -= arc;
+    return {u_tip - l, -h - rho};
+}
+} // namespace
+
+TEST_CASE("side memory follows a particle around a blade tip: the overlap is the geometric one") {
+    // blade 0 turns at 10 rpm; the particle is carried in the blade's frame around its tip at
+    // 0.8 R from the sharp box, in contact all the way (overlap 0.2 R), and back in along the
+    // far face. A remembered side that does not follow it would put the centre behind the blade
+    // on the last leg (overlap R + thickness + 0.8 R = 3.3 R) and throw it through the blade.
+    const Real R = 2e-3, w = 10 * 2 * std::numbers::pi / 60, h = 0.0015, u_tip = 0.053;
+    for (const char* edge : {", blade_edge_radius: 0", ""}) {
+        testing::Harness h2(hsbr_scene(
+            fmt::format("  - {{species: pp, placement: explicit, radius: {}, positions: [[0.045, "
+                        "0.005, 0.010]]}}",
+                        R),
+            fmt::format("rpm: 10{}", edge), kFull, "checks: {abort_overlap: 5.0}", 2e-5,
+            "[0, 0, 0]"));
+        auto& P = h2.particles();
+        const int n = 6000;
+        int wrong = 0; // force on the last leg not pointing away from the blade (-v)
+        for (int k = 0; k <= n; ++k) {
+            const Real t = h2.scene->time() + h2.scene->dt();
+            const Real a = w * t, c = std::cos(a), sn = std::sin(a);
+            const auto [u, v] = around_tip(static_cast<Real>(k) / n, u_tip, h, 0.8 * R, 3 * R);
+            const Vec3 eu(c, sn, 0), ev(-sn, c, 0);
+            P.x[0] = u * eu + v * ev + Vec3(0, 0, 0.010);
+            P.v[0] = Vec3(-w * P.x[0].y(), w * P.x[0].x(), 0);
+            h2.scene->advance(1);
+            if (k > n - n / 10) wrong += P.f[0].dot(ev) >= 0;
+        }
+        const Real deepest = h2.scene->max_overlap_ratio();
+        INFO("edge" << std::string(edge) << ": deepest " << deepest << " R*");
+        // both blades: 0.2 R on the straight legs (the rounded tip lies inside the sharp one),
+        // within 1 %: the integrator moves the prescribed centre during the step it is measured
+        CHECK(deepest == doctest::Approx(0.2).epsilon(0.01));
+        CHECK(wrong == 0);
+    }
+}
+
 TEST_CASE("a jammed stack in a pinch gap: 1e5 steps never lose a particle or leave one behind a "
           "blade") {
     // 60 particles of 5 mm in a 7.5 mm tip gap (1.5 d: a pinch band) stirred at 60 rpm
@@ -317,6 +378,47 @@ TEST_CASE("a jammed stack in a pinch gap: 1e5 steps never lose a particle or lea
     CHECK(lost == 0);
     CHECK(behind == 0);
     CHECK(h.scene->max_overlap_ratio() > 0.1); // it did jam
+}
+
+TEST_CASE("a jammed stack at a sharp blade tip goes no deeper and no faster than at a rounded "
+          "one") {
+    // the peers' geometry: a 4 mm tip gap (a pinch band for 3 mm particles), 60 rpm; 150
+    // particles of 3 mm poured onto the top of the turning agitator, 4e4 steps (0.8 s, most of
+    // a revolution), into a bed on the bottom of the shell that the tips sweep. Sharp blades with
+    // side memory against the rounded default; speeds after the first 0.1 s (the pour).
+    const Real R = 1.5e-3, Rv = 0.067, L = 0.15;
+    Real deep[2] = {0, 0}, fast[2] = {0, 0};
+    int lost[2] = {0, 0};
+    for (int sharp = 0; sharp < 2; ++sharp) {
+        testing::Harness h(hsbr_scene(
+            fmt::format(
+                "  - {{species: pp, count: 150, radius: {}, region: {{min: [-0.03, -0.0655, "
+                "0.005], max: [0.03, -0.05, 0.145]}}}}",
+                R),
+            fmt::format("rpm: 60, tip_clearance: 0.004, theta0_deg: 45, gap_check: off{}",
+                        sharp ? ", blade_edge_radius: 0" : ""),
+            kFull, "checks: {abort_overlap: 5.0, max_speed_factor: 200}", 2e-5));
+        auto& P = h.particles();
+        REQUIRE(P.size() == 150);
+        for (int round = 0; round < 40; ++round) {
+            h.scene->advance(1000);
+            for (std::size_t a = 0; a < P.size() && round >= 5; ++a)
+                fast[sharp] = std::max(fast[sharp], P.v[a].norm());
+        }
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const Vec3& x = P.x[a];
+            lost[sharp] += !(std::hypot(x.x(), x.y()) < Rv && x.z() > 0 && x.z() < L);
+        }
+        deep[sharp] = h.scene->max_overlap_ratio();
+    }
+    const Real tip = 60 * 2 * std::numbers::pi / 60 * (Rv - 0.004); // 0.40 m/s
+    MESSAGE("tip jam: rounded " << deep[0] << " R*, " << fast[0] << " m/s; sharp " << deep[1]
+                                << " R*, " << fast[1] << " m/s; tip speed " << tip << " m/s");
+    CHECK(lost[0] == 0);
+    CHECK(lost[1] == 0);
+    CHECK(deep[0] > 0.1); // it did jam
+    CHECK(deep[1] <= deep[0] + 0.25);
+    CHECK(fast[1] <= 1.25 * std::max(fast[0], tip));
 }
 
 TEST_CASE("the gap check lists every gap of the scene from the actual blades") {

@@ -70,9 +70,11 @@ public:
         label_time_ = p.get<Real>("label_time", 0.0, ge(0),
                                   "labels: the labelling time t_L (s), as lacey's t_label");
         label_axis_ = p.choice("label_axis", "z", {"x", "y", "z"}, "labels: the vessel axis");
-        label_split_ = p.get<std::string>("label_split", "midplane", any(),
-                                          "labels: axial split 'midplane' (of "
-                                          "label_split_range), 'mass_median' or a coordinate (m)");
+        label_split_ = p.word_or_real("label_split", "midplane", {"midplane", "mass_median"},
+                                      label_value_, any(),
+                                      "labels: axial split 'midplane' (of label_split_range), "
+                                      "'mass_median' or a coordinate (m)");
+        if (label_split_.empty()) label_split_ = "value";
         label_range_ = p.get<std::vector<Real>>("label_split_range", {0.0, 0.15}, any(),
                                                 "labels: [z_min, z_max] of the vessel (m)");
         if (!p.describing() && (label_range_.size() != 2 || !(label_range_[0] < label_range_[1])))
@@ -88,14 +90,6 @@ public:
         if (auto it = std::find(fields_.begin(), fields_.end(), "labels"); it != fields_.end()) {
             *it = "label_axial";
             fields_.insert(it + 1, "label_radial");
-            if (label_split_ != "midplane" && label_split_ != "mass_median") {
-                try {
-                    label_value_ = std::stod(label_split_);
-                } catch (...) {
-                    p.fail_key("label_split", "expected midplane, mass_median or a coordinate (m)");
-                }
-                label_split_ = "value";
-            }
             if (label_range_.size() != 2) p.fail_key("label_split_range", "expected [min, max]");
         }
         where_ = p.where();

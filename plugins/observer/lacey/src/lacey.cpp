@@ -35,24 +35,21 @@ public:
             "which particles are 'red': a species, a non-zero integer column, or labels set "
             "at t_label: axial_split (red below the split along the axis), radial_split "
             "(red outside the mass-median distance from the axis)");
-        split_ = p.get<std::string>(
-            "split", "midplane", any(),
+        const std::string split_word = p.word_or_real(
+            "split", "midplane", {"midplane", "mass_median"}, split_value_, any(),
             "axial_split: 'midplane' (of split_range), 'mass_median', or a coordinate (m)");
+        split_ = split_word.empty() ? fmt::format("{:g} m", split_value_) : split_word;
         split_range_ =
             p.get<std::vector<Real>>("split_range", {0.0, 0.15}, any(),
                                      "axial_split midplane: [z_min, z_max] of the vessel (m)");
         if (!p.describing()) {
             if (split_range_.size() != 2 || !(split_range_[0] < split_range_[1]))
                 p.fail_key("split_range", "expected [z_min, z_max] in m with z_min < z_max");
-            if (split_ != "midplane" && split_ != "mass_median") {
-                char* end = nullptr;
-                const double v = std::strtod(split_.c_str(), &end);
-                if (end != split_.c_str() && *end == '\0' && std::isfinite(v) &&
-                    (v <= split_range_[0] || v >= split_range_[1]))
-                    p.fail_key("split", fmt::format("split = {} m lies outside split_range [{}, "
-                                                    "{}] m: every particle would get one label",
-                                                    v, split_range_[0], split_range_[1]));
-            }
+            if (split_word.empty() &&
+                (split_value_ <= split_range_[0] || split_value_ >= split_range_[1]))
+                p.fail_key("split", fmt::format("split = {} m lies outside split_range [{}, "
+                                                "{}] m: every particle would get one label",
+                                                split_value_, split_range_[0], split_range_[1]));
         }
         red_species_ = p.get<std::string>("red_species", "", any(),
                                           "label_source species: the red species name");
@@ -86,13 +83,6 @@ public:
         if (p.describing()) return;
         if (mode_ == "cross_section" && bins_ > 1000)
             p.fail_key("bins", "cross_section takes at most 1000 bins per direction (10^6 cells)");
-        if (source_ == "axial_split" && split_ != "midplane" && split_ != "mass_median") {
-            try {
-                split_value_ = std::stod(split_);
-            } catch (...) {
-                p.fail_key("split", "expected midplane, mass_median or a coordinate in m");
-            }
-        }
         if (source_ == "species" && red_species_.empty())
             p.fail_key("red_species", "label_source species needs red_species: <species name>");
         if (source_ == "column" && column_.empty())

@@ -120,8 +120,9 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
     p_ = p;
     if (placement_ == "explicit") {
         positions_ = p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
-        velocities_ = p.get<std::vector<Vec3>>("velocities", {}, any(),
-                                               "velocities (m/s), one per particle (default 0)");
+        velocities_ =
+            p.get<std::vector<Vec3>>("velocities", {}, in_range(-kMaxDataSpeed, kMaxDataSpeed),
+                                     "velocities (m/s), one per particle (default 0)");
         if (!p.describing() && positions_.empty())
             p.fail_key("positions", "needs at least one position");
         if (!velocities_.empty() && velocities_.size() != positions_.size())
@@ -139,6 +140,9 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
         if (fp.is_relative() && p.file().find('<') == std::string::npos)
             fp = std::filesystem::path(p.file()).parent_path() / fp;
         file_ = fp.string();
+        atom_type_ = static_cast<int>(p.get<std::int64_t>(
+            "atom_type", 0, in_range(0, 1e9),
+            "read only the atoms of this type (0: the file must hold a single type)"));
         amount_ = "the data file";
         p.consume("count");
     } else {
@@ -225,13 +229,16 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
         Params reg = p.child("region", "box to fill (random, lattice)");
         lo_ = reg.get<Vec3>("min", any(), "lower corner (m)");
         hi_ = reg.get<Vec3>("max", any(), "upper corner (m)");
-        cyl_radius_ = reg.get<Real>("cylinder_radius", 0.0, ge(0),
-                                    "> 0: also inside this cylinder about the z axis (m)");
+        cyl_radius_ = reg.maybe<Real>("cylinder_radius", gt(0),
+                                      "also inside this cylinder about the z axis (m); leave "
+                                      "it out for the whole box")
+                          .value_or(0.0);
         if (!p.describing() && !((hi_ - lo_).array() > 0).all())
             reg.fail("region.max must exceed region.min in x, y and z");
     }
-    vel_ = p.get<Vec3>("velocity", Vec3::Zero(), any(), "initial velocity (m/s)");
-    spread_ = p.get<Real>("velocity_spread", 0.0, ge(0),
+    vel_ = p.get<Vec3>("velocity", Vec3::Zero(), in_range(-kMaxDataSpeed, kMaxDataSpeed),
+                       "initial velocity (m/s)");
+    spread_ = p.get<Real>("velocity_spread", 0.0, in_range(0, kMaxDataSpeed),
                           "adds a uniform random velocity in [-a, a] to each component (m/s)");
     attempts_ = p.get<std::int64_t>("max_attempts", 2000, gt(0),
                                     "random placement: tries per particle before giving up");
@@ -273,8 +280,9 @@ void PlacementSource::plan(const SourceContext& ctx) {
     rho_ = ctx.density;
     if (placement_ == "file") {
         try {
-            DataFileAtoms a = read_data_file(file_, rho_);
+            DataFileAtoms a = read_data_file(file_, rho_, atom_type_);
             file_ids_ = std::move(a.ids);
+            file_lines_ = std::move(a.lines);
             positions_ = std::move(a.positions);
             velocities_ = std::move(a.velocities);
             omegas_ = std::move(a.omegas);
@@ -394,6 +402,50 @@ void check_given_positions(const Params& p, const std::vector<Vec3>& x,
             }
         }
 }
+/// Given positions must not overlap each other by more than abort_overlap R* (two atoms at one
+/// position would explode at the first step): a cell search over pairs.
+void check_given_pairs(const Params& p, const std::vector<Vec3>& x, const std::vector<Real>& radii,
+                       const std::vector<std::int64_t>& ids, const std::vector<std::size_t>& lines,
+                       Real abort_overlap) {
+    const std::size_t n = x.size();
+    if (n < 2) return;
+    const Real rmax = *std::max_element(radii.begin(), radii.end());
+    const Real h = 2 * rmax;
+    auto cell = [&](const Vec3& c, int dx, int dy, int dz) {
+        const auto q = [&](Real v, int o) {
+            return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / h)) + o +
+                                              (1 << 20)) &
+                   0x1fffff;
+        };
+        return (q(c.x(), dx) << 42) | (q(c.y(), dy) << 21) | q(c.z(), dz);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+    for (std::size_t a = 0; a < n; ++a) cells[cell(x[a], 0, 0, 0)].push_back(a);
+    auto who = [&](std::size_t a) {
+        return ids.empty()
+                   ? fmt::format("position {}", a)
+                   : fmt::format("atom id {} (line {})", ids[a], a < lines.size() ? lines[a] : 0);
+    };
+    for (std::size_t a = 0; a < n; ++a)
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const auto it = cells.find(cell(x[a], dx, dy, dz));
+                    if (it == cells.end()) continue;
+                    for (std::size_t b : it->second) {
+                        if (b <= a) continue;
+                        const Real rs = radii[a] + radii[b], dist = (x[a] - x[b]).norm();
+                        const Real ratio = (rs - dist) / (radii[a] * radii[b] / rs);
+                        if (ratio <= abort_overlap) continue;
+                        p.fail(fmt::format("{} and {} overlap by {:.3g} R* (centres {:.3g} m "
+                                           "apart, radii {:.4g} and {:.4g} m), more than "
+                                           "checks.abort_overlap = {}: they would be thrown "
+                                           "apart at the first step; remove one or move them",
+                                           who(a), who(b), ratio, dist, radii[a], radii[b],
+                                           abort_overlap));
+                    }
+                }
+}
 } // namespace
 
 void PlacementSource::place_initial(ParticleStore& P, const SourceContext& ctx) {
@@ -407,6 +459,7 @@ void PlacementSource::place_initial(ParticleStore& P, const SourceContext& ctx) 
     if (placement_ == "explicit" || placement_ == "file") {
         pos = positions_; // given as is: overlapping states are the user's choice
         check_given_positions(p_, positions_, radii_, file_ids_, geoms, ctx.abort_overlap);
+        check_given_pairs(p_, positions_, radii_, file_ids_, file_lines_, ctx.abort_overlap);
     } else if (placement_ == "lattice") {
         const Real a = spacing_ > 0 ? spacing_ : 2.02 * radii_.front();
         const Real r0 = radii_.front();

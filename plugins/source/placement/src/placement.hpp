@@ -53,7 +53,9 @@ private:
     Real spread_ = 0, spacing_ = 0, cyl_radius_ = 0;
     std::int64_t attempts_ = 2000;
     std::vector<Vec3> positions_, velocities_, omegas_;
-    std::vector<std::int64_t> file_ids_; // data file: the atom ids, in order
+    std::vector<std::int64_t> file_ids_;  // data file: the atom ids, in order
+    std::vector<std::size_t> file_lines_; // data file: the line of each atom
+    int atom_type_ = 0;                   // data file: the atom type read (0: the only one)
     // insertion during the run
     bool dynamic_ = false;
     Real start_ = 0, interval_ = 0.01, duration_ = 0, wall_margin_ = 0;

@@ -1,0 +1,4 @@
+study: seeds
+description: replicates of one case (the seed is the only axis)
+base: ../../../configs/examples/study_tiny_scene.yaml
+axes: {seed: [1, 2, 3]}
