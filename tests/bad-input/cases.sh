@@ -475,3 +475,13 @@ else
   echo "FAILED study_seed_only: a seed-only study was refused"
   tail -3 "$work/seeds.out" | sed 's/^/    /'
 fi
+# a few particles in a 2e6 m box run (the cell grid is bounded by the particles, not the box)
+n=$((n + 1))
+if (cd "$work" && timeout -s KILL 60 "$gmix" run "$files/huge_box.yaml" --out "$work/huge_box" \
+      >"$work/huge_box.out" 2>&1) && grep -q "finished" "$work/huge_box.out"; then
+  pass=$((pass + 1))
+else
+  fail=$((fail + 1))
+  echo "FAILED huge_box: 50 particles in a 2e6 m box did not run"
+  tail -3 "$work/huge_box.out" | sed 's/^/    /'
+fi
