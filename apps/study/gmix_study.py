@@ -292,8 +292,8 @@ def check_figures(F, axes, path):
     """The figure sets of a study: one mapping or a list of them (x, group, froude, where,
     name), each checked against the axes now, not when the last case has finished."""
     plain = [k for k in axes if not is_seed_axis(k)]
-    if F is None and not plain:
-        return []  # replicates of one case: the table and groups.csv give mean and spread
+    if (F is None and not plain) or F == []:
+        return []  # e.g. replicates of one case: the table and groups.csv give mean and spread
     if F is None:
         F = [{}]
     if isinstance(F, dict):

@@ -465,10 +465,12 @@ bad plugin_constructor_throws 2 'failed to construct' check {base} --set 'plugin
 bad plugin_key_misspelt 2 "did you mean 'alpha'?" check {base} --set 'plugins=[{abi}/libgmix_strict.so]' --set 'observers=[{model: strict, alpah: 1}]'
 bad plugin_model_not_loaded 2 "unknown observer model 'thrower'" check {base} --set 'observers=[{model: thrower}]'
 # ---- good input that must not be refused --------------------------------------------------------
-# a study whose only axis is the seed (replicates of one case) runs: its case table, no figures
+# a study whose only axis is the seed (replicates of one case) runs to its table and groups
+# (the three replicates' mean and spread) and a figures page without figure sets
 n=$((n + 1))
-if (cd "$work" && timeout -s KILL 60 "$gmix" study "$files/study_seed_only.yaml" --table-only \
-      --out "$work/seeds" >"$work/seeds.out" 2>&1) && grep -q "3 cases" "$work/seeds.out"; then
+if (cd "$work" && timeout -s KILL 300 "$gmix" study "$files/study_seed_only.yaml" --cores 2 \
+      --out "$work/seeds" >"$work/seeds.out" 2>&1) && grep -q "3 cases" "$work/seeds.out" &&
+   [ -s "$work/seeds/figures/index.html" ] && grep -q '^3,' "$work/seeds/groups.csv"; then
   pass=$((pass + 1))
 else
   fail=$((fail + 1))
