@@ -572,10 +572,14 @@ std::string Params::word_or_real(std::string_view key, std::string_view def,
                                  const std::vector<std::string>& words, Real& value, Bound b,
                                  std::string_view doc) {
     Impl& im = *impl_;
-    std::string list;
-    for (const auto& w : words) list += w + " | ";
+    std::string list, text; // list for messages; text for the reference's table (no '|')
+    for (const auto& w : words) {
+        list += w + " | ";
+        text += w + ", ";
+    }
     list += "a number";
-    record(im, key, "word or real", std::string(def), list, doc);
+    text += "or a number";
+    record(im, key, "word or real", std::string(def), text, doc);
     im.read.insert(std::string(key));
     if (im.describe) return std::string(def);
     require_map(*this, im);

@@ -332,7 +332,10 @@ public:
                     "to accept)",
                     g.what, g.width, 2 * rmin_, 4 * rmax_, 4 * rmax_, 2 * rmin_);
                 if (gap_check_ == "error") throw ConfigError(msg);
-                std::fprintf(stderr, "gmix: warning: %s\n", msg.c_str());
+                std::fprintf(stderr,
+                             "gmix: warning: %s; this stops nothing: how deep the run goes is "
+                             "in its overlap record (deep-contact fractions per phase)\n",
+                             msg.c_str());
             }
     }
     bool in_band(Real g) const { return g >= 2 * rmin_ && g < 4 * rmax_; }
