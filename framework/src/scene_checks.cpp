@@ -114,8 +114,10 @@ std::string Scene::Impl::depth_warning() const {
     const Real f = q.fraction_above(true);
     if (q.steps == 0 || !(f > checks.warn_deep_fraction)) return "";
     return fmt::format("{:.3g} of the contact-steps of phase '{}' were deeper than {} R* (more "
-                       "than checks.warn_deep_fraction = {:.3g}; mean depth {:.3g} R*): the "
-                       "answers may depend on the contact stiffness, see the accuracy map",
+                       "than checks.warn_deep_fraction = {:.3g}; mean depth {:.3g} R*): "
+                       "answers that depend on depth (tm_xy, power, the CG cycle time) may "
+                       "differ from a 10x stiffer contact's by more than their seed spread "
+                       "(the accuracy map that gmix check quotes measures by how much)",
                        f, q.name, checks.deep_above, checks.warn_deep_fraction, q.mean_depth());
 }
 

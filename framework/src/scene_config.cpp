@@ -73,7 +73,7 @@ ChecksConfig ChecksConfig::parse(Params& R) {
                                "the share of contact-steps deeper than this overlap / R* is "
                                "recorded per phase (the deep-contact fraction)");
     c.warn_deep_fraction = K.get<Real>(
-        "warn_deep_fraction", 1e-3, in_range(0, 1),
+        "warn_deep_fraction", 2e-4, in_range(0, 1),
         "warn at the end of a run when more than this share of the last phase's contact-steps "
         "(the production) was deeper than deep_above");
     Real from = 0;

@@ -52,7 +52,7 @@ struct ChecksConfig {
     Real warn_overlap = 0.1, abort_overlap = 0.5, max_speed_factor = 20;
     bool memory_error = true;
     Real count_above = 0.3, deep_above = 0.5;
-    Real warn_deep_fraction = 1e-3; // of the last phase's contact-steps above deep_above
+    Real warn_deep_fraction = 2e-4; // of the last phase's contact-steps above deep_above
     std::vector<PhaseOverlap> phases;
     static ChecksConfig parse(Params& root);
 };
