@@ -466,17 +466,19 @@ std::string accuracy_map_path() {
     return fs::exists(p) ? fs::canonical(p).string() : std::string();
 }
 
-int cmd_run(const Cli& cli, bool check_only) {
-    if (cli.config.empty())
-        throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
+/// The scene config of gmix run/check with the --set overrides (a study file is refused).
+Params load_scene_config(const Cli& cli) {
     Params root = Params::from_file(cli.config);
     if (root.has("study") && root.has("base") && root.has("axes"))
         throw ConfigError(fmt::format("{}: this is a study file (it has study:, base: and axes:), "
                                       "not a scene; run it with: gmix study {}",
                                       cli.config, cli.config));
     for (const auto& s : cli.sets) root.set_override(s);
-    PluginRegistry reg;
-    load_plugins(reg);
+    return root;
+}
+
+/// The build options of gmix run/check from the command line.
+BuildOptions run_options(const Cli& cli, bool check_only) {
     BuildOptions opt;
     opt.check_only = check_only;
     opt.threads = cli.threads;
@@ -489,6 +491,16 @@ int cmd_run(const Cli& cli, bool check_only) {
     opt.stop_at = cli.stop_at;
     if (cli.restart_force && cli.restart.empty())
         throw ConfigError("--restart-force needs --restart CHECKPOINT");
+    return opt;
+}
+
+int cmd_run(const Cli& cli, bool check_only) {
+    if (cli.config.empty())
+        throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
+    Params root = load_scene_config(cli);
+    PluginRegistry reg;
+    load_plugins(reg);
+    const BuildOptions opt = run_options(cli, check_only);
 #ifdef GMIX_HAVE_OPENMP
     if (cli.threads > 0) omp_set_num_threads(cli.threads);
 #endif
