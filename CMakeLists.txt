@@ -31,6 +31,10 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No errno from the math functions (sqrt inlines to one instruction) and no floating-point
+# contraction: a multiply-add is never fused, so results do not depend on the instruction set
+# (the vector targets of the fused contact pass give the bits of the scalar code).
+add_compile_options(-fno-math-errno -ffp-contract=off)
 if(GMIX_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -53,6 +57,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(OpenMP)
 find_package(Threads REQUIRED)
+find_package(hwy REQUIRED)
 
 # Git commit for provenance.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -1,6 +1,8 @@
 #include "engine.hpp"
 #include "parallel.hpp"
 
+#include <gmix/contact/lanes.hpp>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -38,6 +40,37 @@ void BatchData::reserve(std::size_t cap, bool rotation) {
         wrel.resize(cap);
         tr.resize(cap);
     }
+}
+
+std::size_t BatchData::first_as_i(std::size_t p) const {
+    const auto end = i.begin() + static_cast<std::ptrdiff_t>(n);
+    return static_cast<std::size_t>(std::lower_bound(i.begin(), end, static_cast<Index>(p)) -
+                                    i.begin());
+}
+
+void BatchData::zero_row(bool wall, bool fused) {
+    // the contacts that do not touch point at this row in the assembly, which adds it without a
+    // branch: its terms are zeros signed so that adding (or subtracting) them leaves every sum's
+    // bits as they are (x + (-0) = x and x - (+0) = x for every x, signed zeros included)
+    if (i.empty()) return;
+    const std::size_t k = sentinel();
+    const Real z = wall ? -0.0 : 0.0; // walls add fn n + ft; pairs as j subtract it
+    fn[k] = 0;
+    overlap[k] = 0;
+    normal[k] = Vec3(z, z, z);
+    ft[k] = Vec3(z, z, z);
+    if (!tr.empty()) tr[k] = wall ? Vec3(-0.0, -0.0, -0.0) : Vec3::Zero();
+    if (fused) {
+        fsum[k].setZero();
+        tj[k] = Vec3(-0.0, -0.0, -0.0);
+    }
+}
+
+void BatchData::reserve_fused(std::size_t cap) {
+    if (fsum.size() >= cap) return;
+    fsum.resize(cap);
+    ti.resize(cap);
+    tj.resize(cap);
 }
 
 ContactBatch BatchData::view(bool wall, Real dt, ContactStore& store, bool rotation) {
@@ -505,10 +538,9 @@ inline bool note_overlap(Real ratio, Real deep, std::size_t w, Real& mx, std::in
 void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                const std::vector<int>& geom_species, int n_species,
                                ContactStore& pp, ContactStore& pw,
-                               const std::vector<ContactModel*>* fuse, Real dt) {
-    const bool rot = P.has_rotation();
+                               const std::vector<ContactModel*>* fuse, Real dt,
+                               const ContactModel* fused_pairs) {
     const int T = par::max_threads();
-    cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
     tstats_.resize(static_cast<std::size_t>(T));
     for (auto& q : tstats_) {
         q.max_pp = q.max_pw = 0;
@@ -517,84 +549,204 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
         q.deep_pw.assign(G.size(), 0);
         q.touching = q.above1 = q.above2 = q.depth_sum = {};
     }
-    // ---- particle-particle: pass 1 marks the overlapping candidates and ends contacts, pass 2
-    // writes each overlapping one at its position in candidate order (independent of threads)
-    {
-        BatchData& B = pp_batch;
-        const std::size_t nc = pp.size();
-        touch_idx_.resize(std::max(touch_idx_.size(), nc));
-        m_pp_.resize(nc);
-        int used = 1;
-#pragma omp parallel num_threads(T) if (nc > par::kMinWork)
-        {
-            const int tn = par::team_size(), tid = par::thread_id();
-#pragma omp single
-            used = tn;
-            const auto [c0, c1] = par::chunk(nc, tid, tn);
-            // the touching candidates of this chunk, listed without branches at its start
-            Index* touching = touch_idx_.data() + c0;
-            std::size_t m = 0;
-            for (std::size_t c = c0; c < c1; ++c) {
-                const std::size_t a = static_cast<std::size_t>(pp.i[c]);
-                const std::size_t b = static_cast<std::size_t>(pp.j[c]);
-                const Real rs = P.radius[a] + P.radius[b];
-                const bool touch = (P.x[a] - P.x[b]).squaredNorm() < rs * rs;
-                if (!touch && pp.touching[c]) {
-                    pp.clear_history(c);
-                    pp.touching[c] = 0;
-                }
-                m_pp_[c] = -1;
-                touching[m] = static_cast<Index>(c);
-                m += touch;
-            }
-            std::size_t w = chunk_offset(cnt_, tid, tn, m);
-            OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
-            Real mx = 0; // kept local: no shared cache line written per contact
-            std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0;
-            for (std::size_t t = 0; t < m; ++t) {
-                const auto c = static_cast<std::size_t>(touching[t]);
-                const std::size_t a = static_cast<std::size_t>(pp.i[c]);
-                const std::size_t b = static_cast<std::size_t>(pp.j[c]);
-                const Vec3 d = P.x[a] - P.x[b];
-                const Real rs = P.radius[a] + P.radius[b];
-                const Real dist = std::sqrt(d.squaredNorm());
-                const Vec3 nrm = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
-                const Real delta = rs - dist;
-                const Real rstar = P.radius[a] * P.radius[b] / rs;
-                const Real ratio = delta / rstar;
-                if (note_overlap(ratio, deep_ratio, w, mx, at, pp.touching[c])) ++st.deep_pp;
-                note_depth(ratio, deep_ratio, deep_ratio2, n1, n2, dsum);
-                m_pp_[c] = static_cast<Index>(w);
-                B.i[w] = static_cast<Index>(a);
-                B.j[w] = static_cast<Index>(b);
-                B.row[w] = static_cast<Index>(c);
-                B.pair[w] = P.species[a] * n_species + P.species[b];
-                B.normal[w] = nrm;
-                B.overlap[w] = delta;
-                B.rstar[w] = rstar;
-                B.mstar[w] = P.mass[a] * P.mass[b] / (P.mass[a] + P.mass[b]);
-                Vec3 vc = P.v[a] - P.v[b];
-                if (rot) {
-                    // c - x_a = -(R_a - delta/2) n ; c - x_b = (R_b - delta/2) n
-                    vc += P.omega[a].cross(-(P.radius[a] - 0.5 * delta) * nrm) -
-                          P.omega[b].cross((P.radius[b] - 0.5 * delta) * nrm);
-                    B.wrel[w] = P.omega[a] - P.omega[b];
-                    B.tr[w].setZero();
-                }
-                split_velocity(B, w, vc, nrm);
-                ++w;
-            }
-            st.max_pp = mx;
-            st.at_pp = at;
-            st.touching[0] = static_cast<std::int64_t>(m);
-            st.above1[0] = n1;
-            st.above2[0] = n2;
-            st.depth_sum[0] = dsum;
-            if (fuse)
-                run_models(*fuse, B, false, dt, pp, rot, cnt_[static_cast<std::size_t>(tid)], w);
+    fused_ = fused_pairs != nullptr && P.has_rotation();
+    pair_kinematics(P, n_species, pp, fuse, dt, fused_ ? fused_pairs : nullptr);
+    wall_kinematics(P, G, geom_species, n_species, pw, fuse, dt);
+    merge_stats(G.size());
+}
+
+void ContactEngine::merge_stats(std::size_t n_geometries) {
+    ostats_.max_pp = ostats_.max_pw = 0;
+    ostats_.at_pp = ostats_.at_pw = -1;
+    ostats_.deep_pp = 0;
+    ostats_.deep_pw.assign(n_geometries, 0);
+    ostats_.touching = ostats_.above1 = ostats_.above2 = ostats_.depth_sum = {};
+    for (const auto& q : tstats_) {
+        // threads hold consecutive chunks in order: a strictly larger value wins, so a tie
+        // keeps the first contact in candidate order whatever the thread count
+        if (q.max_pp > ostats_.max_pp) {
+            ostats_.max_pp = q.max_pp;
+            ostats_.at_pp = q.at_pp;
         }
-        B.n = cnt_[static_cast<std::size_t>(used)];
+        if (q.max_pw > ostats_.max_pw) {
+            ostats_.max_pw = q.max_pw;
+            ostats_.at_pw = q.at_pw;
+        }
+        ostats_.deep_pp += q.deep_pp;
+        for (std::size_t g = 0; g < n_geometries; ++g) ostats_.deep_pw[g] += q.deep_pw[g];
+        for (std::size_t f = 0; f < 2; ++f) {
+            ostats_.touching[f] += q.touching[f];
+            ostats_.above1[f] += q.above1[f];
+            ostats_.above2[f] += q.above2[f];
+            ostats_.depth_sum[f] += q.depth_sum[f];
+        }
     }
+}
+
+std::size_t ContactEngine::touching_pairs(const ParticleStore& P, ContactStore& pp, std::size_t c0,
+                                          std::size_t c1, Index* touching) {
+    // the touching candidates of this chunk, listed without branches
+    const auto sentinel = static_cast<Index>(pp_batch.sentinel());
+    std::size_t m = 0;
+    for (std::size_t c = c0; c < c1; ++c) {
+        const std::size_t a = static_cast<std::size_t>(pp.i[c]);
+        const std::size_t b = static_cast<std::size_t>(pp.j[c]);
+        const Real rs = P.radius[a] + P.radius[b];
+        const Vec3 d = P.x[a] - P.x[b];
+        const bool touch = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < rs * rs;
+        if (!touch && pp.touching[c]) {
+            pp.clear_history(c);
+            pp.touching[c] = 0;
+        }
+        m_pp_[c] = sentinel; // until it is written: the zero row
+        touching[m] = static_cast<Index>(c);
+        m += touch;
+    }
+    return m;
+}
+
+/// The depth bookkeeping of one thread's pair contacts.
+struct ContactEngine::DepthTally {
+    Real mx = 0; // kept local: no shared cache line written per contact
+    std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0, deep = 0;
+    void into(OverlapStats& st, std::size_t f, std::size_t m) const {
+        (f == 0 ? st.max_pp : st.max_pw) = mx;
+        (f == 0 ? st.at_pp : st.at_pw) = at;
+        if (f == 0) st.deep_pp = deep;
+        st.touching[f] = static_cast<std::int64_t>(m);
+        st.above1[f] = n1;
+        st.above2[f] = n2;
+        st.depth_sum[f] = dsum;
+    }
+};
+
+void ContactEngine::pair_kinematics(const ParticleStore& P, int n_species, ContactStore& pp,
+                                    const std::vector<ContactModel*>* fuse, Real dt,
+                                    const ContactModel* fm) {
+    // pass 1 lists the overlapping candidates and ends contacts; pass 2 writes each overlapping
+    // one at its position in candidate order (independent of the thread count)
+    const bool rot = P.has_rotation();
+    const int T = par::max_threads();
+    cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
+    BatchData& B = pp_batch;
+    const std::size_t nc = pp.size();
+    touch_idx_.resize(std::max(touch_idx_.size(), nc));
+    m_pp_.resize(nc);
+    if (fm) B.reserve_fused(B.i.size());
+    int used = 1;
+#pragma omp parallel num_threads(T) if (nc > par::kMinWork)
+    {
+        const int tn = par::team_size(), tid = par::thread_id();
+#pragma omp single
+        used = tn;
+        const auto [c0, c1] = par::chunk(nc, tid, tn);
+        Index* touching = touch_idx_.data() + c0;
+        const std::size_t m = touching_pairs(P, pp, c0, c1, touching);
+        const std::size_t w0 = chunk_offset(cnt_, tid, tn, m);
+        DepthTally tally;
+        if (fm)
+            fused_pairs(P, n_species, pp, dt, *fm, touching, m, w0, tally);
+        else
+            batch_pairs(P, n_species, pp, touching, m, w0, tally);
+        tally.into(tstats_[static_cast<std::size_t>(tid)], 0, m);
+        if (fuse && !fm) run_models(*fuse, B, false, dt, pp, rot, w0, w0 + m);
+    }
+    B.n = cnt_[static_cast<std::size_t>(used)];
+}
+
+void ContactEngine::batch_pairs(const ParticleStore& P, int n_species, ContactStore& pp,
+                                const Index* touching, std::size_t m, std::size_t w,
+                                DepthTally& tl) {
+    const bool rot = P.has_rotation();
+    BatchData& B = pp_batch;
+    for (std::size_t t = 0; t < m; ++t, ++w) {
+        const auto c = static_cast<std::size_t>(touching[t]);
+        const std::size_t a = static_cast<std::size_t>(pp.i[c]);
+        const std::size_t b = static_cast<std::size_t>(pp.j[c]);
+        const lanes::V3<Real> wa = rot ? lanes::v3(P.omega[a]) : lanes::V3<Real>{};
+        const lanes::V3<Real> wb = rot ? lanes::v3(P.omega[b]) : lanes::V3<Real>{};
+        const lanes::PairKinematics<Real> q = lanes::pair_kinematics(
+            lanes::Lane1{}, lanes::v3(P.x[a]), lanes::v3(P.x[b]), P.radius[a], P.radius[b],
+            P.mass[a], P.mass[b], lanes::v3(P.v[a]), lanes::v3(P.v[b]), rot ? &wa : nullptr,
+            rot ? &wb : nullptr);
+        const Real ratio = q.delta / q.rstar;
+        if (note_overlap(ratio, deep_ratio, w, tl.mx, tl.at, pp.touching[c])) ++tl.deep;
+        note_depth(ratio, deep_ratio, deep_ratio2, tl.n1, tl.n2, tl.dsum);
+        m_pp_[c] = static_cast<Index>(w);
+        B.i[w] = static_cast<Index>(a);
+        B.j[w] = static_cast<Index>(b);
+        B.row[w] = static_cast<Index>(c);
+        B.pair[w] = P.species[a] * n_species + P.species[b];
+        B.normal[w] = lanes::vec3(q.n);
+        B.overlap[w] = q.delta;
+        B.rstar[w] = q.rstar;
+        B.mstar[w] = q.mstar;
+        B.vn[w] = q.vn;
+        B.vt[w] = lanes::vec3(q.vt);
+        B.fn[w] = 0;
+        B.ft[w].setZero();
+        if (rot) {
+            B.wrel[w] = lanes::vec3(q.wrel);
+            B.tr[w].setZero();
+        }
+    }
+}
+
+void ContactEngine::fused_pairs(const ParticleStore& P, int n_species, ContactStore& pp, Real dt,
+                                const ContactModel& fm, const Index* touching, std::size_t m,
+                                std::size_t w0, DepthTally& tl) {
+    // tiles of the touching list: the indices written, the model's pass, the depths read while
+    // the tile is in cache
+    constexpr std::size_t kTile = 256;
+    if (m == 0) return;
+    BatchData& B = pp_batch;
+    FusedPairs f;
+    f.dt = dt;
+    f.x = P.x.front().data();
+    f.v = P.v.front().data();
+    f.omega = P.omega.front().data();
+    f.radius = P.radius.data();
+    f.mass = P.mass.data();
+    for (std::size_t h = 0; h < pp.specs().size(); ++h)
+        f.history[h] = pp.history(static_cast<int>(h));
+    for (std::size_t t0 = 0; t0 < m; t0 += kTile) {
+        const std::size_t t1 = std::min(m, t0 + kTile), w = w0 + t0;
+        for (std::size_t t = t0; t < t1; ++t) {
+            const auto c = static_cast<std::size_t>(touching[t]);
+            const std::size_t a = static_cast<std::size_t>(pp.i[c]);
+            const std::size_t b = static_cast<std::size_t>(pp.j[c]);
+            B.i[w0 + t] = static_cast<Index>(a);
+            B.j[w0 + t] = static_cast<Index>(b);
+            B.row[w0 + t] = static_cast<Index>(c);
+            B.pair[w0 + t] = P.species[a] * n_species + P.species[b];
+        }
+        f.n = t1 - t0;
+        f.i = B.i.data() + w;
+        f.j = B.j.data() + w;
+        f.row = B.row.data() + w;
+        f.pair = B.pair.data() + w;
+        f.overlap = B.overlap.data() + w;
+        f.rstar = B.rstar.data() + w;
+        f.force = B.fsum.data() + w;
+        f.torque_i = B.ti.data() + w;
+        f.torque_j = B.tj.data() + w;
+        fm.compute_pairs(f);
+        for (std::size_t t = t0; t < t1; ++t) {
+            const auto c = static_cast<std::size_t>(touching[t]);
+            const Real ratio = B.overlap[w0 + t] / B.rstar[w0 + t];
+            if (note_overlap(ratio, deep_ratio, w0 + t, tl.mx, tl.at, pp.touching[c])) ++tl.deep;
+            note_depth(ratio, deep_ratio, deep_ratio2, tl.n1, tl.n2, tl.dsum);
+            m_pp_[c] = static_cast<Index>(w0 + t);
+        }
+    }
+}
+
+void ContactEngine::wall_kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
+                                    const std::vector<int>& geom_species, int n_species,
+                                    ContactStore& pw, const std::vector<ContactModel*>* fuse,
+                                    Real dt) {
+    const bool rot = P.has_rotation();
+    const int T = par::max_threads();
     // ---- particle-geometry (candidates are grouped by geometry): queries in parallel chunks
     {
         BatchData& B = pw_batch;
@@ -651,20 +803,19 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
             }
             std::size_t w = chunk_offset(cnt_, tid, tn, m);
             OverlapStats& st = tstats_[static_cast<std::size_t>(tid)];
-            Real mx = 0; // kept local: no shared cache line written per contact
-            std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0;
+            DepthTally tl;
             for (std::size_t c = c0; c < c1; ++c) {
                 if (!flag_[c]) {
-                    m_pw_[c] = -1;
+                    m_pw_[c] = static_cast<Index>(B.sentinel());
                     continue;
                 }
                 const std::size_t a = static_cast<std::size_t>(pw.i[c]);
                 const Index g = pw.j[c];
                 const Real delta = P.radius[a] - qd_[c];
                 const Real ratio = delta / P.radius[a];
-                if (note_overlap(ratio, deep_ratio, w, mx, at, pw.touching[c]))
+                if (note_overlap(ratio, deep_ratio, w, tl.mx, tl.at, pw.touching[c]))
                     ++st.deep_pw[static_cast<std::size_t>(g)];
-                note_depth(ratio, deep_ratio, deep_ratio2, n1, n2, dsum);
+                note_depth(ratio, deep_ratio, deep_ratio2, tl.n1, tl.n2, tl.dsum);
                 const Vec3 nrm = qn_[c];
                 m_pw_[c] = static_cast<Index>(w);
                 B.i[w] = static_cast<Index>(a);
@@ -684,41 +835,11 @@ void ContactEngine::kinematics(const ParticleStore& P, const std::vector<Geometr
                 split_velocity(B, w, vc, nrm);
                 ++w;
             }
-            st.max_pw = mx;
-            st.at_pw = at;
-            st.touching[1] = static_cast<std::int64_t>(m);
-            st.above1[1] = n1;
-            st.above2[1] = n2;
-            st.depth_sum[1] = dsum;
+            tl.into(st, 1, m);
             if (fuse)
                 run_models(*fuse, B, true, dt, pw, rot, cnt_[static_cast<std::size_t>(tid)], w);
         }
         B.n = cnt_[static_cast<std::size_t>(used)];
-    }
-    ostats_.max_pp = ostats_.max_pw = 0;
-    ostats_.at_pp = ostats_.at_pw = -1;
-    ostats_.deep_pp = 0;
-    ostats_.deep_pw.assign(G.size(), 0);
-    ostats_.touching = ostats_.above1 = ostats_.above2 = ostats_.depth_sum = {};
-    for (const auto& q : tstats_) {
-        // threads hold consecutive chunks in order: a strictly larger value wins, so a tie
-        // keeps the first contact in candidate order whatever the thread count
-        if (q.max_pp > ostats_.max_pp) {
-            ostats_.max_pp = q.max_pp;
-            ostats_.at_pp = q.at_pp;
-        }
-        if (q.max_pw > ostats_.max_pw) {
-            ostats_.max_pw = q.max_pw;
-            ostats_.at_pw = q.at_pw;
-        }
-        ostats_.deep_pp += q.deep_pp;
-        for (std::size_t g = 0; g < G.size(); ++g) ostats_.deep_pw[g] += q.deep_pw[g];
-        for (std::size_t f = 0; f < 2; ++f) {
-            ostats_.touching[f] += q.touching[f];
-            ostats_.above1[f] += q.above1[f];
-            ostats_.above2[f] += q.above2[f];
-            ostats_.depth_sum[f] += q.depth_sum[f];
-        }
     }
 }
 
@@ -749,27 +870,31 @@ void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) 
     const BatchData& A = pp_batch;
     const BatchData& W = pw_batch;
     const std::size_t np = P.size();
+    const bool fused = fused_;
     // gather per particle in a fixed order: contacts as i, as j, then walls. The contacts as i
     // are one run of the batch per particle (the batch is in candidate order, sorted by i):
     // a sweep over the batch sums them, in the same order as a walk over the candidates would
     fi_.resize(np);
     if (rot) ti_.resize(np);
+    pp_batch.zero_row(false, fused_);
+    pw_batch.zero_row(true, false);
+    if (fused_) {
+        assemble_pairs(np);
+    } else {
 #pragma omp parallel if (np > par::kMinWork)
-    {
-        const auto [p0, p1] = par::chunk(np, par::thread_id(), par::team_size());
-        std::size_t k = static_cast<std::size_t>(
-            std::lower_bound(A.i.begin(), A.i.begin() + static_cast<std::ptrdiff_t>(A.n),
-                             static_cast<Index>(p0)) -
-            A.i.begin());
-        for (std::size_t p = p0; p < p1; ++p) {
-            Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
-            const Real R = P.radius[p];
-            for (; k < A.n && static_cast<std::size_t>(A.i[k]) == p; ++k) {
-                F += A.fn[k] * A.normal[k] + A.ft[k];
-                if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) + A.tr[k];
+        {
+            const auto [p0, p1] = par::chunk(np, par::thread_id(), par::team_size());
+            std::size_t k = A.first_as_i(p0);
+            for (std::size_t p = p0; p < p1; ++p) {
+                Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
+                const Real R = P.radius[p];
+                for (; k < A.n && static_cast<std::size_t>(A.i[k]) == p; ++k) {
+                    F += A.fn[k] * A.normal[k] + A.ft[k];
+                    if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) + A.tr[k];
+                }
+                fi_[p] = F;
+                if (rot) ti_[p] = Tq;
             }
-            fi_[p] = F;
-            if (rot) ti_[p] = Tq;
         }
     }
 #pragma omp parallel for schedule(static) if (np > par::kMinWork)
@@ -779,20 +904,22 @@ void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) 
         const Real R = P.radius[p];
         if (!istart_.empty() && p + 1 < istart_.size()) {
             for (Index q = jstart_[p]; q < jstart_[p + 1]; ++q) {
-                const Index m =
-                    m_pp_[static_cast<std::size_t>(jlist_[static_cast<std::size_t>(q)])];
-                if (m < 0) continue;
-                const auto k = static_cast<std::size_t>(m);
+                // a contact that does not touch points at the batch's zero row
+                const auto k = static_cast<std::size_t>(
+                    m_pp_[static_cast<std::size_t>(jlist_[static_cast<std::size_t>(q)])]);
+                if (fused) {
+                    F -= A.fsum[k];
+                    Tq += A.tj[k];
+                    continue;
+                }
                 F -= A.fn[k] * A.normal[k] + A.ft[k];
                 if (rot) Tq += -(R - 0.5 * A.overlap[k]) * A.normal[k].cross(A.ft[k]) - A.tr[k];
             }
         }
         if (!wstart_.empty() && p + 1 < wstart_.size())
             for (Index q = wstart_[p]; q < wstart_[p + 1]; ++q) {
-                const Index m =
-                    m_pw_[static_cast<std::size_t>(wlist_[static_cast<std::size_t>(q)])];
-                if (m < 0) continue;
-                const auto k = static_cast<std::size_t>(m);
+                const auto k = static_cast<std::size_t>(
+                    m_pw_[static_cast<std::size_t>(wlist_[static_cast<std::size_t>(q)])]);
                 F += W.fn[k] * W.normal[k] + W.ft[k];
                 if (rot) Tq += -(R - 0.5 * W.overlap[k]) * W.normal[k].cross(W.ft[k]) + W.tr[k];
             }
@@ -812,6 +939,26 @@ void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) 
         if (rot) L.torque -= W.tr[k];
     }
     for (std::size_t g = 0; g < G.size(); ++g) G[g]->accept_loads(loads_[g]);
+}
+
+void ContactEngine::assemble_pairs(std::size_t np) {
+    // a fused model's per-contact sums, as i: the same order and the same additions as the batch
+    // path's fn n + ft and its torque, so both give the same bits
+    const BatchData& A = pp_batch;
+#pragma omp parallel if (np > par::kMinWork)
+    {
+        const auto [p0, p1] = par::chunk(np, par::thread_id(), par::team_size());
+        std::size_t k = A.first_as_i(p0);
+        for (std::size_t p = p0; p < p1; ++p) {
+            Vec3 F = Vec3::Zero(), Tq = Vec3::Zero();
+            for (; k < A.n && static_cast<std::size_t>(A.i[k]) == p; ++k) {
+                F += A.fsum[k];
+                Tq += A.ti[k];
+            }
+            fi_[p] = F;
+            ti_[p] = Tq;
+        }
+    }
 }
 
 std::vector<std::pair<std::int64_t, std::int64_t>> brute_force_pairs(const ParticleStore& P,

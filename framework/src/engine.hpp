@@ -13,8 +13,16 @@ struct BatchData {
     std::vector<Index> i, j, row, pair;
     std::vector<Vec3> normal, vt, wrel, ft, tr;
     std::vector<Real> overlap, rstar, mstar, vn, fn;
+    std::vector<Vec3> fsum, ti, tj; // a fused model's outputs: force on i, torques on i and j
     std::size_t n = 0;
     void reserve(std::size_t cap, bool rotation);
+    void reserve_fused(std::size_t cap);
+    /// The last row, never a contact (the capacity exceeds the candidates): the zero terms that a
+    /// candidate which does not touch points at in the assembly.
+    std::size_t sentinel() const { return i.empty() ? 0 : i.size() - 1; }
+    void zero_row(bool wall, bool fused);
+    /// The first contact whose i is at least p (the batch is sorted by i).
+    std::size_t first_as_i(std::size_t p) const;
     ContactBatch view(bool wall, Real dt, ContactStore& store, bool rotation);
 };
 
@@ -44,8 +52,8 @@ public:
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                     const std::vector<int>& geom_species, int n_species, ContactStore& pp,
-                    ContactStore& pw, const std::vector<ContactModel*>* fuse = nullptr,
-                    Real dt = 0);
+                    ContactStore& pw, const std::vector<ContactModel*>* fuse = nullptr, Real dt = 0,
+                    const ContactModel* fused_pairs = nullptr);
     /// The models on batch entries [k0, k1) (one thread's part, right after its kinematics).
     void run_models(const std::vector<ContactModel*>& models, BatchData& B, bool wall, Real dt,
                     ContactStore& store, bool rot, std::size_t k0, std::size_t k1);
@@ -83,6 +91,22 @@ public:
               const ContactStore& pp, const ContactStore& pw);
 
 private:
+    struct DepthTally;
+    bool fused_ = false; // the last kinematics ran a fused model on the pairs
+    std::size_t touching_pairs(const ParticleStore& P, ContactStore& pp, std::size_t c0,
+                               std::size_t c1, Index* touching);
+    void pair_kinematics(const ParticleStore& P, int n_species, ContactStore& pp,
+                         const std::vector<ContactModel*>* fuse, Real dt, const ContactModel* fm);
+    void batch_pairs(const ParticleStore& P, int n_species, ContactStore& pp, const Index* touching,
+                     std::size_t m, std::size_t w, DepthTally& tl);
+    void fused_pairs(const ParticleStore& P, int n_species, ContactStore& pp, Real dt,
+                     const ContactModel& fm, const Index* touching, std::size_t m, std::size_t w0,
+                     DepthTally& tl);
+    void wall_kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
+                         const std::vector<int>& geom_species, int n_species, ContactStore& pw,
+                         const std::vector<ContactModel*>* fuse, Real dt);
+    void merge_stats(std::size_t n_geometries);
+    void assemble_pairs(std::size_t np);
     std::vector<Vec3> x_build_, x_walls_;
     Real t_build_ = 0, t_walls_ = 0;
     // scratch (kept to avoid per-step allocation)

@@ -673,9 +673,12 @@ void Scene::Impl::build_report() {
         for (std::size_t k = 0; k < geoms.size(); ++k)
             gs += fmt::format("{}{} ({}, {} elements)", k ? ", " : "", geom_names[k],
                               geom_models[k], geoms[k]->elements());
-        line(Phase::contact_kinematics,
-             fmt::format("kernel: particle-particle{}",
-                         gs.empty() ? "" : "; particle-geometry: " + gs));
+        const ContactModel* fm = fused_pair_model();
+        line(
+            Phase::contact_kinematics,
+            fmt::format("kernel: particle-particle{}{}",
+                        fm ? fmt::format(" fused with the law ({} lanes)", fm->pairs_target()) : "",
+                        gs.empty() ? "" : "; particle-geometry: " + gs));
         std::string ms;
         for (const auto& [cm, nm] : models)
             ms += fmt::format("{}{} [{}]", ms.empty() ? "" : " -> ", nm, slots_text(cm->slots()));

@@ -136,6 +136,11 @@ NeighbourConfig NeighbourConfig::parse(Params& R) {
         "fuse_slots", false, any(),
         "run the contact models right after the kinematics of each thread's chunk (cache reuse; "
         "the kinematics phase time then includes the slots); false: separate, timed phases");
+    c.fused_pairs = K.get<bool>(
+        "fused_pairs", true, any(),
+        "when the only contact model has a fused particle-pair pass (hertz_mindlin_rolling), "
+        "run it: kinematics, law and forces in one vectorised pass, the same bits as the batch "
+        "path; false: the batch path");
     c.wall_bounds = N.get<bool>(
         "wall_bounds", true, any(),
         "query a geometry element only for particles near its bounding box (when the geometry "

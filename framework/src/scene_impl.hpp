@@ -76,7 +76,7 @@ struct CheckpointConfig {
 struct NeighbourConfig {
     Params node; // neighbor: (the default skin is recorded once the radii are known)
     std::optional<Real> skin;
-    bool fuse_slots = false, wall_bounds = true, fine_grid = false;
+    bool fuse_slots = false, wall_bounds = true, fine_grid = false, fused_pairs = true;
     Real rebuild_fraction = 0.5;
     int sort_every = 10;
     static NeighbourConfig parse(Params& root);
@@ -190,6 +190,8 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     void step_once(PhaseTimes* ph);
     /// Reorder the particles by neighbour cell (cache locality); contacts follow by renumbering.
     void sort_particles();
+    /// The contact model whose fused particle-pair pass runs (null: the batch path).
+    const ContactModel* fused_pair_model() const;
     std::vector<Index> order_, new_of_old_;
     std::vector<ContactModel*> model_ptrs_;
     std::int64_t sorts = 0;

@@ -101,6 +101,8 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.attr("/run", "wall_seconds", s.wall_seconds);
     sink.attr("/run", "particle_steps_per_second", s.particle_steps_per_second);
     sink.attr("/run", "neighbor_rebuilds", static_cast<Real>(s.rebuilds));
+    const ContactModel* fm = fused_pair_model();
+    sink.attr("/run", "pairs_simd", fm ? fm->pairs_target() : std::string("batch"));
     sink.attr("/run", "max_overlap", max_overlap_seen);
     write_overlaps(sink, *this);
     for (int p = 0; p < static_cast<int>(Phase::count); ++p)

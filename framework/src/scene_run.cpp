@@ -38,19 +38,25 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
     lap(Phase::neighbor);
     model_ptrs_.clear();
     for (auto& [cm, nm] : models) model_ptrs_.push_back(cm);
+    const ContactModel* fused = fused_pair_model();
     eng.kinematics(P, geoms, geom_species, static_cast<int>(species.size()), pp, pw,
-                   nb.fuse_slots ? &model_ptrs_ : nullptr, dt);
+                   nb.fuse_slots ? &model_ptrs_ : nullptr, dt, fused);
     lap(Phase::contact_kinematics);
     if (!nb.fuse_slots) {
         const bool rot = P.has_rotation();
         ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
         ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
-        eng.compute_slots(model_ptrs_, bpp);
+        if (!fused) eng.compute_slots(model_ptrs_, bpp);
         eng.compute_slots(model_ptrs_, bpw);
     }
     lap(Phase::contact_slots);
     eng.assemble(P, geoms);
     lap(Phase::assemble);
+}
+
+const ContactModel* Scene::Impl::fused_pair_model() const {
+    if (!nb.fused_pairs || models.size() != 1 || !P.has_rotation()) return nullptr;
+    return models.front().first->fuses_pairs() ? models.front().first : nullptr;
 }
 
 void Scene::Impl::sort_particles() {

@@ -109,3 +109,7 @@ set_tests_properties(checkpoint_restart PROPERTIES COST 400)
 set_tests_properties(threads_bitwise PROPERTIES COST 230)
 set_tests_properties(bad_input PROPERTIES COST 150)
 set_tests_properties(analyze_offline PROPERTIES COST 40)
+# the fused, vectorised pair pass: the same bits on every instruction set, as the batch path
+add_test(NAME simd_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_bitwise.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/simd_bitwise)
+set_tests_properties(simd_bitwise PROPERTIES RUN_SERIAL TRUE COST 200)

@@ -41,6 +41,34 @@ struct ContactBatch {
     Vec3* tr = nullptr; // extra torque on i (N m), -tr on j (rolling); null without rotation
 };
 
+/// The particle-pair contacts of one step handed whole to a model that fuses the pipeline
+/// (ContactModel::fuses_pairs): the overlap kinematics, its law and each contact's force and
+/// torques in one pass, without the batch's per-contact inputs and outputs. The kernel has
+/// found the touching contacts and written i, j, row, pair; the model writes the outputs of
+/// entry t < n. Particle columns are x, y, z triples per particle. The kinematics must be
+/// lanes::pair_kinematics and the outputs the assembly's sums of fn n + ft, so that a fused model
+/// gives the bits of the batch path.
+struct FusedPairs {
+    std::size_t n = 0;
+    Real dt = 0;
+    const Index* i = nullptr;    // particle index of the contact's i
+    const Index* j = nullptr;    // particle index of its j
+    const Index* row = nullptr;  // row in the ContactStore (history index)
+    const Index* pair = nullptr; // species pair: species_i * n_species + species_j
+    const Real* x = nullptr;     // positions (m), 3 per particle
+    const Real* v = nullptr;     // velocities (m/s), 3 per particle
+    const Real* omega = nullptr; // angular velocities (rad/s), 3 per particle
+    const Real* radius = nullptr;
+    const Real* mass = nullptr;
+    Real* history[kMaxHistory] = {}; // history column base pointers, as in ContactBatch
+    // outputs per entry
+    Real* overlap = nullptr;  // delta (m)
+    Real* rstar = nullptr;    // effective radius (m)
+    Vec3* force = nullptr;    // fn n + ft: the force on i (N), -force on j
+    Vec3* torque_i = nullptr; // -(R_i - delta/2) n x ft + tr: the torque on i (N m)
+    Vec3* torque_j = nullptr; // -(R_j - delta/2) n x ft - tr: the torque on j (N m)
+};
+
 /// Loop a per-contact law over a batch. The law is inlined: no virtual call per contact.
 ///   law(k) is called for k in [0, n).
 template <class F>

@@ -21,8 +21,9 @@
 // same laws composed as separate slot plugins bit for bit.
 //
 // Optional members a law may have (detected at compile time):
-//   static constexpr bool needs_root = true;   // c.root = sqrt(R* delta) is computed once per
-//   contact static std::vector<gmix::PairKey> pair_keys();  // its keys in the shared 'pairs:' list
+//   static constexpr bool needs_root = true;   // c.root = sqrt(R* delta) and c.rootm =
+//                                              // sqrt(c.root m*), once per contact
+//   static std::vector<gmix::PairKey> pair_keys();  // its keys in the shared 'pairs:' list
 //   void declare(gmix::Requirements&) const;   // rotation, history, published pair tables
 //   void bind(const gmix::BindContext&);       // build per-pair tables
 //   gmix::Real energy(const gmix::ContactBatch&, const gmix::Contact&) const;  // stored energy (J)
@@ -110,7 +111,8 @@ struct LawSetup {
 struct Contact {
     std::size_t k = 0;
     std::size_t pair = 0;
-    Real root = 0; // sqrt(R* delta) (m) when a composed law declares needs_root, else 0
+    Real root = 0;  // sqrt(R* delta) (m) when a composed law declares needs_root, else 0
+    Real rootm = 0; // sqrt(root m*) (m kg^1/2), the dashpots' shared root, with root
 };
 
 namespace detail {
@@ -180,7 +182,7 @@ inline void merge_time_scales(TimeScales& into, const TimeScales& t) {
 
 /// A contact plugin made of laws, called in the given order for each contact in one pass.
 template <class... Laws>
-requires(sizeof...(Laws) > 0 && (detail::contact_law<Laws> && ...)) class LawModel final
+requires(sizeof...(Laws) > 0 && (detail::contact_law<Laws> && ...)) class LawModel
     : public ContactModel {
     static_assert(detail::disjoint_slots<Laws...>(), "two composed laws fill the same slot");
     static constexpr bool kRoot = (detail::law_needs_root<Laws>() || ...);
@@ -236,7 +238,10 @@ public:
                     Contact c;
                     c.k = k;
                     c.pair = static_cast<std::size_t>(b.pair[k]);
-                    if constexpr (kRoot) c.root = std::sqrt(b.rstar[k] * b.overlap[k]);
+                    if constexpr (kRoot) {
+                        c.root = std::sqrt(b.rstar[k] * b.overlap[k]);
+                        c.rootm = std::sqrt(c.root * b.mstar[k]);
+                    }
                     (l.force(b, c), ...);
                 });
             },
@@ -297,6 +302,10 @@ public:
             laws_);
         return r;
     }
+
+protected:
+    /// The composed laws after bind (a model that adds a fused pass reads their tables).
+    const std::tuple<Laws...>& laws() const { return laws_; }
 
 private:
     std::vector<PairOverride> pairs_; // constructed before the laws that point at it

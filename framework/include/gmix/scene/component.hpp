@@ -139,6 +139,13 @@ public:
     /// Time scales of the bound particles for the time-step advisor (after bind); a model
     /// without any returns TimeScales::none("why").
     virtual TimeScales time_scales(Real v_ref) const = 0;
+    /// True when this model can run the particle-pair pipeline fused (compute_pairs) and is the
+    /// only contact model of the scene; particle-geometry contacts still go through compute().
+    virtual bool fuses_pairs() const { return false; }
+    /// The fused pass over touching pairs [0, n) (called concurrently on disjoint ranges).
+    virtual void compute_pairs(FusedPairs&) const {}
+    /// The instruction set the fused pass runs on (e.g. "AVX3"), for the report and results.
+    virtual std::string pairs_target() const { return {}; }
 };
 
 /// Spheres queried against one geometry: entry k is particle x[k], radius[k], element[k].

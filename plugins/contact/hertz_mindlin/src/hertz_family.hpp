@@ -1,6 +1,8 @@
 #pragma once
 // The Hertz-Mindlin-rolling family: configuration parsing and the per-contact laws as pure
 // functions, used by the law structs of the hertz_mindlin plugin (and by its unit tests).
+#include "hm_lanes.hpp"
+
 #include <gmix/contact/law.hpp>
 
 #include <fmt/format.h>
@@ -13,8 +15,6 @@
 #include <vector>
 
 namespace gmix::hm {
-
-inline constexpr Real kDampPrefactor = 1.8257418583505538; // 2 sqrt(5/6)
 
 // ---------------------------------------------------------------------------- configuration
 
@@ -191,11 +191,8 @@ inline RollingConfig parse_rolling(Params& p, bool with_pairs = true, bool fused
 /// Hertz normal force with restitution damping, given s = sqrt(R* delta). Returns F_n.
 inline Real hertz_normal_root(Real Estar, Real beta, bool clamp, Real delta, Real s, Real mstar,
                               Real vn) {
-    const Real sn = 2 * Estar * s;
-    const Real gn = -kDampPrefactor * beta * std::sqrt(sn * mstar);
-    Real fn = (4.0 / 3.0) * Estar * s * delta - gn * vn; // 4/3 E* sqrt(R*) delta^1.5
-    if (clamp && fn < 0) fn = 0;
-    return fn;
+    return lane::hertz_normal(lanes::Lane1{}, clamp, Estar, damp_factor(beta, 2 * Estar), delta, s,
+                              std::sqrt(s * mstar), vn);
 }
 
 /// The same from R*; sets s = sqrt(R* delta) for the other slots.
@@ -209,74 +206,29 @@ inline Real hertz_energy(Real Estar, Real delta, Real rstar) {
     return (8.0 / 15.0) * Estar * std::sqrt(rstar) * std::pow(delta, 2.5);
 }
 
-/// Section 4.1: rotate a history vector into the plane normal to n.
-inline void rotate_into_plane(Vec3& xi, const Vec3& n, bool rescale) {
-    const Real len = xi.norm();
-    xi -= xi.dot(n) * n;
-    if (rescale) {
-        const Real nl = xi.norm();
-        if (nl > 1e-12 && len > 0) xi *= len / nl;
-    }
-}
-
-/// A history spring k xi with a dashpot gamma v under the Coulomb bound mu F_n; the force on i.
-/// spring test (default): cap mu max(F_n, 0) on the spring force alone; while sliding the
-/// dashpot is dropped and xi = -F/k; while sticking the total is clipped to the cap with the
-/// spring untouched. total test: cap mu |F_n| on spring + dashpot, reset xi = -(F + gamma v)/k.
-inline Vec3 coulomb_spring(bool total, Real k, Real gamma, Real mu, Real fn, Vec3& xi,
-                           const Vec3& v) {
-    if (total) {
-        const Real cap = mu * std::fabs(fn);
-        Vec3 f = -k * xi - gamma * v;
-        const Real fl = f.norm();
-        if (fl > cap) {
-            f *= cap / fl;
-            xi = -(f + gamma * v) / k;
-        }
-        return f;
-    }
-    const Real cap = mu * std::max<Real>(fn, 0);
-    const Real fs = k * xi.norm();
-    if (fs > cap) {
-        xi *= cap / fs;
-        return -k * xi;
-    }
-    Vec3 f = -k * xi - gamma * v;
-    const Real fl = f.norm();
-    if (fl > cap) f *= cap / fl;
-    return f;
-}
-
-/// Tangential force on i; updates the spring xi.
+/// Tangential force on i; updates the spring xi (the lane law on one contact).
 inline Vec3 mindlin_force(const MindlinConfig& c, Real mu, Real Gstar, Real beta, Vec3& xi,
                           const Vec3& n, const Vec3& vt, Real s, Real mstar, Real fn, Real dt) {
-    const Real st = 8 * Gstar * s;
-    rotate_into_plane(xi, n, c.rescale);
-    xi += vt * dt;
-    if (st <= 0 || fn == 0) {
-        xi.setZero();
-        return Vec3::Zero();
-    }
-    const Real gt = c.damping ? -kDampPrefactor * beta * std::sqrt(st * mstar) : 0.0;
-    return coulomb_spring(c.total_test, c.ct * st, gt, mu, fn, xi, vt);
+    lanes::V3<Real> x = lanes::v3(xi);
+    const lanes::V3<Real> f =
+        lane::mindlin(lanes::Lane1{}, c.total_test, c.damping, c.rescale, c.ct, mu, Gstar,
+                      damp_factor(beta, 8 * Gstar), x, lanes::v3(n), lanes::v3(vt), s,
+                      std::sqrt(s * mstar), fn, dt);
+    xi = lanes::vec3(x);
+    return lanes::vec3(f);
 }
 
 /// Rolling resistance: the torque on i (-torque on j); updates xi_r.
 inline Vec3 rolling_torque(const RollingConfig& c, Real mu_r, Real Gstar, Real beta, Vec3& xr,
                            const Vec3& n, const Vec3& wrel, Real rstar, Real s, Real mstar, Real fn,
                            Real dt) {
-    const Real lever = c.two_rstar ? 2 * rstar : rstar;
-    const Real kr = 8 * Gstar * s;
-    const Vec3 vr = -lever * n.cross(wrel);
-    rotate_into_plane(xr, n, true);
-    xr += vr * dt;
-    if (kr <= 0 || fn == 0) {
-        xr.setZero();
-        return Vec3::Zero();
-    }
-    const Real gr = c.fr * (-kDampPrefactor * beta) * std::sqrt(kr * mstar);
-    const Vec3 f = coulomb_spring(c.total_test, kr, gr, mu_r, fn, xr, vr);
-    return lever * n.cross(f);
+    lanes::V3<Real> x = lanes::v3(xr);
+    const lanes::V3<Real> t =
+        lane::rolling(lanes::Lane1{}, c.total_test, c.two_rstar ? 2 * rstar : rstar, mu_r, Gstar,
+                      c.fr * damp_factor(beta, 8 * Gstar), x, lanes::v3(n), lanes::v3(wrel), s,
+                      std::sqrt(s * mstar), fn, dt);
+    xr = lanes::vec3(x);
+    return lanes::vec3(t);
 }
 
 // ---------------------------------------------------------------------------- coupled modes
