@@ -219,6 +219,7 @@ public:
             row[hm::FusedLaw::mu_r] = r.mu_r[q];
             row[hm::FusedLaw::damp_r] = r.damp_r[q];
         }
+        fl_.one_pair = np == 1;
         fl_.clamp = h.cfg.clamp;
         fl_.total_t = m.cfg.total_test;
         fl_.damping = m.cfg.damping;

@@ -90,7 +90,10 @@ void one_vector(const FusedLaw& L, FusedPairs& F, std::size_t t, std::size_t cnt
     const lanes::PairKinematics<V> k = lanes::pair_kinematics(
         d, gather3(F.x, i3), gather3(F.x, j3), ri, rj, hn::GatherIndex(d, F.mass, i),
         hn::GatherIndex(d, F.mass, j), gather3(F.v, i3), gather3(F.v, j3), &wi, &wj);
-    auto field = [&](FusedLaw::Field f) { return hn::GatherIndex(d, L.table.data() + f, q8); };
+    // one species pair (one species): its values broadcast, not gathered
+    auto field = [&](FusedLaw::Field f) {
+        return L.one_pair ? hn::Set(d, L.table[f]) : hn::GatherIndex(d, L.table.data() + f, q8);
+    };
     const V zero = hn::Zero(d), dt = hn::Set(d, F.dt);
     const V s = hn::Sqrt(k.rstar * k.delta), q = hn::Sqrt(s * k.mstar);
     const V fn = zero + lane::hertz_normal(d, L.clamp, field(FusedLaw::Estar),

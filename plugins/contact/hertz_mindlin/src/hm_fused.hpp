@@ -14,7 +14,7 @@ struct FusedLaw {
     enum Field { Estar, damp_n, Gstar, damp_t, mu, mu_r, damp_r };
     std::vector<Real> table; // n_pairs * kFields
     bool clamp = false, total_t = false, damping = true, rescale = true, total_r = false,
-         two_rstar = false;
+         two_rstar = false, one_pair = false;
     Real ct = 1;
     int hist_t = -1, hist_r = -1; // history columns of the tangential and rolling springs
 };
