@@ -5,13 +5,14 @@
 //
 //   struct Hooke {
 //       static constexpr unsigned slots = gmix::slot_normal;
-//       Hooke(gmix::Params& p, const gmix::LawSetup&) : k(p.get<gmix::Real>("k", gmix::gt(0),
-//                                                           "spring stiffness (N/m)")) {}
+//       Hooke(gmix::Params& p, const gmix::LawSetup&)
+//           : k(p.get<gmix::Real>("k", gmix::gt(0), "spring stiffness (N/m)")) {}
 //       void force(gmix::ContactBatch& b, const gmix::Contact& c) const {
 //           b.fn[c.k] += k * b.overlap[c.k];
 //       }
-//       gmix::TimeScales time_scales(gmix::Real v) const;   // or: static constexpr const char*
-//                                                           //     no_time_scales = "why";
+//       // the time scales for the time-step advisor, or instead a stated reason for none:
+//       // static constexpr const char* no_time_scales = "why";
+//       gmix::TimeScales time_scales(gmix::Real v) const;
 //       gmix::Real k;
 //   };
 //   GMIX_PLUGIN("hooke", "1.0.0", GMIX_LAWS("hooke", "linear spring", Hooke));
@@ -21,13 +22,16 @@
 // same laws composed as separate slot plugins bit for bit.
 //
 // Optional members a law may have (detected at compile time):
-//   static constexpr bool needs_root = true;   // c.root = sqrt(R* delta) and c.rootm =
-//                                              // sqrt(c.root m*), once per contact
+//   // c.root = sqrt(R* delta) and c.rootm = sqrt(c.root m*), computed once per contact:
+//   static constexpr bool needs_root = true;
 //   static std::vector<gmix::PairKey> pair_keys();  // its keys in the shared 'pairs:' list
 //   void declare(gmix::Requirements&) const;   // rotation, history, published pair tables
 //   void bind(const gmix::BindContext&);       // build per-pair tables
 //   gmix::Real energy(const gmix::ContactBatch&, const gmix::Contact&) const;  // stored energy (J)
 //   std::string report() const;                // one line in the start-up report
+//
+// A model may derive from LawModel to add a fused particle-pair pass (ContactModel::fuses_pairs,
+// compute_pairs): the hertz_mindlin plugin's hertz_mindlin_rolling is the example.
 #include <gmix/config/params.hpp>
 #include <gmix/contact/batch.hpp>
 #include <gmix/plugin/plugin.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Scene: owns the stores, species, components and time; Stepper runs the fixed phase list.
+// Scene: owns the stores, species, components and time, and runs the fixed phase list of a step.
 #include <gmix/plugin/registry.hpp>
 #include <gmix/scene/component.hpp>
 
