@@ -195,6 +195,45 @@ void ContactEngine::spatial_order(const ParticleStore& P, std::vector<Index>& or
     order.assign(cell_items_.begin(), cell_items_.end());
 }
 
+std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a, std::vector<Index>& out,
+                                    std::size_t used) const {
+    // the partners of a with a larger id within its reach, appended to out from used
+    const auto& d = dims_;
+    auto coord = [&](const Vec3& x, int k) {
+        std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
+        return std::clamp<std::int64_t>(c, 0, d[k] - 1);
+    };
+    const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1), cz = coord(P.x[a], 2);
+    const std::int64_t k = std::max<std::int64_t>(
+        1, static_cast<std::int64_t>(std::ceil((P.radius[a] + rmax_ + skin) / h_ - 1e-12)));
+    const std::int64_t x0 = std::max<std::int64_t>(0, cx - k), x1 = std::min(d[0] - 1, cx + k);
+    const std::int64_t ida = P.id[a];
+    const Vec3 xa = P.x[a];
+    const Real ra = P.radius[a];
+    for (std::int64_t z = std::max<std::int64_t>(0, cz - k); z <= std::min(d[2] - 1, cz + k); ++z)
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - k); y <= std::min(d[1] - 1, cy + k);
+             ++y) {
+            // the cells x0..x1 of one row are contiguous in cell order: one
+            // streaming pass over their particles' binned copies, without branches
+            const std::int64_t row = (z * d[1] + y) * d[0];
+            const auto q0 = static_cast<std::size_t>(
+                           cell_start_[static_cast<std::size_t>(row + x0)]),
+                       q1 = static_cast<std::size_t>(
+                           cell_start_[static_cast<std::size_t>(row + x1 + 1)]);
+            if (out.size() < used + (q1 - q0) + 1) out.resize(2 * (used + (q1 - q0)) + 64);
+            Index* dst = out.data();
+            for (std::size_t q = q0; q < q1; ++q) {
+                const Binned& o = binned_[q];
+                const Real cut = ra + o.r + skin;
+                const Real dx = xa.x() - o.x, dy = xa.y() - o.y, dz = xa.z() - o.z;
+                dst[used] = cell_items_[q];
+                used += static_cast<std::size_t>(o.id > ida) &
+                        static_cast<std::size_t>(dx * dx + dy * dy + dz * dz < cut * cut);
+            }
+        }
+    return used;
+}
+
 void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
                             ContactStore& pp, ContactStore& pw) {
     ++rebuilds;
@@ -204,11 +243,6 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
     // ---- particle-particle: cell grid, cell size >= 2 Rmax + skin (any radius ratio)
     if (n > 1) {
         make_grid(P);
-        const auto& d = dims_;
-        auto coord = [&](const Vec3& x, int k) {
-            std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
-            return std::clamp<std::int64_t>(c, 0, d[k] - 1);
-        };
         // candidates per thread over contiguous ranges of a, concatenated in thread order: the
         // serial order (a ascending, then b by cell traversal, sorted within each a below)
         int T = par::max_threads();
@@ -226,40 +260,7 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
             std::size_t used = 0;
             for (std::size_t a = a0; a < a1; ++a) {
                 const std::size_t first = used;
-                const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1),
-                                   cz = coord(P.x[a], 2);
-                const std::int64_t k =
-                    std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(
-                                                  (P.radius[a] + rmax_ + skin) / h_ - 1e-12)));
-                const std::int64_t x0 = std::max<std::int64_t>(0, cx - k),
-                                   x1 = std::min(d[0] - 1, cx + k);
-                const std::int64_t ida = P.id[a];
-                const Vec3 xa = P.x[a];
-                const Real ra = P.radius[a];
-                for (std::int64_t z = std::max<std::int64_t>(0, cz - k);
-                     z <= std::min(d[2] - 1, cz + k); ++z)
-                    for (std::int64_t y = std::max<std::int64_t>(0, cy - k);
-                         y <= std::min(d[1] - 1, cy + k); ++y) {
-                        // the cells x0..x1 of one row are contiguous in cell order: one
-                        // streaming pass over their particles' binned copies, without branches
-                        const std::int64_t row = (z * d[1] + y) * d[0];
-                        const auto q0 = static_cast<std::size_t>(
-                                       cell_start_[static_cast<std::size_t>(row + x0)]),
-                                   q1 = static_cast<std::size_t>(
-                                       cell_start_[static_cast<std::size_t>(row + x1 + 1)]);
-                        if (out.size() < used + (q1 - q0) + 1)
-                            out.resize(2 * (used + (q1 - q0)) + 64);
-                        Index* dst = out.data();
-                        for (std::size_t q = q0; q < q1; ++q) {
-                            const Binned& o = binned_[q];
-                            const Real cut = ra + o.r + skin;
-                            const Real dx = xa.x() - o.x, dy = xa.y() - o.y, dz = xa.z() - o.z;
-                            dst[used] = cell_items_[q];
-                            used +=
-                                static_cast<std::size_t>(o.id > ida) &
-                                static_cast<std::size_t>(dx * dx + dy * dy + dz * dz < cut * cut);
-                        }
-                    }
+                used = partners(P, a, out, used);
                 std::sort(out.begin() + static_cast<std::ptrdiff_t>(first),
                           out.begin() + static_cast<std::ptrdiff_t>(used));
                 if (out.size() < used + 1) out.resize(2 * used + 64);
@@ -303,6 +304,31 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
 
     pp_batch.reserve(pp.size(), P.has_rotation());
     rebuild_walls(P, G, t, pw);
+}
+
+void ContactEngine::sort_wall_keys() {
+    // keys are generated in (g, e) order and particle index order within a run; they are sorted
+    // already when ids follow the storage order (the usual case), else sort by permutation
+    if (!std::is_sorted(key_.begin(), key_.end())) {
+        perm_.resize(key_.size());
+        for (std::size_t c = 0; c < perm_.size(); ++c) perm_[c] = c;
+        std::sort(perm_.begin(), perm_.end(),
+                  [&](std::size_t a, std::size_t b) { return key_[a] < key_[b]; });
+        k2_.resize(perm_.size());
+        i2_.resize(perm_.size());
+        j2_.resize(perm_.size());
+        e2_.resize(perm_.size());
+        for (std::size_t c = 0; c < perm_.size(); ++c) {
+            k2_[c] = key_[perm_[c]];
+            i2_[c] = ki_[perm_[c]];
+            j2_[c] = kj_[perm_[c]];
+            e2_[c] = ke_[perm_[c]];
+        }
+        key_.swap(k2_);
+        ki_.swap(i2_);
+        kj_.swap(j2_);
+        ke_.swap(e2_);
+    }
 }
 
 void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
@@ -395,28 +421,7 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
                 ke_.push_back(static_cast<Index>(e));
             }
     }
-    // keys are generated in (g, e) order and particle index order within a run; they are sorted
-    // already when ids follow the storage order (the usual case), else sort by permutation
-    if (!std::is_sorted(key_.begin(), key_.end())) {
-        perm_.resize(key_.size());
-        for (std::size_t c = 0; c < perm_.size(); ++c) perm_[c] = c;
-        std::sort(perm_.begin(), perm_.end(),
-                  [&](std::size_t a, std::size_t b) { return key_[a] < key_[b]; });
-        k2_.resize(perm_.size());
-        i2_.resize(perm_.size());
-        j2_.resize(perm_.size());
-        e2_.resize(perm_.size());
-        for (std::size_t c = 0; c < perm_.size(); ++c) {
-            k2_[c] = key_[perm_[c]];
-            i2_[c] = ki_[perm_[c]];
-            j2_[c] = kj_[perm_[c]];
-            e2_[c] = ke_[perm_[c]];
-        }
-        key_.swap(k2_);
-        ki_.swap(i2_);
-        kj_.swap(j2_);
-        ke_.swap(e2_);
-    }
+    sort_wall_keys();
     pw.replace(key_, ki_, kj_, ke_);
     index_walls(n, pw);
     pw_batch.reserve(pw.size(), P.has_rotation());
@@ -741,6 +746,18 @@ void ContactEngine::fused_pairs(const ParticleStore& P, int n_species, ContactSt
     }
 }
 
+void ContactEngine::group_by_geometry(const ContactStore& pw) {
+    // the candidates' runs of one geometry each (they are grouped by geometry)
+    const std::size_t nc = pw.size();
+    groups_.clear();
+    for (std::size_t c0 = 0; c0 < nc;) {
+        std::size_t c1 = c0;
+        while (c1 < nc && pw.j[c1] == pw.j[c0]) ++c1;
+        groups_.push_back({c0, c1});
+        c0 = c1;
+    }
+}
+
 void ContactEngine::wall_kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,
                                     const std::vector<int>& geom_species, int n_species,
                                     ContactStore& pw, const std::vector<ContactModel*>* fuse,
@@ -759,13 +776,7 @@ void ContactEngine::wall_kinematics(const ParticleStore& P, const std::vector<Ge
         qv_.resize(std::max(qv_.size(), nc));
         flag_.resize(std::max(flag_.size(), nc));
         m_pw_.resize(nc);
-        groups_.clear();
-        for (std::size_t c0 = 0; c0 < nc;) {
-            std::size_t c1 = c0;
-            while (c1 < nc && pw.j[c1] == pw.j[c0]) ++c1;
-            groups_.push_back({c0, c1});
-            c0 = c1;
-        }
+        group_by_geometry(pw);
         cnt_.assign(static_cast<std::size_t>(T) + 1, 0);
         wg_.resize(G.size());
         for (std::size_t g = 0; g < G.size(); ++g)

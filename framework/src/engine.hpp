@@ -106,6 +106,10 @@ private:
                          const std::vector<int>& geom_species, int n_species, ContactStore& pw,
                          const std::vector<ContactModel*>* fuse, Real dt);
     void merge_stats(std::size_t n_geometries);
+    std::size_t partners(const ParticleStore& P, std::size_t a, std::vector<Index>& out,
+                         std::size_t used) const;
+    void sort_wall_keys();
+    void group_by_geometry(const ContactStore& pw);
     void assemble_pairs(std::size_t np);
     std::vector<Vec3> x_build_, x_walls_;
     Real t_build_ = 0, t_walls_ = 0;
