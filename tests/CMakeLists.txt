@@ -26,3 +26,4 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/geometry/hsbr_agitator/test ${PRO
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/transport/test ${PROJECT_BINARY_DIR}/plugin-tests/transport)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/source/placement/test ${PROJECT_BINARY_DIR}/plugin-tests/placement)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/geometry/mesh/test ${PROJECT_BINARY_DIR}/plugin-tests/mesh)
+add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/observer/repose/test ${PROJECT_BINARY_DIR}/plugin-tests/repose)

@@ -63,12 +63,9 @@ public:
         for (std::size_t k = 0; k < s.n; ++k) {
             const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
             switch (s.element[k]) {
-            case 0: {
-                const Real r = std::hypot(x.x(), x.y());
-                h.distance[k] = radius_ - r;
-                h.normal[k] = r > 0 ? Vec3(-x.x() / r, -x.y() / r, 0) : Vec3(-1, 0, 0);
+            case 0:
+                shell_hit(x, h.distance[k], h.normal[k]);
                 break;
-            }
             case 1:
                 h.distance[k] = x.z() - z0_;
                 h.normal[k] = Vec3(0, 0, 1);
@@ -86,6 +83,22 @@ public:
                 h.velocity[k].setZero();
             }
         }
+    }
+    /// The shell is a tube of zero thickness from z_min to z_max: inside its length the distance
+    /// is R - r (normal towards the axis); beyond an end (a cylinder lifted off a bed, or no end
+    /// plates) the nearest point is the rim circle, and the normal points from it to the centre.
+    void shell_hit(const Vec3& x, Real& dist, Vec3& normal) const {
+        const Real r = std::hypot(x.x(), x.y());
+        const Vec3 radial = r > 0 ? Vec3(x.x() / r, x.y() / r, 0) : Vec3(1, 0, 0);
+        const Real dz = x.z() < z0_ ? x.z() - z0_ : x.z() > z1_ ? x.z() - z1_ : 0;
+        if (dz == 0) {
+            dist = radius_ - r;
+            normal = -radial;
+            return;
+        }
+        const Vec3 d = (r - radius_) * radial + Vec3(0, 0, dz); // rim point -> centre
+        dist = d.norm();
+        normal = d / dist;
     }
     bool surface_mesh(Mesh& m) const override {
         m.clear();

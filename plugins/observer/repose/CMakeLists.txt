@@ -1,0 +1,1 @@
+gmix_add_plugin(repose src/repose.cpp)
