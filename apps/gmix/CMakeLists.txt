@@ -4,7 +4,7 @@ target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11 yaml-cpp)
 # the build tree mirrors the install: share/gmix links to the project's Python tools and the
 # benchmark scenes, so gmix finds them the same way in both
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gmix/bench)
-foreach(pair "plots;apps/plots" "python;apps/python" "study;apps/study" "bench/configs;configs/bench" "bench/peers;apps/bench/peers" "accuracy;docs/results/accuracy")
+foreach(pair "plots;apps/plots" "python;apps/python" "study;apps/study" "calibrate;apps/calibrate" "bench/configs;configs/bench" "bench/peers;apps/bench/peers" "accuracy;docs/results/accuracy")
   list(GET pair 0 dst)
   list(GET pair 1 src)
   if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/gmix/${dst})
@@ -22,6 +22,7 @@ install(FILES ../plots/gmix_plot.py ../plots/plot_transport.py ../plots/plot_lac
 install(DIRECTORY ../python/gmix DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/python
   FILES_MATCHING PATTERN "*.py")
 install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
+install(FILES ../calibrate/gmix_calibrate.py ../calibrate/calib_math.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/calibrate)
 # the accuracy map gmix check quotes (written by apps/tools/accuracy_map.py)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/results/accuracy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/accuracy
   FILES_MATCHING PATTERN "accuracy_map.yaml" PATTERN "cases" EXCLUDE)

@@ -61,6 +61,10 @@ commands:
                       a matrix of cases (fills x speeds x seeds, any key an axis) through
                       Snakemake, locally or on Slurm: case table with cost, resumable runs,
                       one results table, figures (see docs/study.md)
+  calibrate CALIBRATION.yaml [--cores N] [--slurm] [--table-only] [--fit-only] [--out DIR]
+                      contact parameters fitted to calibration tests (angles of repose):
+                      a design of runs as studies, response surfaces, the parameters with
+                      their covariance, figures and a YAML snippet (see docs/calibration.md)
   plugins             list every loaded component: kind, name, version, file, summary
   describe NAME [--markdown]
                       the YAML keys of component NAME: type, default, constraint, meaning
@@ -713,11 +717,16 @@ int main(int argc, char** argv) {
         if (argc >= 2 && !std::strcmp(argv[1], "study"))
             exec_python_tool("study", "study/gmix_study.py", "apps/study/gmix_study.py", argc, argv,
                              "install snakemake, python3-h5py and python3-matplotlib");
+        if (argc >= 2 && !std::strcmp(argv[1], "calibrate"))
+            exec_python_tool("calibrate", "calibrate/gmix_calibrate.py",
+                             "apps/calibrate/gmix_calibrate.py", argc, argv,
+                             "install snakemake, python3-numpy, python3-h5py and "
+                             "python3-matplotlib");
         {
             const std::string c = argv[1];
-            const std::vector<std::string> known{"run",   "check",  "analyze", "analyse",
-                                                 "plot",  "study",  "plugins", "describe",
-                                                 "bench", "version"};
+            const std::vector<std::string> known{"run",   "check",   "analyze",  "analyse",
+                                                 "plot",  "study",   "plugins",  "describe",
+                                                 "bench", "version", "calibrate"};
             if (c.empty() ||
                 (c[0] != '-' && std::find(known.begin(), known.end(), c) == known.end())) {
                 const std::string n = nearest(c, known);

@@ -813,6 +813,11 @@ def summarize(results, case=None):
                            "cycle_dispersion": "cycle"}.get(dm, d)
                     row[f"tm_z_pred_{tag}"] = _num(pred[d], "tm_pred")
                     row[f"sigma_tm_z_pred_{tag}"] = _num(pred[d], "sigma_tm_pred")
+            elif model in ("heap_angle", "drum_angle"):
+                # the angle-of-repose tests of gmix calibrate (docs/calibration.md)
+                row[model] = _num(g, "angle_deg")
+                row[f"sigma_{model}"] = _num(g, "sigma_angle_deg")
+                row[f"{model}_sd"] = _num(g, "sd_deg")
             elif model == "power_draw":
                 row["power"] = _num(g, "mean_power")
                 row["torque"] = _num(g, "mean_shaft_torque")
@@ -855,8 +860,9 @@ ANSWERS = ["tm_z", "tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model", "
            "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
            "cycle_n", "cg_t_c", "D_einstein", "D_einstein_fixed_dt", "D_cycle", "D_model",
            "D_confinement_bound", "power", "particles", "max_overlap", "wall_seconds",
-           "cpu_seconds", "particle_steps_per_second"]
-SIGMA = {"tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy",
+           "cpu_seconds", "particle_steps_per_second", "heap_angle", "drum_angle"]
+SIGMA = {"heap_angle": "sigma_heap_angle", "drum_angle": "sigma_drum_angle",
+         "tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy",
          "tm_z_pred_einstein": "sigma_tm_z_pred_einstein",
          "tm_z_pred_cycle": "sigma_tm_z_pred_cycle", "cycle_mean": "sigma_cycle_mean",
          "D_einstein": "sigma_D_einstein", "D_einstein_fixed_dt": "sigma_D_einstein_fixed_dt",

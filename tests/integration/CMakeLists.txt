@@ -27,7 +27,7 @@ add_test(NAME plot_lacey_smoke COMMAND bash -c
   "$<TARGET_FILE:gmix_cli> run ${PROJECT_SOURCE_DIR}/configs/examples/mixing_box.yaml --out ${PROJECT_BINARY_DIR}/plot_smoke --set particles.0.count=40 --set particles.1.count=40 --set time.end=0.05 >/dev/null 2>&1 && /usr/bin/python3 ${PROJECT_SOURCE_DIR}/apps/plots/plot_lacey.py ${PROJECT_BINARY_DIR}/plot_smoke/results.h5 ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && test -s ${PROJECT_BINARY_DIR}/plot_smoke/lacey.png && echo '1 passed, 0 failed'")
 # every paper config (and the base and demo) passes gmix check
 add_test(NAME hsbr_configs_check COMMAND bash -c
-  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml; do case $f in */study*.yaml|*/tipgap*.yaml) continue;; esac; $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 52 ]")
+  "n=0; for f in ${PROJECT_SOURCE_DIR}/configs/hsbr/*.yaml ${PROJECT_SOURCE_DIR}/configs/hsbr/scale*/*.yaml ${PROJECT_SOURCE_DIR}/configs/calibration/heap_*.yaml ${PROJECT_SOURCE_DIR}/configs/calibration/drum_*.yaml ${PROJECT_SOURCE_DIR}/configs/calibration/tiny_*.yaml; do case $f in */study*.yaml|*/tipgap*.yaml) continue;; esac; $<TARGET_FILE:gmix_cli> check $f >/dev/null 2>&1 || { echo FAIL: $f; $<TARGET_FILE:gmix_cli> check $f 2>&1 | tail -2; exit 1; }; n=$((n+1)); done; echo \"$n passed, 0 failed\"; [ $n -eq 58 ]")
 set_tests_properties(hsbr_configs_check PROPERTIES TIMEOUT 600)
 # every study file expands, and every case of it passes gmix check (gmix study --table-only)
 add_test(NAME study_configs_check COMMAND bash -c
@@ -113,3 +113,10 @@ set_tests_properties(analyze_offline PROPERTIES COST 40)
 add_test(NAME simd_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_bitwise.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/simd_bitwise)
 set_tests_properties(simd_bitwise PROPERTIES RUN_SERIAL TRUE COST 200)
+# gmix calibrate: its numerics on surfaces of known shape, and the whole workflow on tiny tests
+add_test(NAME calibrate_math COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_math.py ${PROJECT_SOURCE_DIR})
+add_test(NAME calibrate_tiny COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_tiny.sh $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/calibrate_tiny)
+set_tests_properties(calibrate_tiny PROPERTIES TIMEOUT 900)
+# the calibration files: every run of their designs and targets passes gmix check (--table-only)
+add_test(NAME calibration_configs_check COMMAND bash -c
+  "set -e; for c in scale5_from_scale3 recovery_scale5; do $<TARGET_FILE:gmix_cli> calibrate ${PROJECT_SOURCE_DIR}/configs/calibration/$c.yaml --table-only --out ${PROJECT_BINARY_DIR}/calibration_check/$c > ${PROJECT_BINARY_DIR}/calibration_check_$c.log 2>&1 || { tail -3 ${PROJECT_BINARY_DIR}/calibration_check_$c.log; exit 1; }; grep -q 'what is left to run costs' ${PROJECT_BINARY_DIR}/calibration_check_$c.log; done; echo '2 passed, 0 failed'")
