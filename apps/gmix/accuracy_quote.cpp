@@ -21,7 +21,7 @@ std::optional<YAML::Node> at(YAML::Node n, const std::string& dotted) {
     std::string part;
     while (std::getline(ss, part, '.')) {
         if (!n.IsMap() || !n[part]) return std::nullopt;
-        n = n[part];
+        n.reset(n[part]); // not n = n[part]: that would overwrite the config's own node
     }
     return n;
 }

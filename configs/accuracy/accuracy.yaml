@@ -30,9 +30,9 @@ set:
   time.dt.rayleigh_fraction: "{dt}"
   time.dt_check: warn                               # 0.3 x Rayleigh fails the advisor: run it anyway
   contact.0.stiffness_scale: "{kappa}"
-  contact.1.tangential_damping: "{tdamp}"
-  contact.1.pairs: "[{{species: [pp, wall], mu_s: {wall_mu}}}]"
-  contact.2.mu_r: "{mu_r}"
+  contact.0.tangential_damping: "{tdamp}"
+  contact.0.pairs: "[{{species: [pp, wall], mu_s: {wall_mu}}}]"
+  contact.0.mu_r: "{mu_r}"
   species: "[{{name: pp, density: 642.9}}, {{name: wall, density: 642.9}}]"
   geometry.0.species: wall
   geometry.1.species: wall

@@ -8,7 +8,7 @@
 # gmix study configs/hsbr/tipgap_scale3.yaml --cores 1
 study: hsbr_tipgap_s3
 description: the calibrated tip gap at 40 %/40 rpm, size scale 3 (full PSD), 8 s of production
-base: scale3/f40_n40.yaml
+base: tipgap/f40_n40_scale3.yaml
 axes:
   geometry.agitator.tip_clearance: [0.010]   # m, blade tip to shell: scale 5 gives t99_xy 5.89 s at 10 mm
 set:

@@ -6,7 +6,7 @@
 # gmix study configs/hsbr/tipgap_scale5.yaml --cores 2
 study: hsbr_tipgap_s5
 description: tip gap 2-14 mm at 40 %/40 rpm, size scale 5 (full PSD), 10 s of production
-base: scale5/f40_n40.yaml
+base: tipgap/f40_n40_scale5.yaml
 axes:
   geometry.agitator.tip_clearance: [0.002, 0.004, 0.007, 0.010, 0.014]   # m, blade tip to shell
   geometry.agitator.blade_thickness: [0.003, 0.002, 0.004]                # m

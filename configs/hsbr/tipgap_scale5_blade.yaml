@@ -5,7 +5,7 @@
 # gmix study configs/hsbr/tipgap_scale5_blade.yaml --cores 2
 study: hsbr_tipgap_s5_blade
 description: blade thickness 2 and 4 mm at the 10 mm tip gap, 40 %/40 rpm, size scale 5, 10 s of production
-base: scale5/f40_n40.yaml
+base: tipgap/f40_n40_scale5.yaml
 axes:
   geometry.agitator.blade_thickness: [0.002, 0.004]     # m
   geometry.agitator.blade_edge_radius: [0.001, 0.002]   # m: half the thickness (fully rounded)

@@ -6,7 +6,7 @@ seed: 1
 time:
   dt: {rayleigh_fraction: 0.2}   # 0.2 x the Rayleigh time of the smallest particle
   end: 203.0                    # s = t_L (3.0 s) + t_run (200.0 s)
-  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.278 m/s)
+  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.298 m/s)
 species:
   - {name: pp, density: 649.3}   # rho_p = rho_b / phi = 368.0 / 0.5668 kg/m^3 (phi measured by configs/hsbr/calibrate_scale3.yaml)
 particles:
@@ -24,13 +24,12 @@ particles:
     insert: {start: 0, interval: 0.01, duration: 2.0, fill_floor: true, fill_solid_fraction: 0.5668,
              fill_radius: 0.067, fill_length: 0.15, wall_margin: 0.0015, max_drop_height: 0.02}
 contact:
-  - {model: hertz, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5}
-  - {model: mindlin, mu_s: 0.8}
-  - {model: rolling, mu_r: 0.4}
+  - {model: hertz_mindlin_rolling, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5,
+     mu_s: 0.8, mu_r: 0.4}   # the paper's friction (its calibration at size scale 3)
 geometry:
   - {model: cylinder_shell, name: vessel, radius: 0.067, z_min: 0.0, z_max: 0.15}
   - {model: hsbr_agitator, name: agitator, rpm: 50, start_time: 2.0, spin_up: 1.0, shaft_diameter: 0.02, vessel_radius: 0.067,
-     tip_clearance: 0.014, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
+     tip_clearance: 0.01, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
      blade_pair_spacing_deg: 90, blade_position_offset_deg: 180}   # at rest while filling, then ramped up while settling
 observers:
   - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, t_label: 3.0, interval: 0.1}
