@@ -104,9 +104,7 @@ Measure run_once(const std::string& config, const std::vector<std::string>& sets
     return m;
 }
 
-} // namespace
-
-int scenes(const std::vector<std::string>& args) {
+struct ScenesArgs {
     std::vector<std::string> names{"static_bed", "hsbr"}, sets;
     std::vector<int> threads{1, 2};
     std::vector<std::pair<std::string, std::vector<std::string>>> variants{{"base", {}}};
@@ -115,6 +113,10 @@ int scenes(const std::vector<std::string>& args) {
     bool quick = false;
     std::string data, out;
     std::vector<std::string> peers;
+};
+
+ScenesArgs parse_scenes_args(const std::vector<std::string>& args) {
+    ScenesArgs A;
     for (std::size_t k = 0; k < args.size(); ++k) {
         auto val = [&]() -> std::string {
             if (k + 1 >= args.size())
@@ -134,22 +136,22 @@ int scenes(const std::vector<std::string>& args) {
             return v;
         };
         if (a == "--scene")
-            names = list(val());
+            A.names = list(val());
         else if (a == "--threads") {
-            threads.clear();
+            A.threads.clear();
             const int hw = std::max(1, omp_get_num_procs());
             for (const auto& t : list(val()))
-                threads.push_back(static_cast<int>(whole_int("--threads", t, 1, 4 * hw)));
+                A.threads.push_back(static_cast<int>(whole_int("--threads", t, 1, 4 * hw)));
         } else if (a == "--repeat")
-            repeat = static_cast<int>(whole_int("--repeat", val(), 1, 1000));
+            A.repeat = static_cast<int>(whole_int("--repeat", val(), 1, 1000));
         else if (a == "--warm")
-            warm = whole_int("--warm", val(), 0, std::int64_t{1} << 40);
+            A.warm = whole_int("--warm", val(), 0, std::int64_t{1} << 40);
         else if (a == "--steps")
-            steps = whole_int("--steps", val(), 1, std::int64_t{1} << 40);
+            A.steps = whole_int("--steps", val(), 1, std::int64_t{1} << 40);
         else if (a == "--data")
-            data = val();
+            A.data = val();
         else if (a == "--set")
-            sets.push_back(val());
+            A.sets.push_back(val());
         else if (a == "--variant") {
             // NAME:key=value;key=value  (measured alternately with the base)
             const std::string v = val();
@@ -164,44 +166,44 @@ int scenes(const std::vector<std::string>& args) {
                 if (q == std::string::npos) break;
                 p = q + 1;
             }
-            variants.push_back({v.substr(0, c), kv});
+            A.variants.push_back({v.substr(0, c), kv});
         } else if (a == "--peers")
-            peers = list(val());
+            A.peers = list(val());
         else if (a == "--quick")
-            quick = true;
+            A.quick = true;
         else if (a == "--out")
-            out = val();
+            A.out = val();
         else
             throw ConfigError(fmt::format(
                 "gmix bench scenes: unknown option '{}' (--scene, --threads, --repeat, --warm, "
                 "--steps, --data, --set, --variant, --peers, --quick, --out)",
                 a));
     }
-    // configs/bench and the peers' runner, installed next to bin/ (the build tree links them)
-    const fs::path share = fs::canonical("/proc/self/exe").parent_path() / "../share/gmix/bench";
-    if (!fs::exists(share / "configs"))
-        throw ConfigError(fmt::format("gmix bench scenes: cannot find the benchmark scenes in "
-                                      "'{}' (a broken install: reinstall gmix)",
-                                      share.string()));
-    const fs::path cache = out.empty() ? fs::temp_directory_path() / "gmix-bench" : fs::path(out);
+    return A;
+}
+
+/// The folder of the start states: the quick bed, or the peers' states unpacked there once.
+fs::path prepare_start_states(ScenesArgs& A) {
+    const fs::path cache =
+        A.out.empty() ? fs::temp_directory_path() / "gmix-bench" : fs::path(A.out);
     fs::create_directories(cache);
-    if (quick) {
-        repeat = 1;
-        warm = 10;
-        steps = 40;
+    if (A.quick) {
+        A.repeat = 1;
+        A.warm = 10;
+        A.steps = 40;
         write_quick_bed(cache / "quick_bed.data");
     } else {
-        if (data.empty()) {
-            if (const char* e = std::getenv("GMIX_PEERS_DIR")) data = e;
+        if (A.data.empty()) {
+            if (const char* e = std::getenv("GMIX_PEERS_DIR")) A.data = e;
         }
-        if (data.empty())
+        if (A.data.empty())
             throw ConfigError("gmix bench scenes: give the peers' folder with --data DIR (or set "
                               "GMIX_PEERS_DIR), or use --quick");
-        if (!fs::exists(fs::path(data) / "common" / "bed_static.data.gz"))
+        if (!fs::exists(fs::path(A.data) / "common" / "bed_static.data.gz"))
             throw ConfigError(fmt::format(
                 "gmix bench scenes: no peer start states in '{}' (common/bed_static.data.gz, "
                 "data/spun_hsbr.data.gz); give --data DIR or set GMIX_PEERS_DIR, or use --quick",
-                data));
+                A.data));
         const std::pair<const char*, const char*> files[] = {
             {"common/bed_static.data.gz", "bed_static.data"},
             {"data/spun_hsbr.data.gz", "spun_hsbr.data"}};
@@ -209,86 +211,101 @@ int scenes(const std::vector<std::string>& args) {
             if (!fs::exists(cache / plain)) {
                 const std::string cmd =
                     fmt::format("gzip -dc '{}' > '{}.part' && mv '{}.part' '{}'",
-                                (fs::path(data) / gz).string(), (cache / plain).string(),
+                                (fs::path(A.data) / gz).string(), (cache / plain).string(),
                                 (cache / plain).string(), (cache / plain).string());
                 if (std::system(cmd.c_str()) != 0)
                     throw RuntimeError(fmt::format("gmix bench scenes: cannot unpack '{}'", gz));
             }
     }
-    struct Key {
-        std::string scene, variant;
-        int threads;
-        bool operator<(const Key& o) const {
-            return std::tie(scene, variant, threads) < std::tie(o.scene, o.variant, o.threads);
-        }
-    };
-    std::map<Key, std::vector<Measure>> res;
+    return cache;
+}
+
+/// The peer on the same scene and start state (right after ours).
+Measure run_peer(const ScenesArgs& A, const fs::path& share, const fs::path& cache,
+                 const std::string& code, const std::string& name, int t, std::size_t n) {
+    const std::string cmd = fmt::format(
+        "NWARM={} NMEAS={} GMIX_PEERS_DIR='{}' bash '{}' {} {} {} '{}'", A.warm, A.steps, A.data,
+        (share / "peers" / "run_peer.sh").string(), code, name, t, cache.string());
+    FILE* f = popen(cmd.c_str(), "r");
+    if (!f) throw RuntimeError("gmix bench scenes: cannot start " + cmd);
+    char buf[512];
+    std::string line;
+    while (std::fgets(buf, sizeof buf, f)) line += buf;
+    const int rc = pclose(f);
+    char c[64], sc[64];
+    int np = 0;
+    double pss = 0, loop = 0;
+    if (rc != 0 ||
+        std::sscanf(line.c_str(), "PEER %63s %63s %d %lf %lf", c, sc, &np, &pss, &loop) != 5)
+        throw RuntimeError(
+            fmt::format("gmix bench scenes: peer {} failed on {} ({})", code, name, line));
+    Measure pm;
+    pm.pss = pss;
+    pm.wall = loop;
+    pm.n = n;
+    return pm;
+}
+
+struct Key {
+    std::string scene, variant;
+    int threads;
+    bool operator<(const Key& o) const {
+        return std::tie(scene, variant, threads) < std::tie(o.scene, o.variant, o.threads);
+    }
+};
+using Results = std::map<Key, std::vector<Measure>>;
+
+Results measure_all(const ScenesArgs& A, const fs::path& share, const fs::path& cache) {
+    Results res;
     fmt::print("gmix bench scenes: {} repetitions x {} timed steps after {} warm-up steps; "
                "thread counts and variants alternate within each repetition\n",
-               repeat, steps, warm);
-    for (int r = 0; r < repeat; ++r)
-        for (const auto& name : names) {
+               A.repeat, A.steps, A.warm);
+    for (int r = 0; r < A.repeat; ++r)
+        for (const auto& name : A.names) {
             if (name != "static_bed" && name != "hsbr")
                 throw ConfigError(fmt::format(
                     "gmix bench scenes: unknown scene '{}'; available: static_bed, hsbr", name));
             const std::string cfg = (share / "configs" / (name + ".yaml")).string();
-            std::vector<std::string> base = sets;
+            std::vector<std::string> base = A.sets;
             base.push_back(
-                fmt::format("particles.0.file={}", (cache / (quick            ? "quick_bed.data"
+                fmt::format("particles.0.file={}", (cache / (A.quick          ? "quick_bed.data"
                                                              : name == "hsbr" ? "spun_hsbr.data"
                                                                               : "bed_static.data"))
                                                        .string()));
-            for (const auto& [vn, vs] : variants)
-                for (int t : threads) {
+            for (const auto& [vn, vs] : A.variants)
+                for (int t : A.threads) {
                     std::vector<std::string> all = base;
                     all.insert(all.end(), vs.begin(), vs.end());
-                    const Measure m = run_once(cfg, all, t, warm, steps);
+                    const Measure m = run_once(cfg, all, t, A.warm, A.steps);
                     fmt::print("  run {}/{} {:<10} {:<12} {} thread(s): {:.3e} particle-steps/s "
                                "({:.2f} s)\n",
-                               r + 1, repeat, name, vn, t, m.pss, m.wall);
+                               r + 1, A.repeat, name, vn, t, m.pss, m.wall);
                     std::fflush(stdout);
                     res[{name, vn, t}].push_back(m);
-                    if (&vn != &variants.front().first) continue;
-                    for (const auto& code : peers) {
-                        // the peer on the same scene and start state, right after ours
-                        const std::string cmd = fmt::format(
-                            "NWARM={} NMEAS={} GMIX_PEERS_DIR='{}' bash '{}' {} {} {} '{}'", warm,
-                            steps, data, (share / "peers" / "run_peer.sh").string(), code, name, t,
-                            cache.string());
-                        FILE* f = popen(cmd.c_str(), "r");
-                        if (!f) throw RuntimeError("gmix bench scenes: cannot start " + cmd);
-                        char buf[512];
-                        std::string line;
-                        while (std::fgets(buf, sizeof buf, f)) line += buf;
-                        const int rc = pclose(f);
-                        char c[64], sc[64];
-                        int np = 0;
-                        double pss = 0, loop = 0;
-                        if (rc != 0 || std::sscanf(line.c_str(), "PEER %63s %63s %d %lf %lf", c, sc,
-                                                   &np, &pss, &loop) != 5)
-                            throw RuntimeError(fmt::format(
-                                "gmix bench scenes: peer {} failed on {} ({})", code, name, line));
-                        Measure pm;
-                        pm.pss = pss;
-                        pm.wall = loop;
-                        pm.n = m.n;
+                    if (&vn != &A.variants.front().first) continue;
+                    for (const auto& code : A.peers) {
+                        const Measure pm = run_peer(A, share, cache, code, name, t, m.n);
                         res[{name, "peer:" + code, t}].push_back(pm);
                         fmt::print(
                             "  run {}/{} {:<10} {:<12} {} rank(s):   {:.3e} particle-steps/s "
                             "({:.2f} s)\n",
-                            r + 1, repeat, name, code, t, pss, loop);
+                            r + 1, A.repeat, name, code, t, pm.pss, pm.wall);
                         std::fflush(stdout);
                     }
                 }
         }
+    return res;
+}
+
+void print_table(const ScenesArgs& A, Results& res) {
     fmt::print(
         "\n| scene | variant | threads | particles | steps | wall s | particle-steps/s "
         "median [min-max] | ns/particle-step | ratio | neighbor % | kinematics % | "
         "slots % | assemble % | other % | rebuilds | peak RSS MB | B/particle | B/contact |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (const auto& name : names)
-        for (const auto& [vn, vs] : variants)
-            for (int t : threads) {
+    for (const auto& name : A.names)
+        for (const auto& [vn, vs] : A.variants)
+            for (int t : A.threads) {
                 const auto& ms = res[{name, vn, t}];
                 std::vector<double> p, w;
                 for (const auto& m : ms) {
@@ -298,7 +315,7 @@ int scenes(const std::vector<std::string>& args) {
                 const double pm = median(p);
                 const double base = median([&] {
                     std::vector<double> b;
-                    for (const auto& m : res[{name, variants.front().first, threads.front()}])
+                    for (const auto& m : res[{name, A.variants.front().first, A.threads.front()}])
                         b.push_back(m.pss);
                     return b;
                 }());
@@ -314,26 +331,31 @@ int scenes(const std::vector<std::string>& args) {
                 };
                 const double known = pc(Phase::neighbor) + pc(Phase::contact_kinematics) +
                                      pc(Phase::contact_slots) + pc(Phase::assemble);
-                fmt::print(
-                    "| {} | {} | {} | {} | {} | {:.2f} | {:.3e} [{:.3e}-{:.3e}] | {:.0f} | "
-                    "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {} | {:.0f} | "
-                    "{:.0f} | {:.0f} |\n",
-                    name, vn, t, mm.n, steps, median(w), pm, *std::min_element(p.begin(), p.end()),
-                    *std::max_element(p.begin(), p.end()), 1e9 / pm, pm / base, pc(Phase::neighbor),
-                    pc(Phase::contact_kinematics), pc(Phase::contact_slots), pc(Phase::assemble),
-                    100 - known, mm.s.rebuilds, mm.rss, mm.bytes_particle, mm.bytes_contact);
+                fmt::print("| {} | {} | {} | {} | {} | {:.2f} | {:.3e} [{:.3e}-{:.3e}] | {:.0f} | "
+                           "{:.2f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {} | {:.0f} | "
+                           "{:.0f} | {:.0f} |\n",
+                           name, vn, t, mm.n, A.steps, median(w), pm,
+                           *std::min_element(p.begin(), p.end()),
+                           *std::max_element(p.begin(), p.end()), 1e9 / pm, pm / base,
+                           pc(Phase::neighbor), pc(Phase::contact_kinematics),
+                           pc(Phase::contact_slots), pc(Phase::assemble), 100 - known,
+                           mm.s.rebuilds, mm.rss, mm.bytes_particle, mm.bytes_contact);
             }
     fmt::print("\nratio: median particle-steps/s over that of the first variant on {} thread(s), "
                "same scene, same invocation.\n",
-               threads.front());
-    if (!peers.empty()) {
+               A.threads.front());
+}
+
+void print_peer_table(const ScenesArgs& A, Results& res) {
+    if (!A.peers.empty()) {
         fmt::print("\n| scene | threads/ranks | gmix median | peer | peer median [min-max] | "
                    "gmix / peer |\n|---|---|---|---|---|---|\n");
-        for (const auto& name : names)
-            for (int t : threads)
-                for (const auto& code : peers) {
+        for (const auto& name : A.names)
+            for (int t : A.threads)
+                for (const auto& code : A.peers) {
                     std::vector<double> g, q;
-                    for (const auto& m : res[{name, variants.front().first, t}]) g.push_back(m.pss);
+                    for (const auto& m : res[{name, A.variants.front().first, t}])
+                        g.push_back(m.pss);
                     for (const auto& m : res[{name, "peer:" + code, t}]) q.push_back(m.pss);
                     fmt::print("| {} | {} | {:.3e} | {} | {:.3e} [{:.3e}-{:.3e}] | {:.2f} |\n",
                                name, t, median(g), code, median(q),
@@ -344,6 +366,22 @@ int scenes(const std::vector<std::string>& args) {
             "\nPeers run right after gmix for each scene and thread count, alternating, with "
             "the same start state, dt and step counts (apps/bench/peers/run_peer.sh).\n");
     }
+}
+
+} // namespace
+
+int scenes(const std::vector<std::string>& args) {
+    ScenesArgs A = parse_scenes_args(args);
+    // configs/bench and the A.peers' runner, installed next to bin/ (the build tree links them)
+    const fs::path share = fs::canonical("/proc/self/exe").parent_path() / "../share/gmix/bench";
+    if (!fs::exists(share / "configs"))
+        throw ConfigError(fmt::format("gmix bench scenes: cannot find the benchmark scenes in "
+                                      "'{}' (a broken install: reinstall gmix)",
+                                      share.string()));
+    const fs::path cache = prepare_start_states(A);
+    Results res = measure_all(A, share, cache);
+    print_table(A, res);
+    print_peer_table(A, res);
     return 0;
 }
 

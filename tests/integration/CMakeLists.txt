@@ -120,3 +120,5 @@ set_tests_properties(calibrate_tiny PROPERTIES TIMEOUT 900)
 # the calibration files: every run of their designs and targets passes gmix check (--table-only)
 add_test(NAME calibration_configs_check COMMAND bash -c
   "set -e; for c in scale5_from_scale3 recovery_scale5; do $<TARGET_FILE:gmix_cli> calibrate ${PROJECT_SOURCE_DIR}/configs/calibration/$c.yaml --table-only --out ${PROJECT_BINARY_DIR}/calibration_check/$c > ${PROJECT_BINARY_DIR}/calibration_check_$c.log 2>&1 || { tail -3 ${PROJECT_BINARY_DIR}/calibration_check_$c.log; exit 1; }; grep -q 'what is left to run costs' ${PROJECT_BINARY_DIR}/calibration_check_$c.log; done; echo '2 passed, 0 failed'")
+# the standard "no function over 100 lines" outside tests (scripts/function-lengths)
+add_test(NAME function_lengths COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/function-lengths)

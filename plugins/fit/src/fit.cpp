@@ -132,10 +132,12 @@ Real first_crossing(const std::vector<Real>& t, const std::vector<Real>& y, Real
     return NAN;
 }
 
-MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_in,
-                     const MixingFitOptions& opt) {
-    quiet();
-    MixingFit f;
+namespace {
+/// The finite points of (t, M) in the fit window: from the first M >= fit_start_m to
+/// fit_end_factor x the first threshold crossing.
+void fit_window(const std::vector<Real>& t_in, const std::vector<Real>& m_in,
+                const MixingFitOptions& opt, MixingFit& f, std::vector<Real>& tw,
+                std::vector<Real>& mw) {
     // finite points, then the window
     std::vector<Real> t, m;
     for (std::size_t k = 0; k < std::min(t_in.size(), m_in.size()); ++k) {
@@ -147,7 +149,6 @@ MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_i
         }
     }
     const Real tcross = first_crossing(t, m, opt.threshold);
-    std::vector<Real> tw, mw;
     bool started = !(opt.fit_start_m > -kInf);
     for (std::size_t k = 0; k < t.size(); ++k) {
         if (!started && m[k] >= opt.fit_start_m) started = true;
@@ -162,16 +163,12 @@ MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_i
         f.t_start = tw.front();
         f.t_end = tw.back();
     }
-    if (f.n < 3) {
-        f.status = Status::too_few_points;
-        f.message = "need at least 3 finite points in the window, have " + std::to_string(f.n);
-        return f;
-    }
-    if (std::all_of(mw.begin(), mw.end(), [&](Real x) { return x >= opt.threshold; })) {
-        f.status = Status::plateau_only;
-        f.message = "every point is already at the threshold: no transient to fit";
-        return f;
-    }
+}
+
+/// Start values: ln(1 - M) regressed on t over 0.1 < M < 0.9, else a quarter of the window from
+/// its start when the series rises at all; false (and the status set) when it does not.
+bool start_values(const std::vector<Real>& tw, const std::vector<Real>& mw, MixingFit& f,
+                  double& tm0, double& t00) {
     // start: regress ln(1 - M) on t over 0.1 < M < 0.9: slope -1/tm, intercept t0/tm
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int ns = 0;
@@ -184,7 +181,6 @@ MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_i
             sxy += tw[k] * y;
             ++ns;
         }
-    double tm0 = NAN, t00 = NAN;
     if (ns >= 2) {
         const double den = ns * sxx - sx * sx;
         const double slope = den != 0 ? (ns * sxy - sx * sy) / den : 0;
@@ -210,11 +206,33 @@ MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_i
         if (!(mean_last > mean_first + 0.05)) {
             f.status = Status::not_rising;
             f.message = "the index does not rise (last quarter not above the first)";
-            return f;
+            return false;
         }
         tm0 = std::max(1e-12, 0.25 * (tw.back() - tw.front()));
         t00 = tw.front();
     }
+    return true;
+}
+} // namespace
+
+MixingFit fit_mixing(const std::vector<Real>& t_in, const std::vector<Real>& m_in,
+                     const MixingFitOptions& opt) {
+    quiet();
+    MixingFit f;
+    std::vector<Real> tw, mw;
+    fit_window(t_in, m_in, opt, f, tw, mw);
+    if (f.n < 3) {
+        f.status = Status::too_few_points;
+        f.message = "need at least 3 finite points in the window, have " + std::to_string(f.n);
+        return f;
+    }
+    if (std::all_of(mw.begin(), mw.end(), [&](Real x) { return x >= opt.threshold; })) {
+        f.status = Status::plateau_only;
+        f.message = "every point is already at the threshold: no transient to fit";
+        return f;
+    }
+    double tm0 = NAN, t00 = NAN;
+    if (!start_values(tw, mw, f, tm0, t00)) return f;
     double p[2] = {tm0, t00};
     ceres::Problem::Options popt;
     popt.cost_function_ownership = ceres::TAKE_OWNERSHIP;

@@ -31,6 +31,33 @@ public:
     };
 
     explicit Agitator(Params& p) {
+        parse_rotation(p);
+        Layout L = parse_layout(p);
+        parse_table(p, L);
+        if (p.describing()) return;
+        check_blades(p, L);
+        tip_ = vessel_r_ - clearance_;
+        if (!(tip_ > shaft_r_)) p.fail("tip_clearance leaves no blade between shaft and tip");
+        if (blades_.empty()) {
+            lay_out(p, L);
+        } else {
+            tip_ = 0;
+            for (const auto& b : blades_) tip_ = std::max(tip_, b.r_out);
+        }
+        omega_ = sign_ * rpm_ * 2 * std::numbers::pi / 60;
+        round_edges(p, L.edge);
+        find_gaps();
+    }
+
+private:
+    /// The layout keys (the blade positions when there is no blades: table).
+    struct Layout {
+        Real thick = 0, pair = 0, offset = 0, theta0 = 0, pitch = 0;
+        std::optional<Real> edge, end_gap, gap;
+        std::vector<Real> widths;
+        int per = 2;
+    };
+    void parse_rotation(Params& p) {
         rpm_ = p.get<Real>("rpm", 40.0, ge(0), "rotation speed (revolutions per minute)");
         sign_ = p.get<int>("rotation_sign", 1, Bound{Bound::Kind::range, -1, 1},
                            "+1: counter-clockwise seen from +z");
@@ -41,15 +68,17 @@ public:
                                "start_time");
         length_ = p.get<Real>("length", 0.15, gt(0), "shaft length, from z = 0 (m)");
         shaft_r_ = 0.5 * p.get<Real>("shaft_diameter", 0.02, gt(0), "shaft diameter (m)");
-        const Real vessel_r =
+        vessel_r_ =
             p.get<Real>("vessel_radius", 0.067, gt(0), "vessel inner radius (m), for the tip");
-        vessel_r_ = vessel_r;
         clearance_ =
             p.get<Real>("tip_clearance", 0.014, gt(0),
                         "gap between blade tip and vessel (m); the default is at least twice "
                         "the largest particle diameter of the scale-3 and scale-5 beds");
-        const Real thick = p.get<Real>("blade_thickness", 0.003, gt(0), "blade thickness (m)");
-        const auto edge_opt = p.maybe<Real>(
+    }
+    Layout parse_layout(Params& p) {
+        Layout L;
+        L.thick = p.get<Real>("blade_thickness", 0.003, gt(0), "blade thickness (m)");
+        L.edge = p.maybe<Real>(
             "blade_edge_radius", ge(0),
             "radius of the blades' rounded edges and tips (m); default: blade_thickness / 2 "
             "(fully rounded tip and edges); 0: sharp box");
@@ -62,26 +91,26 @@ public:
         gap_check_ = p.choice("gap_check", "warn", {"warn", "error", "off"},
                               "a gap of the scene inside [d_min, 2 d_max) of the run's particles "
                               "(a pinch band): warning, error, or not checked");
-        const auto end_gap = p.maybe<Real>(
+        L.end_gap = p.maybe<Real>(
             "end_gap", ge(0),
             "axial gap between the end plates and the outer blades (m); default 0.8 mm (below "
             "the smallest particle of the scaled beds) unless blade_gap_axial is given, which "
             "then sets every gap");
-        const auto widths =
+        L.widths =
             p.get<std::vector<Real>>("blade_widths", {0.015, 0.02, 0.02, 0.02, 0.02, 0.02, 0.015},
                                      gt(0), "axial width of each blade position (m)");
-        const auto gap =
-            p.maybe<Real>("blade_gap_axial", ge(0),
-                          "axial gap plate-blade and blade-blade (m); default: equal gaps");
-        const int per = p.get<int>("blades_per_position", 2, gt(0), "blades at each position");
-        const Real pair = p.get<Real>("blade_pair_spacing_deg", 90.0, any(),
-                                      "angle between the blades of one position (deg)");
-        const Real offset = p.get<Real>("blade_position_offset_deg", 180.0, any(),
-                                        "angle step from one position to the next (deg)");
-        const Real theta0 =
-            p.get<Real>("theta0_deg", 0.0, any(), "angle of the first blade at t = 0 (deg)");
-        const Real pitch =
-            p.get<Real>("blade_pitch_deg", 0.0, any(), "blade pitch (only 0 is supported)");
+        L.gap = p.maybe<Real>("blade_gap_axial", ge(0),
+                              "axial gap plate-blade and blade-blade (m); default: equal gaps");
+        L.per = p.get<int>("blades_per_position", 2, gt(0), "blades at each position");
+        L.pair = p.get<Real>("blade_pair_spacing_deg", 90.0, any(),
+                             "angle between the blades of one position (deg)");
+        L.offset = p.get<Real>("blade_position_offset_deg", 180.0, any(),
+                               "angle step from one position to the next (deg)");
+        L.theta0 = p.get<Real>("theta0_deg", 0.0, any(), "angle of the first blade at t = 0 (deg)");
+        L.pitch = p.get<Real>("blade_pitch_deg", 0.0, any(), "blade pitch (only 0 is supported)");
+        return L;
+    }
+    void parse_table(Params& p, const Layout& L) {
         for (Params b : p.list("blades", "explicit blade table instead of the layout keys")) {
             const auto z = b.get<std::vector<Real>>("z", any(), "[z_start, z_end] (m)");
             if (!b.describing() && (z.size() != 2 || !(z[1] > z[0])))
@@ -93,26 +122,27 @@ public:
             }
             bl.angle = kDeg * b.get<Real>("angle_deg", any(), "blade angle at t = 0 (deg)");
             bl.r_in = b.get<Real>("r_in", shaft_r_, ge(0), "inner radius (m)");
-            bl.r_out = b.get<Real>("r_out", vessel_r - clearance_, gt(0), "tip radius (m)");
-            bl.thickness = b.get<Real>("thickness", thick, gt(0), "thickness (m)");
+            bl.r_out = b.get<Real>("r_out", vessel_r_ - clearance_, gt(0), "tip radius (m)");
+            bl.thickness = b.get<Real>("thickness", L.thick, gt(0), "thickness (m)");
             const auto e = b.maybe<Real>("edge_radius", ge(0),
                                          "rounded edges (m); default: blade_edge_radius");
             bl.edge = e ? *e : -1;
             blades_.push_back(bl);
         }
-        if (p.describing()) return;
+    }
+    void check_blades(Params& p, const Layout& L) {
         if (sign_ == 0) p.fail_key("rotation_sign", "expected +1 or -1 (0 would never turn)");
-        if (widths.empty() && blades_.empty())
+        if (L.widths.empty() && blades_.empty())
             p.fail_key("blade_widths", "needs at least one blade position (or a blades: table)");
         for (std::size_t k = 0; k < blades_.size(); ++k) {
             const Blade& b = blades_[k];
             if (!(b.r_out > b.r_in))
                 p.fail(fmt::format("blades[{}]: r_in = {} m is not below r_out = {} m", k, b.r_in,
                                    b.r_out));
-            if (b.r_out > vessel_r)
+            if (b.r_out > vessel_r_)
                 p.fail(fmt::format("blades[{}]: r_out = {} m reaches beyond the vessel radius {} "
                                    "m; keep r_out below vessel_radius",
-                                   k, b.r_out, vessel_r));
+                                   k, b.r_out, vessel_r_));
             if (b.z0 < 0 || b.z1 > length_)
                 p.fail(fmt::format("blades[{}]: z = [{}, {}] m leaves the shaft length [0, {}] m",
                                    k, b.z0, b.z1, length_));
@@ -128,49 +158,46 @@ public:
                                        "angle); move one of them",
                                        k, j));
             }
-        if (pitch != 0)
+        if (L.pitch != 0)
             p.fail_key("blade_pitch_deg", "only flat, zero-pitch blades are implemented; set 0");
-        tip_ = vessel_r - clearance_;
-        if (!(tip_ > shaft_r_)) p.fail("tip_clearance leaves no blade between shaft and tip");
-        if (blades_.empty()) {
-            Real wsum = 0;
-            for (Real w : widths) wsum += w;
-            const Real nw = static_cast<Real>(widths.size());
-            Real ge_ = 0, gi = 0; // end and inner gaps
-            const auto end = end_gap ? end_gap
-                             : gap   ? std::optional<Real>{}
-                                     : std::optional<Real>{8e-4};
-            if (end && gap) {
-                ge_ = *end;
-                gi = *gap;
-            } else if (end) {
-                ge_ = *end;
-                gi = widths.size() > 1 ? (length_ - wsum - 2 * ge_) / (nw - 1) : 0;
-            } else {
-                gi = ge_ = gap ? *gap : (length_ - wsum) / (nw + 1);
-            }
-            if (ge_ < 0 || gi < 0 || wsum + 2 * ge_ + gi * (nw - 1) > length_ * (1 + 1e-12))
-                p.fail(fmt::format("the blades ({} m) and gaps do not fit the length {} m", wsum,
-                                   length_));
-            Real z = ge_;
-            for (std::size_t k = 0; k < widths.size(); ++k) {
-                for (int j = 0; j < per; ++j)
-                    blades_.push_back({z, z + widths[k],
-                                       kDeg * (theta0 + offset * static_cast<Real>(k) + pair * j),
-                                       shaft_r_, tip_, thick, -1});
-                z += widths[k] + gi;
-            }
+    }
+    /// Blade positions along the shaft from the widths and gaps, blades_per_position each.
+    void lay_out(Params& p, const Layout& L) {
+        Real wsum = 0;
+        for (Real w : L.widths) wsum += w;
+        const Real nw = static_cast<Real>(L.widths.size());
+        Real ge_ = 0, gi = 0; // end and inner gaps
+        const auto end = L.end_gap ? L.end_gap
+                         : L.gap   ? std::optional<Real>{}
+                                   : std::optional<Real>{8e-4};
+        if (end && L.gap) {
+            ge_ = *end;
+            gi = *L.gap;
+        } else if (end) {
+            ge_ = *end;
+            gi = L.widths.size() > 1 ? (length_ - wsum - 2 * ge_) / (nw - 1) : 0;
         } else {
-            tip_ = 0;
-            for (const auto& b : blades_) tip_ = std::max(tip_, b.r_out);
+            gi = ge_ = L.gap ? *L.gap : (length_ - wsum) / (nw + 1);
         }
-        omega_ = sign_ * rpm_ * 2 * std::numbers::pi / 60;
+        if (ge_ < 0 || gi < 0 || wsum + 2 * ge_ + gi * (nw - 1) > length_ * (1 + 1e-12))
+            p.fail(fmt::format("the blades ({} m) and gaps do not fit the length {} m", wsum,
+                               length_));
+        Real z = ge_;
+        for (std::size_t k = 0; k < L.widths.size(); ++k) {
+            for (int j = 0; j < L.per; ++j)
+                blades_.push_back({z, z + L.widths[k],
+                                   kDeg * (L.theta0 + L.offset * static_cast<Real>(k) + L.pair * j),
+                                   shaft_r_, tip_, L.thick, -1});
+            z += L.widths[k] + gi;
+        }
+    }
+    void round_edges(Params& p, const std::optional<Real>& edge) {
         for (auto& b : blades_) {
-            if (b.edge < 0) b.edge = edge_opt ? *edge_opt : 0.5 * b.thickness;
+            if (b.edge < 0) b.edge = edge ? *edge : 0.5 * b.thickness;
             const Real lim =
                 0.5 * std::min({b.thickness, b.z1 - b.z0, b.r_out - b.r_in}) * (1 + 1e-12);
             if (b.edge > lim)
-                p.fail_key(edge_opt ? "blade_edge_radius" : "blade_thickness",
+                p.fail_key(edge ? "blade_edge_radius" : "blade_thickness",
                            fmt::format("an edge radius of {} m does not fit a blade of thickness "
                                        "{} m, width {} m and length {} m (at most half the "
                                        "smallest)",
@@ -179,7 +206,9 @@ public:
         }
         if (shaft_edge_ > std::min(shaft_r_, 0.5 * length_))
             p.fail_key("shaft_edge_radius", "at most the shaft radius and half its length");
-        // the gaps of the scene, from the actual blades
+    }
+    /// The gaps of the scene, from the actual blades (the gap report and check).
+    void find_gaps() {
         auto add_gap = [&](const std::string& what, Real w) {
             for (const auto& g : gaps_)
                 if (std::fabs(g.width - w) < 1e-9) return;
@@ -188,7 +217,7 @@ public:
         Real zmin = kInf, zmax = -kInf;
         for (std::size_t k = 0; k < blades_.size(); ++k) {
             const Blade& b = blades_[k];
-            add_gap(fmt::format("tip to shell (blade {})", k), vessel_r - b.r_out);
+            add_gap(fmt::format("tip to shell (blade {})", k), vessel_r_ - b.r_out);
             if (b.r_in > shaft_r_)
                 add_gap(fmt::format("shaft to blade {} root", k), b.r_in - shaft_r_);
             zmin = std::min(zmin, b.z0);
@@ -214,6 +243,7 @@ public:
         }
     }
 
+public:
     /// Angle and rate from time: at rest before start_time, then Omega ramps linearly over
     /// spin_up seconds (theta = Omega tau^2 / (2 T)), then turns at Omega.
     Real angle(Real t) const {

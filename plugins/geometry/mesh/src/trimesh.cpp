@@ -170,7 +170,78 @@ struct Ref {
     std::int32_t tri;
     Aabb box;
 };
+
+/// A piece of a triangle that straddles the plane x[sa] = s: the triangle's part inside the
+/// piece's box, then either side of s, each with the box of its own clipped polygon (padded).
+void cut_piece(const std::vector<Vec3>& v, const std::vector<std::array<std::int32_t, 3>>& t,
+               const Ref& q, int sa, Real s, Real pad, std::vector<Ref>& left,
+               std::vector<Ref>& right) {
+    Poly a{}, b{};
+    for (int c = 0; c < 3; ++c) a[static_cast<std::size_t>(c)] = v[t[q.tri][c]];
+    int m = 3;
+    for (int ax = 0; ax < 3 && m > 0; ++ax) {
+        m = clip(a, m, ax, q.box.hi[ax] + pad, true, b);
+        m = m > 0 ? clip(b, m, ax, q.box.lo[ax] - pad, false, a) : 0;
+    }
+    for (int sideno = 0; sideno < 2; ++sideno) {
+        const int k = m > 0 ? clip(a, m, sa, s, sideno == 0, b) : 0;
+        Ref piece{q.tri, {}};
+        for (int c = 0; c < k; ++c) piece.box.expand(b[static_cast<std::size_t>(c)]);
+        if (k == 0) { // rounding: keep the piece's box, cut at s
+            piece.box = q.box;
+            (sideno == 0 ? piece.box.hi : piece.box.lo)[sa] = s;
+        }
+        piece.box.lo = piece.box.lo.cwiseMax(q.box.lo) - Vec3::Constant(pad);
+        piece.box.hi = piece.box.hi.cwiseMin(q.box.hi) + Vec3::Constant(pad);
+        (sideno == 0 ? left : right).push_back(piece);
+    }
+}
 } // namespace
+
+/// The spatial split of a node: the plane through the middle of its longest axis, the straddling
+/// triangles cut in two (cut_piece). Kept (left, right filled, the budget charged) when it costs
+/// less than the object split, or when the object split's children overlap much (slanted slivers,
+/// fans), within the budget of pieces and the growth limit; else left and right stay empty.
+void spatial_split(const std::vector<Vec3>& v, const std::vector<std::array<std::int32_t, 3>>& t,
+                   const std::vector<Ref>& r, const Aabb& box, const Aabb& ol, const Aabb& orr,
+                   Real cost_object, Real pad, std::size_t& budget, std::vector<Ref>& left,
+                   std::vector<Ref>& right) {
+    constexpr Real kOverlap = 0.1, kGrow = 2.0;
+    const std::size_t n = r.size();
+    const Vec3 ext = box.hi - box.lo;
+    int sa = 0;
+    if (ext[1] > ext[sa]) sa = 1;
+    if (ext[2] > ext[sa]) sa = 2;
+    const Real s = 0.5 * (box.lo[sa] + box.hi[sa]);
+    Aabb sl, sr;
+    for (const Ref& q : r) {
+        if (q.box.hi[sa] <= s) {
+            left.push_back(q);
+        } else if (q.box.lo[sa] >= s) {
+            right.push_back(q);
+        } else {
+            cut_piece(v, t, q, sa, s, pad, left, right);
+        }
+    }
+    for (const Ref& q : left) grow(sl, q.box);
+    for (const Ref& q : right) grow(sr, q.box);
+    const std::size_t extra = left.size() + right.size() - n;
+    const Real cost_spatial = half_area(sl) * static_cast<Real>(left.size()) +
+                              half_area(sr) * static_cast<Real>(right.size());
+    // the object split's children overlap much (slanted slivers, fans)
+    Aabb both;
+    both.lo = ol.lo.cwiseMax(orr.lo);
+    both.hi = ol.hi.cwiseMin(orr.hi);
+    const bool overlapping = both.valid() && half_area(both) > kOverlap * half_area(box);
+    if (!((cost_spatial < cost_object || overlapping) && extra <= budget &&
+          (left.size() < n || right.size() < n) &&
+          static_cast<Real>(left.size() + right.size()) <= kGrow * static_cast<Real>(n))) {
+        left.clear();
+        right.clear();
+    } else {
+        budget -= extra;
+    }
+}
 
 void TriMesh::build_trees() {
     // A tree of boxes over pieces of triangles: a node is split either by the median of the
@@ -183,7 +254,6 @@ void TriMesh::build_trees() {
     // most kMaxRefsPerTriangle pieces per triangle. Boxes are padded so that rounding in the
     // clipping never makes one smaller than its part of the triangle.
     constexpr std::size_t kLeaf = 8, kMaxRefsPerTriangle = 32;
-    constexpr Real kOverlap = 0.1, kGrow = 2.0;
     trees.assign(patches.size(), {});
     tree_tris.assign(patches.size(), {});
     for (std::size_t p = 0; p < patches.size(); ++p) {
@@ -243,63 +313,8 @@ void TriMesh::build_trees() {
                                      half_area(orr) * static_cast<Real>(n - half);
             // spatial split: the middle of the node's longest axis
             std::vector<Ref> left, right;
-            if (budget > 0) {
-                const Vec3 ext = box.hi - box.lo;
-                int sa = 0;
-                if (ext[1] > ext[sa]) sa = 1;
-                if (ext[2] > ext[sa]) sa = 2;
-                const Real s = 0.5 * (box.lo[sa] + box.hi[sa]);
-                Aabb sl, sr;
-                for (const Ref& q : r) {
-                    if (q.box.hi[sa] <= s) {
-                        left.push_back(q);
-                    } else if (q.box.lo[sa] >= s) {
-                        right.push_back(q);
-                    } else {
-                        // the triangle's part inside the piece's box, then either side of s
-                        Poly a{}, b{};
-                        for (int c = 0; c < 3; ++c) a[static_cast<std::size_t>(c)] = v[t[q.tri][c]];
-                        int m = 3;
-                        for (int ax = 0; ax < 3 && m > 0; ++ax) {
-                            m = clip(a, m, ax, q.box.hi[ax] + pad, true, b);
-                            m = m > 0 ? clip(b, m, ax, q.box.lo[ax] - pad, false, a) : 0;
-                        }
-                        for (int sideno = 0; sideno < 2; ++sideno) {
-                            const int k = m > 0 ? clip(a, m, sa, s, sideno == 0, b) : 0;
-                            Ref piece{q.tri, {}};
-                            for (int c = 0; c < k; ++c)
-                                piece.box.expand(b[static_cast<std::size_t>(c)]);
-                            if (k == 0) { // rounding: keep the piece's box, cut at s
-                                piece.box = q.box;
-                                (sideno == 0 ? piece.box.hi : piece.box.lo)[sa] = s;
-                            }
-                            piece.box.lo = piece.box.lo.cwiseMax(q.box.lo) - Vec3::Constant(pad);
-                            piece.box.hi = piece.box.hi.cwiseMin(q.box.hi) + Vec3::Constant(pad);
-                            (sideno == 0 ? left : right).push_back(piece);
-                        }
-                    }
-                }
-                for (const Ref& q : left) grow(sl, q.box);
-                for (const Ref& q : right) grow(sr, q.box);
-                const std::size_t extra = left.size() + right.size() - n;
-                const Real cost_spatial = half_area(sl) * static_cast<Real>(left.size()) +
-                                          half_area(sr) * static_cast<Real>(right.size());
-                // the object split's children overlap much (slanted slivers, fans)
-                Aabb both;
-                both.lo = ol.lo.cwiseMax(orr.lo);
-                both.hi = ol.hi.cwiseMin(orr.hi);
-                const bool overlapping =
-                    both.valid() && half_area(both) > kOverlap * half_area(box);
-                if (!((cost_spatial < cost_object || overlapping) && extra <= budget &&
-                      (left.size() < n || right.size() < n) &&
-                      static_cast<Real>(left.size() + right.size()) <=
-                          kGrow * static_cast<Real>(n))) {
-                    left.clear();
-                    right.clear();
-                } else {
-                    budget -= extra;
-                }
-            }
+            if (budget > 0)
+                spatial_split(v, t, r, box, ol, orr, cost_object, pad, budget, left, right);
             if (left.empty() && right.empty()) {
                 left.assign(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(half));
                 right.assign(r.begin() + static_cast<std::ptrdiff_t>(half), r.end());

@@ -417,6 +417,15 @@ private:
         if (file_id_ < 0)
             throw RuntimeError(
                 fmt::format("{}: cannot create '{}' (is the folder writable?)", where_, tmp_));
+        write_h5md_header();
+        open_particle_group();
+        write_masses_and_parameters();
+        open_field_series();
+        geo_.clear();
+        if (geometry_) open_geometry_series(view);
+    }
+    /// /h5md: version 1.1, creator and author.
+    void write_h5md_header() {
         hid_t h5md = H5Gcreate2(file_id_, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         const int version[2] = {1, 1};
         {
@@ -435,6 +444,9 @@ private:
         str_attr(author, "name", "gmix h5md_writer");
         H5Gclose(author);
         H5Gclose(h5md);
+    }
+    /// /particles/<group> with its box and units.
+    void open_particle_group() {
         hid_t parts = H5Gcreate2(file_id_, "/particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         pgroup_ = H5Gcreate2(parts, group_.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         H5Gclose(parts);
@@ -453,6 +465,10 @@ private:
                  "position m, velocity m/s, angular_velocity rad/s, force N, "
                  "radius m, time s");
         str_attr(pgroup_, "subset", subset_ == "all" ? "all" : fmt::format("d > {} m", d_large_));
+    }
+    /// The time-independent mass of each row (NaN until the particle exists) and the run's
+    /// parameters for offline analysis (gmix analyze).
+    void write_masses_and_parameters() {
         {
             // time-independent: the mass of each row (NaN until the particle exists)
             hsize_t d[1] = {rows_};
@@ -481,6 +497,9 @@ private:
             H5Sclose(sd);
             H5Gclose(par);
         }
+    }
+    /// One step/time/value series per field.
+    void open_field_series() {
         for (const auto& f : fields_) {
             Series se = describe(f);
             se.group = H5Gcreate2(pgroup_, f.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -505,8 +524,9 @@ private:
             series_.emplace_back(f, se);
             layout_.emplace_back(f, se.cols);
         }
-        geo_.clear();
-        if (!geometry_) return;
+    }
+    /// The surface triangles of each geometry that has a mesh, and their vertices per frame.
+    void open_geometry_series(const SceneView& view) {
         const auto& G = view.geometries();
         for (std::size_t k = 0; k < G.size(); ++k) {
             mesh_.clear();

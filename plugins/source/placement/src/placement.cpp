@@ -118,6 +118,14 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
     : placement_(std::move(placement)) {
     p.set_component("particles"); // messages name the list entry, as for every particle group
     p_ = p;
+    parse_amount(p);
+    if (placement_ != "file") parse_radius(p); // a data file gives each particle's diameter
+    parse_region_and_velocity(p);
+    parse_insert(p);
+}
+
+/// How many: explicit positions, a data file, or one of count, mass and solid_volume.
+void PlacementSource::parse_amount(Params& p) {
     if (placement_ == "explicit") {
         positions_ = p.get<std::vector<Vec3>>("positions", any(), "centres (m), one per particle");
         velocities_ =
@@ -156,75 +164,80 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
         if (mass_) amount_ = fmt::format("mass {:.4g} kg", *mass_);
         if (solid_volume_) amount_ = fmt::format("solid_volume {:.4g} m^3", *solid_volume_);
     }
-    // radius: a number, {uniform: [r_min, r_max]}, {psd: {...}} or {classes: {...}}
-    if (placement_ != "file") {
-        if (!p.has("radius") && !p.describing())
-            p.fail("missing required key 'radius' (m: a number, {uniform: [min, max]}, {psd: ...} "
-                   "or {classes: ...})");
-        Params rp = p.child(
-            "radius", "m: a number, {uniform: [r_min, r_max]}, {psd: {...}}, {classes: {...}}");
-        const bool all = p.describing(); // describe: every form's keys
-        if (!all && rp.has("uniform") + rp.has("psd") + rp.has("classes") > 1)
-            rp.fail("radius: give one of uniform, psd or classes");
-        if (rp.is_scalar() && !all) {
-            size_ = Size::fixed;
-            r_fixed_ = p.get<Real>("radius", gt(0), "radius (m)");
-            r_min_bound_ = r_fixed_;
-        }
-        if (all || rp.has("uniform")) {
-            size_ = Size::uniform;
-            const std::vector<Real> u = rp.get<std::vector<Real>>(
-                "uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
-            if (!all && (u.size() != 2 || u[0] > u[1]))
-                rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
-            if (u.size() == 2) {
-                u_lo_ = u[0];
-                u_hi_ = u[1];
-                r_min_bound_ = u_lo_;
-            }
-        }
-        if (all || rp.has("psd")) {
-            size_ = Size::distribution;
-            Params q = rp.child("psd", "cumulative volume table");
-            const auto d = q.get<std::vector<Real>>("d", gt(0), "diameters (m), ascending");
-            const auto q3 =
-                q.get<std::vector<Real>>("Q3", in_range(0, 1), "cumulative volume fractions");
-            const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
-            const std::string lt = q.choice("lower_tail", "linear", {"linear", "clip"},
-                                            "below d_1: linear to 2 d_1 - d_2, or none");
-            const std::string ut =
-                q.choice("upper_tail", "point_mass", {"point_mass", "linear"},
-                         "above d_n: a point mass at d_n, or linear to 2 d_n - d_(n-1)");
-            const std::string cv = q.choice("conversion", "exact", {"exact", "mercury_approx"},
-                                            "volume -> number conversion");
-            if (!q.describing()) try {
-                    psd_ = Psd::from_table(d, q3, s, lt, ut, cv);
-                } catch (const ConfigError& e) {
-                    q.fail(e.what());
-                }
-        }
-        if (all || rp.has("classes")) {
-            size_ = Size::distribution;
-            Params q = rp.child("classes", "discrete diameters");
-            const auto d = q.get<std::vector<Real>>("diameter", gt(0), "class diameters (m)");
-            const auto v =
-                q.get<std::vector<Real>>("volume_fraction", ge(0), "volume fraction of each class");
-            const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
-            if (!q.describing()) try {
-                    psd_ = Psd::from_classes(d, v, s);
-                } catch (const ConfigError& e) {
-                    q.fail(e.what());
-                }
-        }
-        if (!all && !rp.is_scalar() && !rp.has("uniform") && !rp.has("psd") && !rp.has("classes")) {
-            rp.fail("radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
-                    "{classes: {diameter, volume_fraction}}");
-        }
-        if (psd_) r_min_bound_ = 0.5 * psd_->d_min();
-        if (size_ == Size::uniform && !count_ && !p.describing())
-            p.fail("mass or solid_volume needs a size distribution; with a fixed radius give "
-                   "count");
+}
+
+/// radius: a number, {uniform: [r_min, r_max]}, {psd: {...}} or {classes: {...}}.
+void PlacementSource::parse_radius(Params& p) {
+    if (!p.has("radius") && !p.describing())
+        p.fail("missing required key 'radius' (m: a number, {uniform: [min, max]}, {psd: ...} "
+               "or {classes: ...})");
+    Params rp =
+        p.child("radius", "m: a number, {uniform: [r_min, r_max]}, {psd: {...}}, {classes: {...}}");
+    const bool all = p.describing(); // describe: every form's keys
+    if (!all && rp.has("uniform") + rp.has("psd") + rp.has("classes") > 1)
+        rp.fail("radius: give one of uniform, psd or classes");
+    if (rp.is_scalar() && !all) {
+        size_ = Size::fixed;
+        r_fixed_ = p.get<Real>("radius", gt(0), "radius (m)");
+        r_min_bound_ = r_fixed_;
     }
+    if (all || rp.has("uniform")) {
+        size_ = Size::uniform;
+        const std::vector<Real> u =
+            rp.get<std::vector<Real>>("uniform", gt(0), "[r_min, r_max] (m), uniform in radius");
+        if (!all && (u.size() != 2 || u[0] > u[1]))
+            rp.fail_key("uniform", "expected [r_min, r_max] with 0 < r_min <= r_max (m)");
+        if (u.size() == 2) {
+            u_lo_ = u[0];
+            u_hi_ = u[1];
+            r_min_bound_ = u_lo_;
+        }
+    }
+    if (all || rp.has("psd")) {
+        size_ = Size::distribution;
+        Params q = rp.child("psd", "cumulative volume table");
+        const auto d = q.get<std::vector<Real>>("d", gt(0), "diameters (m), ascending");
+        const auto q3 =
+            q.get<std::vector<Real>>("Q3", in_range(0, 1), "cumulative volume fractions");
+        const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+        const std::string lt = q.choice("lower_tail", "linear", {"linear", "clip"},
+                                        "below d_1: linear to 2 d_1 - d_2, or none");
+        const std::string ut =
+            q.choice("upper_tail", "point_mass", {"point_mass", "linear"},
+                     "above d_n: a point mass at d_n, or linear to 2 d_n - d_(n-1)");
+        const std::string cv = q.choice("conversion", "exact", {"exact", "mercury_approx"},
+                                        "volume -> number conversion");
+        if (!q.describing()) try {
+                psd_ = Psd::from_table(d, q3, s, lt, ut, cv);
+            } catch (const ConfigError& e) {
+                q.fail(e.what());
+            }
+    }
+    if (all || rp.has("classes")) {
+        size_ = Size::distribution;
+        Params q = rp.child("classes", "discrete diameters");
+        const auto d = q.get<std::vector<Real>>("diameter", gt(0), "class diameters (m)");
+        const auto v =
+            q.get<std::vector<Real>>("volume_fraction", ge(0), "volume fraction of each class");
+        const Real s = q.get<Real>("size_scale", 1.0, gt(0), "factor on every diameter");
+        if (!q.describing()) try {
+                psd_ = Psd::from_classes(d, v, s);
+            } catch (const ConfigError& e) {
+                q.fail(e.what());
+            }
+    }
+    if (!all && !rp.is_scalar() && !rp.has("uniform") && !rp.has("psd") && !rp.has("classes")) {
+        rp.fail("radius: give a number (m), {uniform: [r_min, r_max]}, {psd: {d, Q3, ...}} or "
+                "{classes: {diameter, volume_fraction}}");
+    }
+    if (psd_) r_min_bound_ = 0.5 * psd_->d_min();
+    if (size_ == Size::uniform && !count_ && !p.describing())
+        p.fail("mass or solid_volume needs a size distribution; with a fixed radius give "
+               "count");
+}
+
+/// The region to fill (random, lattice), the initial velocities and the placement's tries.
+void PlacementSource::parse_region_and_velocity(Params& p) {
     if (placement_ != "explicit" && placement_ != "file") {
         Params reg = p.child("region", "box to fill (random, lattice)");
         lo_ = reg.get<Vec3>("min", any(), "lower corner (m)");
@@ -244,6 +257,10 @@ PlacementSource::PlacementSource(Params& p, std::string placement)
                                     "random placement: tries per particle before giving up");
     spacing_ =
         p.get<Real>("spacing", 0.0, ge(0), "lattice spacing (m); 0: 2.02 x the largest radius");
+}
+
+/// insert: batches during the run (placement: random).
+void PlacementSource::parse_insert(Params& p) {
     if (p.has("insert") || (p.describing() && placement_ == "random")) {
         Params q = p.child("insert", "insert during the run, in batches (placement: random)");
         dynamic_ = !p.describing();

@@ -27,6 +27,10 @@ public:
     void load_state(const StateReader& r) override;
 
 private:
+    void parse_amount(Params& p);
+    void parse_radius(Params& p);
+    void parse_region_and_velocity(Params& p);
+    void parse_insert(Params& p);
     enum class Size { given, fixed, uniform, distribution };
     void plan_sizes(const SourceContext& ctx);
     void plan_insertion();
