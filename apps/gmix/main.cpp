@@ -87,7 +87,7 @@ struct Cli {
     std::string out;
     int threads = 0;
     bool markdown = false;
-    std::string restart, analysis, write_config, reader = "h5md";
+    std::string restart, analysis, write_config, check_json, reader = "h5md";
     double until = INFINITY;
     bool restart_force = false;
     std::int64_t stop_at = -1;
@@ -165,6 +165,29 @@ struct CommandLine {
                 ->check(threads_check());
     }
 
+    /// gmix check: validate, run nothing; optionally the runnable config and a JSON summary.
+    void add_check() {
+        auto* check = app.add_subcommand(
+            "check", "validate everything (plugins, keys, placement, gaps, time step), run "
+                     "nothing");
+        check->add_option("config", cli.config, "the scene (YAML)")
+            ->required()
+            ->type_name("CONFIG");
+        common(check, true, true, true);
+        check
+            ->add_option("--write-config", cli.write_config,
+                         "write CONFIG with the overrides applied (untouched when it already "
+                         "holds the same text)")
+            ->type_name("FILE")
+            ->check(non_empty("--write-config"));
+        check
+            ->add_option("--json", cli.check_json,
+                         "write what the check found as JSON (particles, steps, dt, memory "
+                         "estimate): what the study workflow reads")
+            ->type_name("FILE")
+            ->check(non_empty("--json"));
+    }
+
     CommandLine() {
         app.require_subcommand(1);
         app.set_version_flag("--version", std::string("gmix ") + GMIX_VERSION_STRING + " (" +
@@ -189,19 +212,7 @@ struct CommandLine {
                 }
                 return "";
             }));
-        auto* check = app.add_subcommand(
-            "check", "validate everything (plugins, keys, placement, gaps, time step), run "
-                     "nothing");
-        check->add_option("config", cli.config, "the scene (YAML)")
-            ->required()
-            ->type_name("CONFIG");
-        common(check, true, true, true);
-        check
-            ->add_option("--write-config", cli.write_config,
-                         "write CONFIG with the overrides applied (untouched when it already "
-                         "holds the same text)")
-            ->type_name("FILE")
-            ->check(non_empty("--write-config"));
+        add_check();
         auto* analyze = app.add_subcommand(
             "analyze", "run the observers of --config on the frames of a trajectory written by "
                        "h5md_writer; results.h5 as a run would write them");
@@ -423,7 +434,7 @@ int cmd_describe(const Cli& cli) {
 
 /// Write text to path unless the file already holds exactly that text (its time stamp then
 /// stays, so workflow engines do not rerun what depends on it); atomic via a temporary file.
-void write_config(const std::string& path, const std::string& text) {
+void write_file(const char* option, const std::string& path, const std::string& text) {
     {
         std::ifstream in(path, std::ios::binary);
         if (in) {
@@ -435,8 +446,7 @@ void write_config(const std::string& path, const std::string& text) {
     const fs::path p(path);
     std::error_code ec;
     if (fs::is_directory(p, ec))
-        throw ConfigError(
-            fmt::format("--write-config {}: this is a folder; give a file name", path));
+        throw ConfigError(fmt::format("{} {}: this is a folder; give a file name", option, path));
     if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
     const std::string tmp = path + ".tmp";
     {
@@ -444,14 +454,14 @@ void write_config(const std::string& path, const std::string& text) {
         out << text;
         out.close();
         if (!out)
-            throw ConfigError(fmt::format("--write-config {}: cannot write '{}' ({})", path, tmp,
+            throw ConfigError(fmt::format("{} {}: cannot write '{}' ({})", option, path, tmp,
                                           std::strerror(errno)));
     }
     fs::rename(tmp, p, ec);
     if (ec) {
         std::error_code ignored;
         fs::remove(tmp, ignored);
-        throw ConfigError(fmt::format("--write-config {}: cannot rename '{}' into place ({})", path,
+        throw ConfigError(fmt::format("{} {}: cannot rename '{}' into place ({})", option, path,
                                       tmp, ec.message()));
     }
 }
@@ -498,6 +508,28 @@ BuildOptions run_options(const Cli& cli, bool check_only) {
     return opt;
 }
 
+/// A JSON string literal.
+std::string json_string(const std::string& v) {
+    std::string o = "\"";
+    for (char c : v) {
+        if (c == '"' || c == '\\') o += '\\';
+        if (static_cast<unsigned char>(c) < 0x20)
+            o += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+        else
+            o += c;
+    }
+    return o + "\"";
+}
+
+/// What gmix check --json writes: the numbers a workflow needs to plan a run.
+std::string check_json(const Cli& cli, const Scene& scene) {
+    return fmt::format("{{\n \"config\": {},\n \"name\": {},\n \"particles\": {},\n "
+                       "\"steps\": {},\n \"dt\": {:.17g},\n \"memory_mb\": {:.6g}\n}}\n",
+                       json_string(cli.config), json_string(scene.name()),
+                       scene.planned_particles(), scene.total_steps(), scene.dt(),
+                       scene.memory_estimate_mb());
+}
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
@@ -527,7 +559,9 @@ int cmd_run(const Cli& cli, bool check_only) {
     if (check_only) {
         fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
                    scene->planned_particles(), scene->total_steps(), scene->dt());
-        if (!cli.write_config.empty()) write_config(cli.write_config, root.config_yaml());
+        if (!cli.write_config.empty())
+            write_file("--write-config", cli.write_config, root.config_yaml());
+        if (!cli.check_json.empty()) write_file("--json", cli.check_json, check_json(cli, *scene));
         return 0;
     }
     const RunSummary s = scene->run();

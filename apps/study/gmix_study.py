@@ -407,22 +407,24 @@ def check_case(gmix, study_dir, out, c, S):
         raise StudyError(f"case {c['id']}: base config '{base}' does not exist (base: "
                          f"{S['base']!r} in the study file)")
     cfg = os.path.join(out, "cases", c["id"], "config.yaml")
-    cmd = [gmix, "check", base, "--write-config", cfg]
+    found = os.path.join(out, "cases", c["id"], "check.json")   # what gmix check found
+    cmd = [gmix, "check", base, "--write-config", cfg, "--json", found]
     for k, v in c["set"] + [("name", f"{S['study']}_{c['id']}")]:
         cmd += ["--set", f"{k}={fmt_value(v)}"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         last = (r.stderr.strip().splitlines() or ["(no message)"])[-1]
         raise StudyError(f"case {c['id']}: {last.replace('gmix: error: ', '')}")
-    m = re.search(r"is valid \((\d+) particles, (\d+) steps of ([0-9.eE+-]+) s\)", r.stdout)
-    if not m:
-        raise StudyError(f"case {c['id']}: unexpected output of gmix check")
-    mem = re.search(r"memory estimate: .*= ([0-9.]+) MB", r.stdout)
+    try:
+        J = json.load(open(found))
+    except (OSError, ValueError) as e:
+        raise StudyError(f"case {c['id']}: gmix check wrote no readable {found} ({e}): is "
+                         f"{gmix} older than this study tool?")
     c["config"] = os.path.relpath(cfg, out)
-    c["particles"] = int(m.group(1))
-    c["steps"] = int(m.group(2))
-    c["dt"] = float(m.group(3))
-    c["memory_mb"] = float(mem.group(1)) if mem else 50.0
+    c["particles"] = int(J["particles"])
+    c["steps"] = int(J["steps"])
+    c["dt"] = float(J["dt"])
+    c["memory_mb"] = float(J["memory_mb"])
     c["particle_steps"] = c["particles"] * c["steps"]
     return c
 
@@ -651,6 +653,18 @@ def keep_files(st, case_dir, names):
 
 # ---- run one case (Snakemake's run rule) ------------------------------------------------------
 
+def steps_run(d):
+    """The steps this segment ran, from the run's own files: results.h5 (/run steps, the
+    segment's own count) after a finished run, else None."""
+    import h5py
+    res = os.path.join(d, "results.h5")
+    try:
+        with h5py.File(res, "r") as f:
+            return int(f["run"].attrs["steps"])
+    except (OSError, KeyError):
+        return None
+
+
 def cmd_run_case(argv):
     ap = argparse.ArgumentParser(prog="gmix_study.py run-case")
     ap.add_argument("--gmix", required=True)
@@ -706,10 +720,8 @@ def cmd_run_case(argv):
         segs = []
         restart = False
         rc, wall, text = run(False)
-    steps = re.search(r"steps\s+(\d+) \(dt", text)
     segs.append({"started": started["at"], "wall_seconds": wall, "cpu_seconds": started["cpu"],
-                 "restart": restart, "exit": rc,
-                 "steps": int(steps.group(1)) if steps else None})
+                 "restart": restart, "exit": rc, "steps": steps_run(d)})
     with open(seglog + ".tmp", "w") as f:
         json.dump(segs, f, indent=1)
     os.replace(seglog + ".tmp", seglog)

@@ -109,6 +109,9 @@ std::int64_t Scene::total_steps() const {
 std::size_t Scene::planned_particles() const {
     return std::max(impl_->planned_r.size(), particles().size());
 }
+double Scene::memory_estimate_mb() const {
+    return impl_->memory_estimate_mb();
+}
 Vec3 Scene::gravity() const {
     return impl_->g;
 }

@@ -617,6 +617,19 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     return std::unique_ptr<Scene>(new Scene(std::move(m)));
 }
 
+std::size_t Scene::Impl::candidate_bytes() const {
+    return pp.bytes_per_contact() + 15 * 8; // store row + batch columns
+}
+
+double Scene::Impl::memory_estimate_mb() const {
+    const std::size_t np = std::max(P.size(), planned_r.size());
+    std::size_t per_particle = 0;
+    for (const auto& [nm, b] : P.column_bytes()) per_particle += b;
+    return (static_cast<double>(np * per_particle) +
+            12.0 * static_cast<double>(np) * static_cast<double>(candidate_bytes())) /
+           1e6;
+}
+
 void Scene::Impl::build_report() {
     std::string r;
     r += fmt::format("composition report for '{}'\n", name);
@@ -637,11 +650,10 @@ void Scene::Impl::build_report() {
     r += fmt::format("  fields (bytes/particle):{} = {}\n", cols, tot);
     {
         const std::size_t np = std::max(P.size(), planned_r.size());
-        const std::size_t bc = pp.bytes_per_contact() + 15 * 8; // store row + batch columns
         r += fmt::format(
             "  memory estimate: {} particles x {} B + ~{} contact candidates x {} B = {:.1f} MB "
             "(assumes ~12 candidates per particle)\n",
-            np, tot, 12 * np, bc, (np * tot + 12.0 * np * bc) / 1e6);
+            np, tot, 12 * np, candidate_bytes(), memory_estimate_mb());
     }
     r += fmt::format("  rotation: {}\n", P.has_rotation() ? "yes (omega, torque, inertia)" : "no");
     std::string hs;

@@ -202,6 +202,8 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     }
     void body_forces();
     void check_finite() const;
+    std::size_t candidate_bytes() const;
+    double memory_estimate_mb() const;
     void build_report();
     void write_results(const RunSummary& s);
 };

@@ -145,6 +145,9 @@ public:
     std::int64_t total_steps() const;
     /// Particles of the run once every insertion is done (those present plus those planned).
     std::size_t planned_particles() const;
+    /// Memory the run will need (MB): the planned particles' columns plus about 12 contact
+    /// candidates per particle (store row and batch columns), as the composition report says.
+    double memory_estimate_mb() const;
     Vec3 gravity() const;
     /// Elastic energy stored in all contacts (J), from the contact models.
     Real contact_potential_energy() const;
