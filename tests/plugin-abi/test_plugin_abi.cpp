@@ -134,8 +134,8 @@ TEST_CASE("unknown model lists the valid names and the expected file") {
     const auto e = scene_error("enrgy", {});
     CHECK(e.find("unknown observer model 'enrgy' in observers[0] at <test>:6:5; did you mean "
                  "'energy'?; valid observer models: cg_angular_velocity, cycle_dispersion, "
-                 "cycle_time, diffusion_model, einstein_dispersion, energy, h5md_writer, lacey, "
-                 "packing_fraction, power_draw, progress") == 0);
+                 "cycle_time, diffusion_model, drum_angle, einstein_dispersion, energy, "
+                 "h5md_writer, heap_angle, lacey, packing_fraction, power_draw, progress") == 0);
     CHECK(e.find("libgmix_enrgy.so") != std::string::npos);
 }
 
