@@ -23,12 +23,32 @@ CHI2_68 = {1: 1.0, 2: 2.2789, 3: 3.5267}   # chi^2 quantiles of the 68.27 % regi
 CHI2_95 = {1: 4.0, 2: 6.1801, 3: 8.0249}   # and of the 95.45 % region (2 sigma)
 
 
-def to_unit(x, lo, hi):
-    return 2 * (np.asarray(x, float) - lo) / (hi - lo) - 1
+def _axes(lo, hi, log):
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    log = np.zeros(lo.shape, bool) if log is None else np.asarray(log, bool)
+    return np.where(log, np.log(np.where(log, lo, 1)), lo), \
+        np.where(log, np.log(np.where(log, hi, 1)), hi), log
 
 
-def from_unit(u, lo, hi):
-    return lo + (np.asarray(u, float) + 1) * (hi - lo) / 2
+def to_unit(x, lo, hi, log=None):
+    """u in [-1, 1] over [lo, hi]; with log (per parameter) over [ln lo, ln hi]: a response that
+    bends with the parameter's magnitude (friction that saturates) is nearer a quadratic in
+    ln x."""
+    a, b, log = _axes(lo, hi, log)
+    x = np.asarray(x, float)
+    return 2 * (np.where(log, np.log(np.where(log, x, 1)), x) - a) / (b - a) - 1
+
+
+def from_unit(u, lo, hi, log=None):
+    a, b, log = _axes(lo, hi, log)
+    v = a + (np.asarray(u, float) + 1) * (b - a) / 2
+    return np.where(log, np.exp(v), v)
+
+
+def dx_du(u, lo, hi, log=None):
+    """dx/du per parameter at u (the diagonal that maps a covariance in u to x)."""
+    a, b, log = _axes(lo, hi, log)
+    return np.where(log, from_unit(u, lo, hi, log), 1.0) * (b - a) / 2
 
 
 def grid_design(levels):

@@ -90,7 +90,12 @@ def load(path):
         need(isinstance(r, list) and len(r) == 2, f"{w}.range: give [low, high]")
         lo, hi = number(r[0], f"{w}.range"), number(r[1], f"{w}.range")
         need(lo < hi, f"{w}.range: low {lo:g} must be below high {hi:g}")
-        params.append({"name": pn, "key": spec["key"], "lo": lo, "hi": hi})
+        scale = spec.get("scale", "linear")
+        need(scale in ("linear", "log"), f"{w}.scale: give linear or log (got {scale!r})")
+        need(scale == "linear" or lo > 0, f"{w}.scale: log needs a range above 0")
+        for k in spec:
+            need(k in ("key", "range", "scale"), f"{w}: unknown key '{k}' (key, range, scale)")
+        params.append({"name": pn, "key": spec["key"], "lo": lo, "hi": hi, "log": scale == "log"})
     T = C.get("tests")
     need(isinstance(T, dict) and T, f"{path}: 'tests' must map names to {{config, answer}}")
     tests = []
@@ -176,7 +181,7 @@ def fmt_value(x):
 def design_points(C):
     pts = []
     for u in C["units"]:
-        pts.append({p["name"]: fmt_value(cm.from_unit(uk, p["lo"], p["hi"]))
+        pts.append({p["name"]: fmt_value(float(cm.from_unit(uk, p["lo"], p["hi"], p["log"])))
                     for p, uk in zip(C["params"], u)})
     return pts
 
@@ -274,13 +279,14 @@ def calibrate(C, design_rows, targets):
     names = [p["name"] for p in C["params"]]
     lo = np.array([p["lo"] for p in C["params"]])
     hi = np.array([p["hi"] for p in C["params"]])
+    lg = np.array([p["log"] for p in C["params"]])
     surfaces = []
     for t in C["tests"]:
         rows = design_rows[t["name"]]
         x = np.array([[fnum(r[f"axis:{n}"]) for n in names] for r in rows])
         y = np.array([fnum(r[t["answer"]]) for r in rows])
         try:
-            surfaces.append(cm.Surface(cm.to_unit(x, lo, hi), y, C["surface"]))
+            surfaces.append(cm.Surface(cm.to_unit(x, lo, hi, lg), y, C["surface"]))
         except ValueError as e:
             raise CalibrationError(f"test {t['name']}: {e}")
     yt = np.array([targets[t["name"]]["value"] for t in C["tests"]])
@@ -288,14 +294,14 @@ def calibrate(C, design_rows, targets):
     sols = cm.solve(surfaces, yt, st)
     u = sols[0][0]
     cov_u, sv = cm.covariance(surfaces, st, u)
-    D = np.diag((hi - lo) / 2)
+    D = np.diag(cm.dx_du(u, lo, hi, lg))
     cov = D @ cov_u @ D
-    x = cm.from_unit(u, lo, hi)
+    x = cm.from_unit(u, lo, hi, lg)
     warn = cm.diagnose(len(C["tests"]), names, sols, cov_u, sv, surfaces=surfaces,
                        tests=[t["name"] for t in C["tests"]])
     return {"surfaces": surfaces, "x": x, "cov": cov, "u": u, "chi2": sols[0][1],
-            "solutions": [(cm.from_unit(v, lo, hi), c) for v, c in sols], "warnings": warn,
-            "lo": lo, "hi": hi, "targets": yt, "sigmas": st}
+            "solutions": [(cm.from_unit(v, lo, hi, lg), c) for v, c in sols], "warnings": warn,
+            "lo": lo, "hi": hi, "log": lg, "targets": yt, "sigmas": st}
 
 
 def write_outputs(C, out, design_rows, targets, R, recovery):
@@ -311,7 +317,9 @@ def write_outputs(C, out, design_rows, targets, R, recovery):
                            [r.get("axis:seed", ""), t["answer"], r[t["answer"]]])
     surf = {}
     for t, s in zip(C["tests"], R["surfaces"]):
-        surf[t["name"]] = {"kind": s.kind, "units": "u = 2 (x - lo) / (hi - lo) - 1 per parameter",
+        surf[t["name"]] = {"kind": s.kind, "units": "u = 2 (x - lo) / (hi - lo) - 1 per parameter "
+                           "(x, lo, hi their logarithms for a parameter with scale: log)",
+                           "log": [bool(p["log"]) for p in C["params"]],
                            "beta": s.beta.tolist(), "cov": s.cov.tolist(), "runs": s.n,
                            "dof": s.dof, "residual_sd": math.sqrt(s.s2), "R2": s.r2,
                            "replicate_sd": math.sqrt(s.pure_error[0])
@@ -358,7 +366,7 @@ def figures(C, out, design_rows, R, truth):
     lo, hi = R["lo"], R["hi"]
     g = np.linspace(-1, 1, 81)
     U = np.array([[a, b] for b in g for a in g])
-    X1, X2 = [cm.from_unit(g, lo[k], hi[k]) for k in range(2)]
+    X1, X2 = [cm.from_unit(g, lo[k], hi[k], R["log"][k]) for k in range(2)]
     drawn = []
     for t, s, yt, st in zip(C["tests"], R["surfaces"], R["targets"], R["sigmas"]):
         Z = s(U).reshape(len(g), len(g))
@@ -381,6 +389,10 @@ def figures(C, out, design_rows, R, truth):
             ax.plot(truth[names[0]], truth[names[1]], "wx", ms=12, mew=3, label="truth")
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
+        if R["log"][0]:
+            ax.set_xscale("log")
+        if R["log"][1]:
+            ax.set_yscale("log")
         ax.set_xlabel(f"{names[0]} ({C['params'][0]['key']})")
         ax.set_ylabel(f"{names[1]} ({C['params'][1]['key']})")
         ax.set_title(f"{t['name']}: target {yt:.3g} +- {st:.2g} (white)")

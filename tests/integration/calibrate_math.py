@@ -113,5 +113,17 @@ for k in range(2):
     check(sorted(rows) == list(range(7)), f"column {k} of the Latin hypercube: {rows}")
 check(np.array_equal(L, cm.space_filling_design(7, 2, seed=2)), "reproducible from its seed")
 
+# 6. a log coordinate: y = 10 + 8 ln(x) is a line in u over [ln lo, ln hi], and u <-> x round-trip
+lo_, hi_ = np.array([0.05]), np.array([0.6])
+xs = np.array([[0.05], [0.1], [0.2], [0.35], [0.6]])
+ul = cm.to_unit(xs, lo_, hi_, [True])
+sl = cm.Surface(ul, 10 + 8 * np.log(xs[:, 0]), "linear")
+check(sl.s2 < 1e-20, f"a log response is exact on a log coordinate: s2 {sl.s2}")
+check(np.allclose(cm.from_unit(ul, lo_, hi_, [True]), xs), "log coordinate round-trip")
+h = 1e-7
+num = (cm.from_unit(0.3 + h, lo_, hi_, [True]) - cm.from_unit(0.3 - h, lo_, hi_, [True])) / (2 * h)
+check(np.allclose(cm.dx_du(0.3, lo_, hi_, [True]), num, rtol=1e-6), "dx/du on a log coordinate")
+check(np.allclose(cm.to_unit(xs, lo_, hi_), 2 * (xs - 0.05) / 0.55 - 1), "linear coordinate")
+
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)

@@ -6,7 +6,7 @@ build=$1; src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
-for p in bin/gmix bin/gmix-bench share/gmix/python/gmix/__init__.py share/gmix/bench/configs/hsbr.yaml share/gmix/bench/peers/run_peer.sh share/gmix/study/Snakefile lib/gmix/plugins/libgmix_energy.so include/gmix/plugin/abi.h include/gmix/analysis/labels.hpp include/gmix/io/trajectory.hpp include/gmix/core/version.hpp lib/cmake/gmix/gmixConfig.cmake; do
+for p in bin/gmix bin/gmix-bench share/gmix/python/gmix/__init__.py share/gmix/bench/configs/hsbr.yaml share/gmix/bench/peers/run_peer.sh share/gmix/study/Snakefile share/gmix/calibrate/gmix_calibrate.py share/gmix/calibrate/calib_math.py lib/gmix/plugins/libgmix_energy.so lib/gmix/plugins/libgmix_repose.so include/gmix/plugin/abi.h include/gmix/analysis/labels.hpp include/gmix/io/trajectory.hpp include/gmix/core/version.hpp lib/cmake/gmix/gmixConfig.cmake; do
   [ -e "$tmp/prefix/$p" ] || { echo "FAIL: missing $p in the install"; exit 1; }
 done
 cat > "$tmp/a.yaml" <<'YAML'
