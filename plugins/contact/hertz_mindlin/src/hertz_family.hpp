@@ -42,7 +42,7 @@ struct HertzConfig {
     std::vector<PairOverride> pairs;
 };
 
-inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
+inline HertzConfig parse_hertz(Params& p) {
     HertzConfig c;
     c.base.E = p.get<Real>("E", 1.325e9, gt(0), "Young's modulus before scaling (Pa)");
     c.base.G = p.get<Real>("G", 4e8, gt(0), "shear modulus before scaling (Pa)");
@@ -67,7 +67,6 @@ inline HertzConfig parse_hertz(Params& p, bool with_pairs = true) {
         m.where = q.where();
         c.materials.push_back(m);
     }
-    if (with_pairs) c.pairs = parse_pairs(p, {kRestitutionKey});
     return c;
 }
 
@@ -141,7 +140,6 @@ struct MindlinConfig {
     bool damping = true;
     bool total_test = false;
     bool rescale = true;
-    std::vector<PairOverride> pairs;
 };
 
 inline const char* kCoulombDoc =
@@ -150,7 +148,7 @@ inline const char* kCoulombDoc =
     "total: the trial spring + dashpot force is compared with mu |F_n| and the spring is reset "
     "to -(F + gamma v)/k (stores the dashpot force; delivers less than the Coulomb impulse)";
 
-inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
+inline MindlinConfig parse_mindlin(Params& p) {
     MindlinConfig c;
     c.mu = p.get<Real>("mu_s", 0.8, ge(0), "Coulomb sliding friction coefficient");
     c.ct = p.get<Real>("tangential_stiffness_factor", 1.0, gt(0),
@@ -159,7 +157,6 @@ inline MindlinConfig parse_mindlin(Params& p, bool with_pairs = true) {
     c.total_test = p.choice("coulomb_test", "spring", {"spring", "total"}, kCoulombDoc) == "total";
     c.rescale = p.choice("history_rotation", "project_rescale", {"project_rescale", "project"},
                          "spring update into the current tangent plane") == "project_rescale";
-    if (with_pairs) c.pairs = parse_pairs(p, {kMuKey});
     return c;
 }
 
@@ -167,12 +164,11 @@ struct RollingConfig {
     Real mu_r = 0.4, fr = 1.0;
     bool two_rstar = false;
     bool total_test = false;
-    std::vector<PairOverride> pairs;
 };
 
 /// The rolling law's keys. prefix is "" in the rolling plugin and "rolling_" where the keys
 /// share a block with mindlin's (the fused law), so that both Coulomb tests can be chosen.
-inline RollingConfig parse_rolling(Params& p, bool with_pairs = true, bool fused = false) {
+inline RollingConfig parse_rolling(Params& p, bool fused = false) {
     RollingConfig c;
     c.mu_r = p.get<Real>("mu_r", 0.4, ge(0), "rolling friction coefficient");
     c.fr = p.get<Real>("rolling_damping_factor", 1.0, ge(0), "f_r on the rolling dashpot (0: off)");
@@ -182,7 +178,6 @@ inline RollingConfig parse_rolling(Params& p, bool with_pairs = true, bool fused
         p.choice(fused ? "rolling_coulomb_test" : "coulomb_test", "spring", {"spring", "total"},
                  "the rolling cap mu_r max(F_n, 0) on the spring alone (spring) or "
                  "on spring + dashpot with the reset storing the dashpot (total)") == "total";
-    if (with_pairs) c.pairs = parse_pairs(p, {kMuRKey});
     return c;
 }
 

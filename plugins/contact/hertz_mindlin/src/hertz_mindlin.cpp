@@ -17,7 +17,7 @@ struct HertzLaw {
     static constexpr bool needs_root = true;
     static std::vector<PairKey> pair_keys() { return {hm::kRestitutionKey}; }
 
-    HertzLaw(Params& p, const LawSetup& s) : cfg(hm::parse_hertz(p, false)), setup(s) {}
+    HertzLaw(Params& p, const LawSetup& s) : cfg(hm::parse_hertz(p)), setup(s) {}
     void declare(Requirements& r) const {
         r.provide_pair_table("Gstar");
         r.provide_pair_table("restitution_beta");
@@ -74,7 +74,7 @@ struct MindlinLaw {
         "mindlin: the tangential spring enters the normal law's coupled-mode check";
     static std::vector<PairKey> pair_keys() { return {hm::kMuKey}; }
 
-    MindlinLaw(Params& p, const LawSetup& s) : cfg(hm::parse_mindlin(p, false)), setup(s) {}
+    MindlinLaw(Params& p, const LawSetup& s) : cfg(hm::parse_mindlin(p)), setup(s) {}
     void declare(Requirements& r) const {
         r.need_rotation();
         r.add_history("mindlin_spring", 3);
@@ -131,7 +131,7 @@ struct RollingLaw {
 
     // fused: the keys share a block with mindlin's, so the Coulomb test is rolling_coulomb_test
     RollingLaw(Params& p, const LawSetup& s)
-        : cfg(hm::parse_rolling(p, false, s.fused)), setup(s) {}
+        : cfg(hm::parse_rolling(p, s.fused)), setup(s) {}
     void declare(Requirements& r) const {
         r.need_rotation();
         r.add_history("rolling_spring", 3);
