@@ -130,8 +130,7 @@ struct RollingLaw {
     static std::vector<PairKey> pair_keys() { return {hm::kMuRKey}; }
 
     // fused: the keys share a block with mindlin's, so the Coulomb test is rolling_coulomb_test
-    RollingLaw(Params& p, const LawSetup& s)
-        : cfg(hm::parse_rolling(p, s.fused)), setup(s) {}
+    RollingLaw(Params& p, const LawSetup& s) : cfg(hm::parse_rolling(p, s.fused)), setup(s) {}
     void declare(Requirements& r) const {
         r.need_rotation();
         r.add_history("rolling_spring", 3);
