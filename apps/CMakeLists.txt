@@ -1,2 +1,5 @@
+# the helpers both programs share (header only)
+add_library(gmix_app_common INTERFACE)
+target_include_directories(gmix_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 add_subdirectory(bench)
 add_subdirectory(gmix)

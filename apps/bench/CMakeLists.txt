@@ -3,7 +3,7 @@
 # tree alike).
 add_executable(gmix_bench main.cpp accuracy.cpp scenes.cpp machine.cpp)
 set_target_properties(gmix_bench PROPERTIES OUTPUT_NAME gmix-bench)
-target_link_libraries(gmix_bench PRIVATE gmix fmt::fmt)
+target_link_libraries(gmix_bench PRIVATE gmix_app_common gmix fmt::fmt)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(gmix_bench PRIVATE OpenMP::OpenMP_CXX)
   target_compile_definitions(gmix_bench PRIVATE GMIX_HAVE_OPENMP=1)

@@ -1,5 +1,7 @@
 #pragma once
 // gmix bench: benchmark scenes run from the command line, printing one table.
+#include "cli.hpp"
+
 #include <gmix/core/types.hpp>
 
 #include <fmt/format.h>
@@ -10,33 +12,8 @@
 #include <vector>
 
 namespace gmix::bench {
-/// A command-line integer, read whole ("2abc" is an error) and within [lo, hi].
-inline std::int64_t whole_int(const std::string& opt, const std::string& v, std::int64_t lo,
-                              std::int64_t hi) {
-    std::int64_t x = 0;
-    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-    if (ec != std::errc() || end != v.data() + v.size() || x < lo || x > hi)
-        throw ConfigError(
-            fmt::format("{} expects an integer from {} to {}, got '{}'", opt, lo, hi, v));
-    return x;
-}
-/// Runs f and turns gmix's errors into one "gmix: error:" line and the exit code (2 bad input,
-/// 3 unstable run, 1 anything else); shared by gmix and gmix-bench.
-template <class F>
-int with_exit_codes(F&& f) {
-    try {
-        return f();
-    } catch (const ConfigError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 2;
-    } catch (const RuntimeError& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "gmix: error: {}\n", e.what());
-        return 1;
-    }
-}
+using app::whole_int;
+using app::with_exit_codes;
 /// gmix bench accuracy [--out DIR] [--quick]: what time step and stiffness cost and buy.
 int accuracy(const std::vector<std::string>& args);
 /// gmix bench scenes [--scene static_bed,hsbr] [--threads 1,2] [--repeat 3] [--quick] ...:

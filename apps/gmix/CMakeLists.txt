@@ -1,6 +1,6 @@
 add_executable(gmix_cli main.cpp accuracy_quote.cpp)
 set_target_properties(gmix_cli PROPERTIES OUTPUT_NAME gmix)
-target_link_libraries(gmix_cli PRIVATE gmix fmt::fmt CLI11::CLI11 yaml-cpp)
+target_link_libraries(gmix_cli PRIVATE gmix_app_common gmix fmt::fmt CLI11::CLI11 yaml-cpp)
 # the build tree mirrors the install: share/gmix links to the project's Python tools and the
 # benchmark scenes, so gmix finds them the same way in both
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/gmix/bench)

@@ -1,6 +1,6 @@
 // gmix: the command-line program. Plugins are loaded at run time; gmix links none of them.
-#include "../bench/bench.hpp"
 #include "accuracy_quote.hpp"
+#include "cli.hpp"
 
 #include <gmix/core/version.hpp>
 #include <gmix/io/trajectory.hpp>
@@ -123,7 +123,7 @@ CLI::Validator threads_check() {
     return check_with("1..4xCPUs", [](const std::string& v) -> std::string {
         std::int64_t t = 0;
         try {
-            t = gmix::bench::whole_int("--threads", v, 1, std::int64_t{1} << 30);
+            t = gmix::app::whole_int("--threads", v, 1, std::int64_t{1} << 30);
         } catch (const ConfigError&) {
             return fmt::format("--threads expects a positive integer, got '{}'", v);
         }
@@ -206,7 +206,7 @@ struct CommandLine {
             ->type_name("STEP")
             ->check(check_with("STEP>=1", [](const std::string& v) -> std::string {
                 try {
-                    gmix::bench::whole_int("--stop-at", v, 1, INT64_MAX);
+                    gmix::app::whole_int("--stop-at", v, 1, INT64_MAX);
                 } catch (const ConfigError&) {
                     return fmt::format("--stop-at expects a step number >= 1, got '{}'", v);
                 }
@@ -738,7 +738,7 @@ int main(int argc, char** argv) {
         sigaction(SIGINT, &sa, nullptr);
         sigaction(SIGTERM, &sa, nullptr);
     }
-    return bench::with_exit_codes([&]() -> int {
+    return app::with_exit_codes([&]() -> int {
         if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
                           !std::strcmp(argv[1], "help"))) {
             std::fputs(kUsage, stdout);
