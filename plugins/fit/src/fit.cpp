@@ -192,7 +192,6 @@ bool start_values(const std::vector<Real>& tw, const std::vector<Real>& mw, Mixi
     }
     if (!std::isfinite(tm0)) {
         // no usable points in (0.1, 0.9): does the series rise at all?
-        const Real first = mw.front(), last = mw.back();
         double mean_first = 0, mean_last = 0;
         const std::size_t q = std::max<std::size_t>(1, f.n / 4);
         for (std::size_t k = 0; k < q; ++k) {
@@ -201,8 +200,6 @@ bool start_values(const std::vector<Real>& tw, const std::vector<Real>& mw, Mixi
         }
         mean_first /= static_cast<double>(q);
         mean_last /= static_cast<double>(q);
-        (void)first;
-        (void)last;
         if (!(mean_last > mean_first + 0.05)) {
             f.status = Status::not_rising;
             f.message = "the index does not rise (last quarter not above the first)";
