@@ -122,11 +122,19 @@ void ContactEngine::make_grid(const ParticleStore& P) {
     {
         Aabb box;
         Real rmax = 0, rmin = kInf;
+        std::int64_t id_lo = 0, id_hi = 0;
         for (std::size_t a = 0; a < n; ++a) {
             box.expand(P.x[a]);
             rmax = std::max(rmax, P.radius[a]);
             rmin = std::min(rmin, P.radius[a]);
+            id_lo = std::min(id_lo, P.id[a]);
+            id_hi = std::max(id_hi, P.id[a]);
         }
+        // the contact keys hold a partner's id in 32 bits (one value marks the end of a run)
+        if (id_lo < 0 || id_hi >= static_cast<std::int64_t>(kRunEnd))
+            throw RuntimeError(fmt::format("particle ids must lie in [0, {}) for the neighbour "
+                                           "search; found {}",
+                                           kRunEnd, id_lo < 0 ? id_lo : id_hi));
         // plain: one cell reaches any partner (2 R_max + skin); fine: cells of the smallest pair's
         // cutoff (2 R_min + skin), each particle scans as many as its own reach R + R_max + skin
         // needs
@@ -195,9 +203,10 @@ void ContactEngine::spatial_order(const ParticleStore& P, std::vector<Index>& or
     order.assign(cell_items_.begin(), cell_items_.end());
 }
 
-std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a, std::vector<Index>& out,
-                                    std::size_t used) const {
-    // the partners of a with a larger id within its reach, appended to out from used
+std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a,
+                                    std::vector<std::uint64_t>& out, std::size_t used) const {
+    // the partners of a with a larger id within its reach, appended to out from used as
+    // (id << 32 | index): sorted as integers, they are in id order
     const auto& d = dims_;
     auto coord = [&](const Vec3& x, int k) {
         std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
@@ -221,12 +230,13 @@ std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a, std::
                        q1 = static_cast<std::size_t>(
                            cell_start_[static_cast<std::size_t>(row + x1 + 1)]);
             if (out.size() < used + (q1 - q0) + 1) out.resize(2 * (used + (q1 - q0)) + 64);
-            Index* dst = out.data();
+            std::uint64_t* dst = out.data();
             for (std::size_t q = q0; q < q1; ++q) {
                 const Binned& o = binned_[q];
                 const Real cut = ra + o.r + skin;
                 const Real dx = xa.x() - o.x, dy = xa.y() - o.y, dz = xa.z() - o.z;
-                dst[used] = cell_items_[q];
+                dst[used] = (static_cast<std::uint64_t>(o.id) << 32) |
+                            static_cast<std::uint32_t>(cell_items_[q]);
                 used += static_cast<std::size_t>(o.id > ida) &
                         static_cast<std::size_t>(dx * dx + dy * dy + dz * dz < cut * cut);
             }
@@ -254,17 +264,21 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
 #pragma omp single
             T = tn;
             auto [a0, a1] = par::chunk(n, tid, tn);
-            // out: the partners of each a, then an end marker -1 - a; used is its logical size
-            // (the buffer only grows, so a rebuild allocates nothing once warm)
+            // out: the partners of each a, then an end marker (kRunEnd << 32 | a); used is its
+            // logical size (the buffer only grows, so a rebuild allocates nothing once warm)
             auto& out = tl_[static_cast<std::size_t>(tid)];
             std::size_t used = 0;
             for (std::size_t a = a0; a < a1; ++a) {
                 const std::size_t first = used;
                 used = partners(P, a, out, used);
-                std::sort(out.begin() + static_cast<std::ptrdiff_t>(first),
-                          out.begin() + static_cast<std::ptrdiff_t>(used));
+                // partners in id order (a few per particle: insertion sort): each particle's
+                // forces are then summed in an order that depends on the ids alone, not on
+                // where the particles are stored
+                for (std::size_t u = first + 1; u < used; ++u)
+                    for (std::size_t w = u; w > first && out[w] < out[w - 1]; --w)
+                        std::swap(out[w], out[w - 1]);
                 if (out.size() < used + 1) out.resize(2 * used + 64);
-                out[used++] = -1 - static_cast<Index>(a); // end marker of a's run
+                out[used++] = (kRunEnd << 32) | a; // end marker of a's run
             }
             // each thread writes its candidates at the offset of the threads before it
             run_count_[static_cast<std::size_t>(tid) + 1] = used - (a1 - a0);
@@ -282,13 +296,12 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
             }
             std::size_t w = run_count_[static_cast<std::size_t>(tid)], run = 0;
             for (std::size_t k = 0; k < used; ++k) {
-                if (out[k] >= 0) continue;
-                const auto ia = static_cast<Index>(-1 - out[k]);
+                if ((out[k] >> 32) != kRunEnd) continue;
+                const auto ia = static_cast<Index>(out[k] & 0xffffffffu);
                 for (std::size_t q = run; q < k; ++q, ++w) {
-                    key_[w] =
-                        (static_cast<std::uint64_t>(ia) << 32) | static_cast<std::uint64_t>(out[q]);
+                    key_[w] = ContactStore::pair_key(ia, static_cast<std::int64_t>(out[q] >> 32));
                     ki_[w] = ia;
-                    kj_[w] = out[q];
+                    kj_[w] = static_cast<Index>(out[q] & 0xffffffffu);
                 }
                 run = k + 1;
             }
@@ -300,7 +313,7 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
     }
     ke_.assign(key_.size(), -1);
     pp.replace(key_, ki_, kj_, ke_);
-    index_pairs(n, pp);
+    index_pairs(P, pp);
 
     pp_batch.reserve(pp.size(), P.has_rotation());
     rebuild_walls(P, G, t, pw);
@@ -473,12 +486,47 @@ void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& s
 }
 } // namespace
 
-void ContactEngine::index_pairs(std::size_t np, const ContactStore& pp) {
-    // candidates are sorted by i: a range per particle; by j through a list
+void ContactEngine::index_pairs(const ParticleStore& P, const ContactStore& pp) {
+    // candidates are sorted by i: a range per particle; by j through a list, filled walking the
+    // particles in id order, so that each particle's list holds its partners in id order (as its
+    // range by i does): the sums over a particle's contacts follow the ids, not the storage order
+    const std::size_t np = P.size();
     istart_.assign(np + 1, 0);
     for (Index a : pp.i) ++istart_[static_cast<std::size_t>(a) + 1];
     for (std::size_t p = 0; p < np; ++p) istart_[p + 1] += istart_[p];
-    csr_by(pp.j, np, jstart_, jlist_, csr_fill_);
+    jstart_.assign(np + 1, 0);
+    for (Index b : pp.j) ++jstart_[static_cast<std::size_t>(b) + 1];
+    for (std::size_t p = 0; p < np; ++p) jstart_[p + 1] += jstart_[p];
+    jlist_.resize(pp.j.size());
+    csr_fill_.assign(jstart_.begin(), jstart_.end() - 1);
+    id_order(P);
+    for (Index a : by_id_)
+        for (Index c = istart_[static_cast<std::size_t>(a)];
+             c < istart_[static_cast<std::size_t>(a) + 1]; ++c)
+            jlist_[static_cast<std::size_t>(
+                csr_fill_[static_cast<std::size_t>(pp.j[static_cast<std::size_t>(c)])]++)] = c;
+}
+
+void ContactEngine::id_order(const ParticleStore& P) {
+    // the storage indices in id order: by buckets when the ids are dense (they are numbered
+    // from 0 as the particles are placed), else by sorting
+    const std::size_t n = P.size();
+    std::int64_t hi = -1;
+    for (std::int64_t id : P.id) hi = std::max(hi, id);
+    by_id_.resize(n);
+    if (hi < 2 * static_cast<std::int64_t>(n)) {
+        bucket_.assign(static_cast<std::size_t>(hi + 1), -1);
+        for (std::size_t a = 0; a < n; ++a)
+            bucket_[static_cast<std::size_t>(P.id[a])] = static_cast<Index>(a);
+        std::size_t k = 0;
+        for (Index a : bucket_)
+            if (a >= 0) by_id_[k++] = a;
+        return;
+    }
+    for (std::size_t a = 0; a < n; ++a) by_id_[a] = static_cast<Index>(a);
+    std::sort(by_id_.begin(), by_id_.end(), [&](Index u, Index v) {
+        return P.id[static_cast<std::size_t>(u)] < P.id[static_cast<std::size_t>(v)];
+    });
 }
 
 void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
@@ -507,12 +555,13 @@ void ContactEngine::load(const StateReader& r, const ParticleStore& P, std::size
         if (a < 0 || static_cast<std::size_t>(a) >= np) r.fail("i", "particle index out of range");
     for (Index a : pw.i)
         if (a < 0 || static_cast<std::size_t>(a) >= np) r.fail("i", "particle index out of range");
-    index_pairs(np, pp);
+    index_pairs(P, pp);
     index_walls(np, pw);
     pp_batch.reserve(pp.size(), P.has_rotation());
     pw_batch.reserve(pw.size(), P.has_rotation());
     pp_batch.n = pw_batch.n = 0;
     loads_.assign(n_geometries, WallLoads{});
+    loads_valid_ = true;
 }
 
 namespace {
@@ -937,19 +986,44 @@ void ContactEngine::assemble(ParticleStore& P, const std::vector<Geometry*>& G) 
         P.f[p] += F;
         if (rot) P.torque[p] += Tq;
     }
-    // loads on the geometries, in candidate order
-    loads_.assign(G.size(), WallLoads{});
+    // the loads only for a geometry that takes them every step; else when an observer asks
+    loads_valid_ = false;
+    if (std::any_of(G.begin(), G.end(), [](const Geometry* g) { return g->wants_loads(); })) {
+        sum_loads(P, G);
+        for (std::size_t g = 0; g < G.size(); ++g)
+            if (G[g]->wants_loads()) G[g]->accept_loads(loads_[g]);
+    }
+}
+
+void ContactEngine::sum_loads(const ParticleStore& P, const std::vector<Geometry*>& G) {
+    // loads on the geometries: exact sums of the contacts' shares, so that they do not depend
+    // on the order of the contacts (storage order, threads, or a split over processes)
+    const BatchData& W = pw_batch;
+    const bool rot = P.has_rotation();
+    load_sums_.resize(G.size());
+    for (auto& L : load_sums_)
+        for (auto& c : L) c.clear();
     for (std::size_t k = 0; k < W.n; ++k) {
         const std::size_t a = static_cast<std::size_t>(W.i[k]);
         const Vec3 F = W.fn[k] * W.normal[k] + W.ft[k];
         const Real lever = P.radius[a] - 0.5 * W.overlap[k];
-        WallLoads& L = loads_[static_cast<std::size_t>(W.j[k])];
+        auto& L = load_sums_[static_cast<std::size_t>(W.j[k])];
         const Vec3 cpt = P.x[a] - lever * W.normal[k];
-        L.force -= F;
-        L.torque -= cpt.cross(F);
-        if (rot) L.torque -= W.tr[k];
+        Vec3 tq = cpt.cross(F);
+        if (rot) tq += W.tr[k];
+        for (int d = 0; d < 3; ++d) {
+            L[static_cast<std::size_t>(d)].add(-F[d]);
+            L[static_cast<std::size_t>(3 + d)].add(-tq[d]);
+        }
     }
-    for (std::size_t g = 0; g < G.size(); ++g) G[g]->accept_loads(loads_[g]);
+    loads_.assign(G.size(), WallLoads{});
+    for (std::size_t g = 0; g < G.size(); ++g) {
+        for (int d = 0; d < 3; ++d) {
+            loads_[g].force[d] = load_sums_[g][static_cast<std::size_t>(d)].value();
+            loads_[g].torque[d] = load_sums_[g][static_cast<std::size_t>(3 + d)].value();
+        }
+    }
+    loads_valid_ = true;
 }
 
 void ContactEngine::assemble_pairs(std::size_t np) {

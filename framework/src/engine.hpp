@@ -1,6 +1,7 @@
 #pragma once
 // ContactEngine (kernel-private): cell-grid neighbour search with a Verlet skin, contact
 // kinematics into SoA batches, and force/torque assembly in a fixed order.
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/scene/component.hpp>
 
 #include <array>
@@ -64,7 +65,11 @@ public:
     void assemble(ParticleStore& P, const std::vector<Geometry*>& G);
 
     BatchData pp_batch, pw_batch;
-    const std::vector<WallLoads>& loads() const { return loads_; }
+    /// The loads on the geometries of the last force computation, summed on first use.
+    const std::vector<WallLoads>& loads(const ParticleStore& P, const std::vector<Geometry*>& G) {
+        if (!loads_valid_) sum_loads(P, G);
+        return loads_;
+    }
 
     /// Overlaps of the last kinematics pass (every step): the largest delta / R* of each
     /// family, and the contacts that became deeper than deep_ratio during it (each contact is
@@ -106,7 +111,7 @@ private:
                          const std::vector<int>& geom_species, int n_species, ContactStore& pw,
                          const std::vector<ContactModel*>* fuse, Real dt);
     void merge_stats(std::size_t n_geometries);
-    std::size_t partners(const ParticleStore& P, std::size_t a, std::vector<Index>& out,
+    std::size_t partners(const ParticleStore& P, std::size_t a, std::vector<std::uint64_t>& out,
                          std::size_t used) const;
     void sort_wall_keys();
     void group_by_geometry(const ContactStore& pw);
@@ -132,7 +137,7 @@ private:
     std::vector<Index> ki_, kj_, ke_, fill_, i2_, j2_, e2_;
     std::vector<std::uint64_t> k2_;
     std::vector<std::size_t> perm_;
-    std::vector<std::vector<Index>> tl_;              // per-thread candidate lists of a rebuild
+    std::vector<std::vector<std::uint64_t>> tl_;      // per-thread candidate lists of a rebuild
     std::vector<std::vector<std::vector<Index>>> wl_; // per thread, per (geometry, element)
     struct WallScratch {
         std::vector<Index> idx, e;
@@ -141,7 +146,10 @@ private:
     };
     std::vector<WallScratch> wscratch_;
     // per-particle views of the candidates (built at rebuild) and batch position per candidate
-    void index_pairs(std::size_t np, const ContactStore& pp);
+    void index_pairs(const ParticleStore& P, const ContactStore& pp);
+    void id_order(const ParticleStore& P); // by_id_: the storage indices in id order
+    std::vector<Index> by_id_, bucket_;
+    static constexpr std::uint64_t kRunEnd = 0xffffffffu; // no id: the end of a candidate run
     void index_walls(std::size_t np, const ContactStore& pw);
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
     std::vector<Index> csr_fill_; // scratch of the CSR indexes (no allocation per rebuild)
@@ -155,6 +163,9 @@ private:
     std::vector<Real> qr_, qd_;
     std::vector<Index> qe_;
     std::vector<WallLoads> loads_;
+    bool loads_valid_ = false;
+    std::vector<std::array<ExactSum, 6>> load_sums_; // per geometry: force, torque
+    void sum_loads(const ParticleStore& P, const std::vector<Geometry*>& G);
     OverlapStats ostats_;
     std::vector<OverlapStats> tstats_; // per thread
 };

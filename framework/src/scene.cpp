@@ -125,7 +125,7 @@ const std::vector<std::string>& Scene::geometry_names() const {
     return impl_->geom_names;
 }
 WallLoads Scene::geometry_loads(std::size_t g) const {
-    const auto& L = impl_->eng.loads();
+    const auto& L = impl_->eng.loads(impl_->P, impl_->geoms);
     return g < L.size() ? L[g] : WallLoads{};
 }
 std::string Scene::composition_report() const {

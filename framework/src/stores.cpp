@@ -256,8 +256,9 @@ void ContactStore::renumber(const std::vector<Index>& new_of_old, bool walls) {
         if (walls) {
             key[c] = (key[c] & ~std::uint64_t{0xffffffff}) | static_cast<std::uint64_t>(i[c]);
         } else {
+            // the partner's id (the low half) does not change
             j[c] = new_of_old[static_cast<std::size_t>(j[c])];
-            key[c] = (static_cast<std::uint64_t>(i[c]) << 32) | static_cast<std::uint64_t>(j[c]);
+            key[c] = (static_cast<std::uint64_t>(i[c]) << 32) | (key[c] & 0xffffffffu);
         }
     }
     perm_.resize(n);

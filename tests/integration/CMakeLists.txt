@@ -122,3 +122,7 @@ add_test(NAME calibration_configs_check COMMAND bash -c
   "set -e; for c in scale5_from_scale3 recovery_scale5; do $<TARGET_FILE:gmix_cli> calibrate ${PROJECT_SOURCE_DIR}/configs/calibration/$c.yaml --table-only --out ${PROJECT_BINARY_DIR}/calibration_check/$c > ${PROJECT_BINARY_DIR}/calibration_check_$c.log 2>&1 || { tail -3 ${PROJECT_BINARY_DIR}/calibration_check_$c.log; exit 1; }; grep -q 'what is left to run costs' ${PROJECT_BINARY_DIR}/calibration_check_$c.log; done; echo '2 passed, 0 failed'")
 # the standard "no function over 100 lines" outside tests (scripts/function-lengths)
 add_test(NAME function_lengths COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/function-lengths)
+# the storage order of the particles (spatial sorting) does not change a single bit
+add_test(NAME order_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/order_bitwise.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/order_bitwise)
+set_tests_properties(order_bitwise PROPERTIES RUN_SERIAL TRUE COST 150)

@@ -34,6 +34,7 @@
 // compute_pairs): the hertz_mindlin plugin's hertz_mindlin_rolling is the example.
 #include <gmix/config/params.hpp>
 #include <gmix/contact/batch.hpp>
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/component.hpp>
 
@@ -253,7 +254,7 @@ public:
     }
 
     Real potential_energy(const ContactBatch& b) const override {
-        Real e = 0;
+        ExactSum e; // exact: independent of the order of the contacts
         std::apply(
             [&](const Laws&... l) {
                 auto one = [&](const auto& law) {
@@ -263,13 +264,13 @@ public:
                             c.k = k;
                             c.pair = static_cast<std::size_t>(b.pair[k]);
                             if constexpr (kRoot) c.root = std::sqrt(b.rstar[k] * b.overlap[k]);
-                            e += law.energy(b, c);
+                            e.add(law.energy(b, c));
                         }
                 };
                 (one(l), ...);
             },
             laws_);
-        return e;
+        return e.value();
     }
 
     TimeScales time_scales(Real v) const override {

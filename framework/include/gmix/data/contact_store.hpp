@@ -20,8 +20,9 @@ struct HistorySpec {
 
 class GMIX_API ContactStore {
 public:
-    /// Key: particle-particle (index_i << 32 | index_j), i the particle with the smaller id (the
-    /// orientation of the pair, and of its history, follows the ids); particle-geometry
+    /// Key: particle-particle (index_i << 32 | id_j), i the particle with the smaller id (the
+    /// orientation of the pair, and of its history, follows the ids), so that the candidates of
+    /// one particle are in the id order of its partners; particle-geometry
     /// (geometry << 56 | element << 32 | index_i). Storage indices change only when the particles
     /// are sorted, and renumber() then maps every key.
     std::vector<std::uint64_t> key;
@@ -29,6 +30,11 @@ public:
     std::vector<Index> element;         // wall element (walls only)
     std::vector<std::uint8_t> touching; // overlapped at the last evaluation
 
+    /// The key of the pair of particle index i and the partner of id id_j (ids below 2^32).
+    static std::uint64_t pair_key(Index i, std::int64_t id_j) {
+        return (static_cast<std::uint64_t>(i) << 32) |
+               (static_cast<std::uint64_t>(id_j) & std::uint64_t{0xffffffff});
+    }
     void set_specs(const std::vector<HistorySpec>& specs);
     const std::vector<HistorySpec>& specs() const { return specs_; }
     std::size_t size() const { return key.size(); }

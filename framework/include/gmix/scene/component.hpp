@@ -189,6 +189,10 @@ public:
     virtual void query(const SphereBatch&, SurfaceHits&) const = 0;
     /// Prescribed motion to time t + dt.
     virtual void advance(Real /*t*/, Real /*dt*/) {}
+    /// true: accept_loads is called every step with the force and torque the particles exert
+    /// on this geometry (exact sums over its contacts, a cost per step); false (the default): the
+    /// loads are summed only when an observer asks for them (SceneView::geometry_loads).
+    virtual bool wants_loads() const { return false; }
     virtual void accept_loads(const WallLoads&) {}
     /// Optional bounding box of element e at the current time (world frame): the kernel then
     /// queries only particles within R + skin of it when it collects wall candidates.

@@ -1,6 +1,7 @@
 // linear_spring_dashpot: linear normal spring-dashpot with damping from the restitution
 // coefficient, and (when mu_s > 0) a linear tangential spring with history and a Coulomb cap
 // (tangential part as in mindlin).
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -150,14 +151,14 @@ public:
     }
 
     Real potential_energy(const ContactBatch& b) const override {
-        Real e = 0;
+        ExactSum e; // exact: independent of the order of the contacts
         const Vec3* xi = tangential_ ? reinterpret_cast<const Vec3*>(b.history[hist_]) : nullptr;
         for (std::size_t k = 0; k < b.n; ++k) {
             const PairParams& q = table_[static_cast<std::size_t>(b.pair[k])];
-            e += 0.5 * q.kn * b.overlap[k] * b.overlap[k];
-            if (xi) e += 0.5 * q.kt * xi[b.row[k]].squaredNorm();
+            e.add(0.5 * q.kn * b.overlap[k] * b.overlap[k]);
+            if (xi) e.add(0.5 * q.kt * xi[b.row[k]].squaredNorm());
         }
-        return e;
+        return e.value();
     }
 
 private:

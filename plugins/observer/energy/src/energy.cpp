@@ -1,6 +1,7 @@
 // energy: kinetic (translational, rotational), gravitational potential, elastic energy stored in
 // contacts, total, and energy dissipated so far (initial total minus current total; exact for
 // static walls, moving walls add their work).
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
@@ -15,15 +16,17 @@ public:
     Schedule schedule() const override { return sched_; }
     void sample(const SceneView& s, const StepInfo& info) override {
         const ParticleStore& P = s.particles();
-        Real kt = 0, kr = 0, pot = 0;
+        // exact sums: independent of the storage order of the particles
+        ExactSum skt, skr, spot;
         const Vec3 g = s.gravity();
         for (std::size_t a = 0; a < P.size(); ++a) {
-            kt += 0.5 * P.mass[a] * P.v[a].squaredNorm();
-            pot -= P.mass[a] * g.dot(P.x[a]);
+            skt.add(0.5 * P.mass[a] * P.v[a].squaredNorm());
+            spot.add(-P.mass[a] * g.dot(P.x[a]));
         }
         if (P.has_rotation())
             for (std::size_t a = 0; a < P.size(); ++a)
-                kr += 0.5 * P.inertia[a] * P.omega[a].squaredNorm();
+                skr.add(0.5 * P.inertia[a] * P.omega[a].squaredNorm());
+        const Real kt = skt.value(), kr = skr.value(), pot = spot.value();
         const Real el = s.contact_potential_energy();
         const Real tot = kt + kr + pot + el;
         if (t_.empty()) e0_ = tot;

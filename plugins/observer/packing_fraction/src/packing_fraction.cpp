@@ -1,6 +1,7 @@
 // packing_fraction: the settled solid fraction in the core of a bed poured into a vertical
 // cylinder (the density calibration, method 'core', docs/hsbr.md), and the
 // particle density rho_p = rho_b / phi that reproduces a target bulk density.
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/scene.hpp>
@@ -30,13 +31,15 @@ public:
     void sample(const SceneView& s, const StepInfo& info) override {
         const ParticleStore& P = s.particles();
         if (P.size() == 0) return;
-        Real dmax = 0, vmax = 0, rho = 0;
+        // exact sums: independent of the storage order of the particles
+        Real dmax = 0, vmax = 0;
+        ExactSum srho, svs;
         for (std::size_t a = 0; a < P.size(); ++a) {
             dmax = std::max(dmax, 2 * P.radius[a]);
             vmax = std::max(vmax, P.v[a].norm());
-            rho += P.mass[a] / (4.0 / 3.0 * std::numbers::pi * std::pow(P.radius[a], 3));
+            srho.add(P.mass[a] / (4.0 / 3.0 * std::numbers::pi * std::pow(P.radius[a], 3)));
         }
-        rho /= static_cast<Real>(P.size());
+        const Real rho = srho.value() / static_cast<Real>(P.size());
         const Real m = margin_ > 0 ? margin_ : 3 * dmax;
         // free surface: the height below which 99 % of the particle centres lie
         std::vector<Real> z;
@@ -44,13 +47,13 @@ public:
         std::sort(z.begin(), z.end());
         const Real top = z[static_cast<std::size_t>(0.99 * static_cast<Real>(z.size() - 1))];
         const Real z0 = floor_ + m, z1 = top - m, rc = radius_ - m;
-        Real vs = 0;
         if (z1 > z0 && rc > 0)
             for (std::size_t a = 0; a < P.size(); ++a) {
                 const Vec3& x = P.x[a];
                 if (x.z() >= z0 && x.z() <= z1 && std::hypot(x.x(), x.y()) <= rc)
-                    vs += 4.0 / 3.0 * std::numbers::pi * std::pow(P.radius[a], 3);
+                    svs.add(4.0 / 3.0 * std::numbers::pi * std::pow(P.radius[a], 3));
             }
+        const Real vs = svs.value();
         const Real vc = (z1 > z0 && rc > 0) ? std::numbers::pi * rc * rc * (z1 - z0) : NAN;
         t_.push_back(info.t);
         phi_.push_back(vc > 0 ? vs / vc : NAN);

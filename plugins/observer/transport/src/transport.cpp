@@ -580,8 +580,12 @@ public:
         labels::id_order(P, order_); // sums in order of id: independent of the storage order
         if (grid_.cells() == 0) {
             Real rs = 0;
-            std::vector<Real> r(P.radius.begin(), P.radius.end());
-            for (std::size_t i : order_) rs += P.radius[i];
+            std::vector<Real> r; // in id order, as every sum here
+            r.reserve(P.size());
+            for (std::size_t i : order_) {
+                rs += P.radius[i];
+                r.push_back(P.radius[i]);
+            }
             if (!std::isfinite(width_)) width_ = r.empty() ? 1e-3 : rs / r.size();
             if (!std::isfinite(d_large_)) d_large_ = volume_quantile_diameter(r, 0.75);
             grid_ = CgGrid(cells_, R_, width_, L_);
