@@ -18,6 +18,7 @@ if(GMIX_TESTS AND NOT GMIX_FIT)
                       "give -DGMIX_TESTS=OFF to build without Ceres")
 endif()
 set(GMIX_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+option(GMIX_MPI "Build the distributed run (OpenMPI, Zoltan): one case over MPI ranks" OFF)
 option(GMIX_FUZZ "Build the libFuzzer targets (clang; with the sanitizers)" OFF)
 
 include(GNUInstallDirs)
@@ -58,6 +59,11 @@ find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(OpenMP)
 find_package(Threads REQUIRED)
 find_package(hwy REQUIRED)
+if(GMIX_MPI)
+  # Debian: libopenmpi-dev, libtrilinos-zoltan-dev (recursive coordinate bisection)
+  find_package(MPI REQUIRED COMPONENTS C)
+  find_package(Zoltan REQUIRED CONFIG)
+endif()
 
 # Git commit for provenance.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

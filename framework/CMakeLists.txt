@@ -26,6 +26,20 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(gmix PRIVATE OpenMP::OpenMP_CXX)
 endif()
 target_compile_definitions(gmix PRIVATE GMIX_GIT_COMMIT="${GMIX_GIT_COMMIT}")
+if(GMIX_MPI)
+  # the distributed run's decomposition and reductions (kernel-private; a static library so
+  # that the MPI tests link it too)
+  add_library(gmix_dist STATIC src/dist/rcb.cpp)
+  set_target_properties(gmix_dist PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
+  target_include_directories(gmix_dist PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/dist
+    ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+  target_include_directories(gmix_dist SYSTEM PUBLIC ${Zoltan_INCLUDE_DIRS})
+  target_link_libraries(gmix_dist PUBLIC Eigen3::Eigen MPI::MPI_C ${Zoltan_LIBRARIES} PRIVATE fmt::fmt)
+  # the C interface only (Open MPI would pull in its deprecated C++ bindings)
+  target_compile_definitions(gmix_dist PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  target_link_libraries(gmix PRIVATE gmix_dist)
+  target_compile_definitions(gmix PRIVATE GMIX_MPI=1)
+endif()
 # Hidden by default: only what the public headers mark GMIX_API is exported.
 set_target_properties(gmix PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME gmix CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -530,9 +531,25 @@ std::string check_json(const Cli& cli, const Scene& scene) {
                        scene.memory_estimate_mb());
 }
 
+/// Started as several MPI processes (mpirun -np N with N > 1): each would run the whole case
+/// into the same output folder, so gmix refuses before it reads anything.
+void refuse_several_processes() {
+    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+        const char* v = std::getenv(var);
+        if (v && std::atoi(v) > 1)
+            throw ConfigError(fmt::format(
+                "gmix run was started as {} MPI processes ({}={}): one case runs in one process "
+                "in this version (the distributed run is not finished), and {} copies would "
+                "write the same output folder; start it without mpirun and give threads with "
+                "--threads N (a study spreads its cases over processes or Slurm jobs)",
+                v, var, v, v));
+    }
+}
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
+    if (!check_only) refuse_several_processes();
     Params root = load_scene_config(cli);
     PluginRegistry reg;
     load_plugins(reg);

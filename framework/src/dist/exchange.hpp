@@ -1,0 +1,63 @@
+#pragma once
+// Moving particle rows between the processes of a distributed run: migration to a new owner
+// and ghost copies to the neighbours of a process's box. Rows are trivially copyable records;
+// what arrives is in the order (source rank, send order), which no result depends on.
+#include "comm.hpp"
+#include "rcb.hpp"
+
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace gmix::dist {
+
+/// Send row k to every rank in to[k]; returns the rows this rank receives.
+template <class Row>
+std::vector<Row> exchange(const Comm& c, const std::vector<Row>& rows,
+                          const std::vector<std::vector<int>>& to) {
+    static_assert(std::is_trivially_copyable_v<Row>);
+    const auto P = static_cast<std::size_t>(c.size());
+    std::vector<int> scount(P, 0), rcount(P, 0), sdisp(P, 0), rdisp(P, 0);
+    for (const auto& d : to)
+        for (int q : d) scount[static_cast<std::size_t>(q)] += static_cast<int>(sizeof(Row));
+    MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, c.native());
+    for (std::size_t q = 1; q < P; ++q) {
+        sdisp[q] = sdisp[q - 1] + scount[q - 1];
+        rdisp[q] = rdisp[q - 1] + rcount[q - 1];
+    }
+    std::vector<unsigned char> sbuf(static_cast<std::size_t>(sdisp[P - 1] + scount[P - 1]));
+    std::vector<unsigned char> rbuf(static_cast<std::size_t>(rdisp[P - 1] + rcount[P - 1]));
+    std::vector<int> fill = sdisp;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        for (int q : to[k]) {
+            std::memcpy(sbuf.data() + fill[static_cast<std::size_t>(q)], &rows[k], sizeof(Row));
+            fill[static_cast<std::size_t>(q)] += static_cast<int>(sizeof(Row));
+        }
+    MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_BYTE, rbuf.data(), rcount.data(),
+                  rdisp.data(), MPI_BYTE, c.native());
+    std::vector<Row> got(rbuf.size() / sizeof(Row));
+    if (!got.empty()) std::memcpy(got.data(), rbuf.data(), rbuf.size());
+    return got;
+}
+
+/// The distance from x to box b (0 inside).
+inline Real distance_to(const Aabb& b, const Vec3& x) {
+    Real s = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Real d = std::max({b.lo[k] - x[k], Real(0), x[k] - b.hi[k]});
+        s += d * d;
+    }
+    return std::sqrt(s);
+}
+
+/// The ranks other than self whose box lies within reach of x: those that need a ghost copy
+/// of a particle at x (reach: its radius + the largest radius + the skin).
+inline std::vector<int> halo_ranks(const Partition& p, const Vec3& x, Real reach, int self) {
+    std::vector<int> out;
+    for (std::size_t q = 0; q < p.boxes.size(); ++q)
+        if (static_cast<int>(q) != self && distance_to(p.boxes[q], x) < reach)
+            out.push_back(static_cast<int>(q));
+    return out;
+}
+
+} // namespace gmix::dist
