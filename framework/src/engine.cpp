@@ -472,12 +472,17 @@ std::size_t chunk_offset(std::vector<std::size_t>& cnt, int tid, int tn, std::si
     return cnt[static_cast<std::size_t>(tid)];
 }
 
-/// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
-void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
-            std::vector<Index>& list, std::vector<Index>& fill) {
+/// The start of each particle's run when the rows idx are grouped by particle index.
+void csr_starts(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start) {
     start.assign(np + 1, 0);
     for (Index a : idx) ++start[static_cast<std::size_t>(a) + 1];
     for (std::size_t p = 0; p < np; ++p) start[p + 1] += start[p];
+}
+
+/// Counting sort of candidate rows by particle index (stable): start[p]..start[p+1] in list.
+void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& start,
+            std::vector<Index>& list, std::vector<Index>& fill) {
+    csr_starts(idx, np, start);
     list.resize(idx.size());
     fill.assign(start.begin(), start.end() - 1);
     for (std::size_t c = 0; c < idx.size(); ++c)
@@ -491,12 +496,8 @@ void ContactEngine::index_pairs(const ParticleStore& P, const ContactStore& pp) 
     // particles in id order, so that each particle's list holds its partners in id order (as its
     // range by i does): the sums over a particle's contacts follow the ids, not the storage order
     const std::size_t np = P.size();
-    istart_.assign(np + 1, 0);
-    for (Index a : pp.i) ++istart_[static_cast<std::size_t>(a) + 1];
-    for (std::size_t p = 0; p < np; ++p) istart_[p + 1] += istart_[p];
-    jstart_.assign(np + 1, 0);
-    for (Index b : pp.j) ++jstart_[static_cast<std::size_t>(b) + 1];
-    for (std::size_t p = 0; p < np; ++p) jstart_[p + 1] += jstart_[p];
+    csr_starts(pp.i, np, istart_);
+    csr_starts(pp.j, np, jstart_);
     jlist_.resize(pp.j.size());
     csr_fill_.assign(jstart_.begin(), jstart_.end() - 1);
     id_order(P);
