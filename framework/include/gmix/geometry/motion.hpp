@@ -6,8 +6,9 @@
 //   x_body = pose_.to_body(x); ... normal = pose_.R * n_body;    // in query()
 //   velocity = pose_.velocity_of(q_body);                        // surface velocity there
 //
-// Rotation about an axis through a point: a constant rpm or a piecewise-linear schedule
-// {t: [...], rpm: [...]} (constant before the first and after the last point). Translation of
+// Rotation about an axis through a point: a constant rpm (optionally at rest until start_time
+// and ramped linearly over spin_up seconds) or a piecewise-linear schedule {t: [...], rpm: [...]}
+// (constant before the first and after the last point). Translation of
 // the whole body (the axis moves with it): a piecewise-linear velocity schedule
 // {t, vx, vy, vz} and/or a sinusoidal oscillation {amplitude, frequency, phase}. Angles and
 // displacements are exact integrals computed from the time (never accumulated), so a run
@@ -22,6 +23,11 @@
 #include <vector>
 
 namespace gmix {
+
+/// Revolutions per minute to rad/s.
+constexpr Real rpm_to_rad_per_s(Real rpm) {
+    return rpm * 2 * std::numbers::pi / 60;
+}
 
 /// y(t) linear between points (t_k, y_k), constant before the first and after the last; and
 /// its exact integral.
@@ -67,15 +73,18 @@ public:
         Real angle = 0;                                  // rad
     };
 
-    /// Keys: axis (vec3, any length), point (m), rpm (constant) or rpm_schedule {t, rpm}.
+    /// Keys: axis (vec3, any length), point (m), rpm (constant; with start_time and spin_up) or
+    /// rpm_schedule {t, rpm}.
     static Rotation parse(Params q) {
-        Rotation r;
         Vec3 axis = q.get<Vec3>("axis", Vec3(0, 0, 1), any(), "rotation axis (any length)");
-        r.point_ = q.get<Vec3>("point", Vec3::Zero(), any(), "a point on the axis (m)");
+        const Vec3 point = q.get<Vec3>("point", Vec3::Zero(), any(), "a point on the axis (m)");
         if (!q.describing() && axis.norm() == 0) q.fail_key("axis", "must not be the zero vector");
+        Rotation r;
+        r.point_ = point;
         r.axis_ = q.describing() ? axis : Vec3(axis.normalized());
-        if (q.has("rpm_schedule")) {
-            Params sq = q.child("rpm_schedule", "speed schedule, linear between the points");
+        if (q.has("rpm_schedule") || q.describing()) {
+            Params sq = q.child("rpm_schedule", "speed schedule, linear between the points "
+                                                "(instead of rpm)");
             const auto t = sq.get<std::vector<Real>>("t", any(), "times (s), increasing");
             const auto rpm = sq.get<std::vector<Real>>("rpm", any(), "speeds (rev/min)");
             if (!q.describing()) {
@@ -83,26 +92,60 @@ public:
                     sq.fail("t and rpm need the same number (>= 1) of entries");
                 for (std::size_t k = 1; k < t.size(); ++k)
                     if (!(t[k] > t[k - 1])) sq.fail_key("t", "the times must increase");
-                if (q.has("rpm")) q.fail("give rpm or rpm_schedule, not both");
+                if (q.has("rpm") || q.has("start_time") || q.has("spin_up"))
+                    q.fail("give rpm (with start_time, spin_up) or rpm_schedule, not both");
                 r.w_.t = t;
                 r.w_.y.clear();
-                for (Real x : rpm) r.w_.y.push_back(x * 2 * std::numbers::pi / 60);
+                for (Real x : rpm) r.w_.y.push_back(rpm_to_rad_per_s(x));
+                r.active_ = true;
+                return r;
             }
-        } else {
-            const Real rpm = q.get<Real>("rpm", 0.0, any(), "constant speed (rev/min)");
-            r.w_.t = {0};
-            r.w_.y = {rpm * 2 * std::numbers::pi / 60};
         }
-        r.active_ = q.has("rpm") || q.has("rpm_schedule");
+        const Real rpm = q.get<Real>("rpm", 0.0, any(), "constant speed (rev/min)");
+        const Real start =
+            q.get<Real>("start_time", 0.0, ge(0), "at rest until this time (s), with rpm");
+        const Real spin_up = q.get<Real>(
+            "spin_up", 0.0, ge(0), "the speed ramps linearly from 0 to rpm over this time (s)");
+        r = ramp(axis.norm() > 0 ? Vec3(axis.normalized()) : axis, point, rpm, start, spin_up);
+        r.axis_ = q.describing() ? axis : r.axis_;
+        r.active_ = q.has("rpm");
+        if (!q.describing() && !r.active_ && (q.has("start_time") || q.has("spin_up")))
+            q.fail_key(q.has("start_time") ? "start_time" : "spin_up",
+                       "applies to a rotation: give rpm as well (or leave it out)");
+        return r;
+    }
+    /// Turning at rpm about axis (unit) through point, at rest until start (s), the speed
+    /// ramped linearly from 0 over spin_up (s): theta = Omega tau^2 / (2 T) during the ramp,
+    /// Omega (tau - T / 2) after it (tau = t - start).
+    static Rotation ramp(const Vec3& axis, const Vec3& point, Real rpm, Real start, Real spin_up) {
+        Rotation r;
+        r.axis_ = axis;
+        r.point_ = point;
+        r.w_.t = {start};
+        r.w_.y = {rpm_to_rad_per_s(rpm)};
+        r.ramp_ = true;
+        r.start_ = start;
+        r.spin_up_ = spin_up;
+        r.active_ = true;
         return r;
     }
     bool active() const { return active_; }
     const Vec3& point() const { return point_; }
     const Vec3& axis() const { return axis_; }
     /// Angular speed (rad/s) at time t.
-    Real speed(Real t) const { return w_.value(t); }
+    Real speed(Real t) const {
+        if (!ramp_) return w_.value(t);
+        if (t < start_) return 0;
+        const Real tau = t - start_, omega = w_.y.front();
+        return tau < spin_up_ ? omega * tau / spin_up_ : omega;
+    }
     /// Angle (rad) at time t: the integral of speed() from 0.
-    Real angle(Real t) const { return w_.integral(t); }
+    Real angle(Real t) const {
+        if (!ramp_) return w_.integral(t);
+        const Real tau = std::max<Real>(0, t - start_), omega = w_.y.front();
+        if (tau < spin_up_) return omega * tau * tau / (2 * spin_up_);
+        return omega * (tau - 0.5 * spin_up_);
+    }
     Real max_speed() const { return w_.max_abs(); }
     Pose at(Real t) const {
         Pose p;
@@ -114,8 +157,9 @@ public:
 
 private:
     Vec3 point_{0, 0, 0}, axis_{0, 0, 1};
-    PiecewiseLinear w_;
-    bool active_ = false;
+    PiecewiseLinear w_; // rad/s; a ramp keeps its final speed in w_.y
+    Real start_ = 0, spin_up_ = 0;
+    bool active_ = false, ramp_ = false;
 };
 
 /// Translation of a body: a velocity schedule and/or a sinusoidal oscillation, summed.
@@ -214,6 +258,12 @@ public:
         Motion m;
         m.rot_ = Rotation::parse(q);
         m.tr_ = Translation::parse(q);
+        return m;
+    }
+    /// A rotation alone (e.g. from a geometry's shorthand keys).
+    static Motion rotating(const Rotation& r) {
+        Motion m;
+        m.rot_ = r;
         return m;
     }
     bool active() const { return rot_.active() || tr_.active(); }

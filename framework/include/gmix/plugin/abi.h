@@ -3,7 +3,7 @@
 #define GMIX_PLUGIN_ABI_H
 #include <stdint.h>
 
-#define GMIX_ABI_VERSION 10u
+#define GMIX_ABI_VERSION 11u
 #define GMIX_PLUGIN_ENTRY_SYMBOL "gmix_plugin_entry"
 
 #ifdef __cplusplus

@@ -1,7 +1,7 @@
 // cylinder_shell: a concave cylinder about the z axis (inner surface) with optional flat end
 // plates; three wall elements (shell, left plate, right plate). Fixed (the HSBR vessel), or
 // moving (motion:): turning about its own axis (a rotating drum) and/or translating.
-#include <gmix/geometry/motion.hpp>
+#include <gmix/geometry/moving.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -12,7 +12,7 @@
 namespace {
 using namespace gmix;
 
-class CylinderShell final : public Geometry {
+class CylinderShell final : public MovingGeometry {
 public:
     explicit CylinderShell(Params& p) {
         radius_ = p.get<Real>("radius", 0.067, gt(0), "inner radius (m)");
@@ -23,35 +23,18 @@ public:
         Params mp = p.child("motion", "rotation about the cylinder's own axis (a rotating drum: "
                                       "rpm or rpm_schedule {t, rpm}; axis [0, 0, 1], a point on "
                                       "it) and/or translation (velocity_schedule, oscillation)");
-        motion_ = Motion::parse(mp);
-        pose_ = motion_.at(0);
-        if (!p.describing() && motion_.rotation().active()) {
-            const Vec3& a = motion_.rotation().axis();
+        set_motion(Motion::parse(mp));
+        if (!p.describing() && motion().rotation().active()) {
+            const Vec3& a = motion().rotation().axis();
             if (std::hypot(a.x(), a.y()) > 1e-12)
                 mp.fail_key("axis", "cylinder_shell turns about its own axis only: give axis "
                                     "[0, 0, 1] (or leave it out)");
-            if (std::hypot(motion_.rotation().point().x(), motion_.rotation().point().y()) > 0)
+            if (std::hypot(motion().rotation().point().x(), motion().rotation().point().y()) > 0)
                 mp.fail_key("point", "the axis of cylinder_shell passes through x = y = 0: give "
                                      "a point [0, 0, z] (or leave it out)");
         }
     }
-    void advance(Real t, Real dt) override {
-        t_ = t + dt;
-        if (motion_.active()) pose_ = motion_.at(t_);
-    }
-    // a fixed shell has no state (its checkpoints stay as they were)
-    void save_state(StateWriter& w) const override {
-        if (motion_.active()) w.put_real("t", t_);
-    }
-    void load_state(const StateReader& r) override {
-        if (!motion_.active()) return;
-        t_ = r.real("t");
-        pose_ = motion_.at(t_);
-    }
-    Real max_surface_speed() const override { return motion_.max_speed(radius_); }
-    Vec3 angular_velocity() const override { return pose_.omega; }
-    Vec3 rotation_center() const override { return pose_.point + pose_.shift; }
-    Vec3 translation_velocity() const override { return pose_.velocity; }
+    Real motion_arm() const override { return radius_; }
     Aabb bounds(Real) const override {
         return {Vec3(-radius_, -radius_, z0_), Vec3(radius_, radius_, z1_)};
     }
@@ -61,7 +44,7 @@ public:
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
         for (std::size_t k = 0; k < s.n; ++k) {
-            const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
+            const Vec3 x = to_body(s.x[k]);
             switch (s.element[k]) {
             case 0:
                 shell_hit(x, h.distance[k], h.normal[k]);
@@ -74,11 +57,10 @@ public:
                 h.distance[k] = z1_ - x.z();
                 h.normal[k] = Vec3(0, 0, -1);
             }
-            if (motion_.active()) { // the wall material at the contact point, the middle of the
-                                    // overlap
+            if (moving()) { // the wall material at the contact point, the middle of the overlap
                 h.velocity[k] =
-                    pose_.velocity_of(x - 0.5 * (s.radius[k] + h.distance[k]) * h.normal[k]);
-                h.normal[k] = pose_.R * h.normal[k];
+                    pose().velocity_of(x - 0.5 * (s.radius[k] + h.distance[k]) * h.normal[k]);
+                h.normal[k] = pose().R * h.normal[k];
             } else {
                 h.velocity[k].setZero();
             }
@@ -103,8 +85,7 @@ public:
     bool surface_mesh(Mesh& m) const override {
         m.clear();
         m.add_cylinder(radius_, z0_, z1_, 48, plates_);
-        if (motion_.active())
-            for (auto& v : m.vertices) v = pose_.to_world(v);
+        for (auto& v : m.vertices) v = to_world(v);
         return true;
     }
     std::string report() const override {
@@ -112,20 +93,16 @@ public:
             "  cylinder_shell: R = {} m, z = [{}, {}] m, volume {:.5g} m^3, end plates {}{}",
             radius_, z0_, z1_, std::numbers::pi * radius_ * radius_ * (z1_ - z0_),
             plates_ ? "yes" : "no",
-            motion_.active()
-                ? fmt::format(", moving (up to {:.4g} rad/s and {:.4g} m/s; fastest surface "
-                              "point {:.4g} m/s)",
-                              motion_.rotation().max_speed(), motion_.translation().max_speed(),
-                              max_surface_speed())
-                : "");
+            moving() ? fmt::format(", moving (up to {:.4g} rad/s and {:.4g} m/s; fastest surface "
+                                   "point {:.4g} m/s)",
+                                   motion().rotation().max_speed(),
+                                   motion().translation().max_speed(), max_surface_speed())
+                     : "");
     }
 
 private:
     Real radius_ = 0.067, z0_ = 0, z1_ = 0.15;
     bool plates_ = true;
-    Motion motion_;
-    Motion::Pose pose_;
-    Real t_ = 0;
 };
 } // namespace
 

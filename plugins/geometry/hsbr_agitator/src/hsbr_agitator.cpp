@@ -1,12 +1,14 @@
 // hsbr_agitator: the rotating agitator of the HSBR: a shaft (solid cylinder about z) and flat
 // blades (boxes with rounded edges in the rotating frame), each one wall element (one contact per
 // particle per primitive). A blade contact remembers the side of the blade it started on, so a
-// pressed particle is never pushed through. The angle is computed from time, theta(t) = theta_k +
-// sign Omega t, never accumulated; the surface velocity is Omega x r. The gaps of the scene (tip
-// to shell, blades to end plates, facing blades, shaft to blade root) are checked against the
+// pressed particle is never pushed through. It turns about z by a gmix::Motion (the keys rpm,
+// rotation_sign, start_time and spin_up are a shorthand for one): the angle is computed from
+// time, never accumulated; the surface velocity is Omega x r. The gaps of the scene (tip to
+// shell, blades to end plates, facing blades, shaft to blade root) are checked against the
 // particle sizes.
 #include "shapes.hpp"
 
+#include <gmix/geometry/moving.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -20,7 +22,7 @@ using namespace gmix;
 
 constexpr Real kDeg = std::numbers::pi / 180;
 
-class Agitator final : public Geometry {
+class Agitator final : public MovingGeometry {
 public:
     struct Blade {
         Real z0, z1, angle, r_in, r_out, thickness, edge;
@@ -32,6 +34,7 @@ public:
 
     explicit Agitator(Params& p) {
         parse_rotation(p);
+        parse_geometry(p);
         Layout L = parse_layout(p);
         parse_table(p, L);
         if (p.describing()) return;
@@ -44,7 +47,6 @@ public:
             tip_ = 0;
             for (const auto& b : blades_) tip_ = std::max(tip_, b.r_out);
         }
-        omega_ = sign_ * rpm_ * 2 * std::numbers::pi / 60;
         round_edges(p, L.edge);
         find_gaps();
     }
@@ -58,14 +60,55 @@ private:
         int per = 2;
     };
     void parse_rotation(Params& p) {
-        rpm_ = p.get<Real>("rpm", 40.0, ge(0), "rotation speed (revolutions per minute)");
+        const char* shorthand[] = {"rpm", "rotation_sign", "start_time", "spin_up"};
+        if (p.has("motion")) {
+            for (const char* k : shorthand)
+                if (p.has(k))
+                    p.fail_key(k, "give the rotation as motion: or by the shorthand keys rpm, "
+                                  "rotation_sign, start_time, spin_up; not both");
+            parse_motion(p);
+            return;
+        }
+        rpm_ = p.get<Real>("rpm", 40.0, ge(0),
+                           "rotation speed (revolutions per minute); shorthand, with "
+                           "rotation_sign, start_time and spin_up, for motion: {rpm, "
+                           "start_time, spin_up}");
         sign_ = p.get<int>("rotation_sign", 1, Bound{Bound::Kind::range, -1, 1},
                            "+1: counter-clockwise seen from +z");
-        start_ = p.get<Real>("start_time", 0.0, ge(0),
-                             "rotation starts at this time (s); before it the agitator rests");
-        spin_up_ = p.get<Real>("spin_up", 0.0, ge(0),
-                               "the speed ramps linearly from 0 to rpm over this time (s) after "
-                               "start_time");
+        const Real start =
+            p.get<Real>("start_time", 0.0, ge(0),
+                        "rotation starts at this time (s); before it the agitator rests");
+        const Real spin_up =
+            p.get<Real>("spin_up", 0.0, ge(0),
+                        "the speed ramps linearly from 0 to rpm over this time (s) after "
+                        "start_time");
+        if (p.describing()) parse_motion(p);
+        if (!p.describing() && sign_ == 0)
+            p.fail_key("rotation_sign", "expected +1 or -1 (0 would never turn)");
+        set_motion(Motion::rotating(
+            Rotation::ramp(Vec3(0, 0, 1), Vec3::Zero(), sign_ * rpm_, start, spin_up)));
+        omega_ = rpm_to_rad_per_s(sign_ * rpm_);
+    }
+    /// The rotation as a gmix::Motion about the z axis (a schedule, a ramp, a constant speed).
+    void parse_motion(Params& p) {
+        Params mp = p.child("motion", "instead of the shorthand keys: rotation about the z axis "
+                                      "(rpm with start_time and spin_up, or rpm_schedule {t, "
+                                      "rpm}; axis [0, 0, 1], point [0, 0, z])");
+        const Motion m = Motion::parse(mp);
+        if (p.describing()) return;
+        const Vec3& a = m.rotation().axis();
+        if (std::hypot(a.x(), a.y()) > 1e-12 || a.z() < 0)
+            mp.fail_key("axis", "the agitator turns about +z: give axis [0, 0, 1] (a negative "
+                                "rpm turns it clockwise)");
+        if (std::hypot(m.rotation().point().x(), m.rotation().point().y()) > 0)
+            mp.fail_key("point", "the shaft lies on x = y = 0: give a point [0, 0, z]");
+        if (m.translation().active())
+            mp.fail("the agitator does not translate: give a rotation only");
+        set_motion(m);
+        omega_ = m.rotation().max_speed();
+        rpm_ = omega_ * 60 / (2 * std::numbers::pi);
+    }
+    void parse_geometry(Params& p) {
         length_ = p.get<Real>("length", 0.15, gt(0), "shaft length, from z = 0 (m)");
         shaft_r_ = 0.5 * p.get<Real>("shaft_diameter", 0.02, gt(0), "shaft diameter (m)");
         vessel_r_ =
@@ -131,7 +174,6 @@ private:
         }
     }
     void check_blades(Params& p, const Layout& L) {
-        if (sign_ == 0) p.fail_key("rotation_sign", "expected +1 or -1 (0 would never turn)");
         if (L.widths.empty() && blades_.empty())
             p.fail_key("blade_widths", "needs at least one blade position (or a blades: table)");
         for (std::size_t k = 0; k < blades_.size(); ++k) {
@@ -244,28 +286,12 @@ private:
     }
 
 public:
-    /// Angle and rate from time: at rest before start_time, then Omega ramps linearly over
-    /// spin_up seconds (theta = Omega tau^2 / (2 T)), then turns at Omega.
-    Real angle(Real t) const {
-        const Real tau = std::max<Real>(0, t - start_);
-        if (tau < spin_up_) return omega_ * tau * tau / (2 * spin_up_);
-        return omega_ * (tau - 0.5 * spin_up_);
-    }
-    Real rate(Real t) const {
-        if (t < start_) return 0;
-        const Real tau = t - start_;
-        return tau < spin_up_ ? omega_ * tau / spin_up_ : omega_;
-    }
     Aabb bounds(Real) const override { return {Vec3(-tip_, -tip_, 0), Vec3(tip_, tip_, length_)}; }
     int elements() const override { return 1 + static_cast<int>(blades_.size()); }
     std::string element_name(int e) const override {
         return e == 0 ? "shaft" : fmt::format("blade {}", e - 1);
     }
-    void advance(Real t, Real dt) override { t_ = t + dt; }
-    void save_state(StateWriter& w) const override { w.put_real("t", t_); }
-    void load_state(const StateReader& r) override { t_ = r.real("t"); }
-    Real max_surface_speed() const override { return std::fabs(omega_) * tip_; }
-    Vec3 angular_velocity() const override { return Vec3(0, 0, rate(t_)); }
+    Real motion_arm() const override { return tip_; }
 
     bool element_bounds(int e, Aabb& box) const override {
         if (e == 0) {
@@ -273,7 +299,7 @@ public:
             return true;
         }
         const Blade& b = blades_[static_cast<std::size_t>(e - 1)];
-        const Real a = b.angle + angle(t_), c = std::cos(a), sn = std::sin(a);
+        const Real a = b.angle + pose().angle, c = std::cos(a), sn = std::sin(a);
         box = Aabb{};
         for (Real u : {b.r_in, b.r_out})
             for (Real v : {-0.5 * b.thickness, 0.5 * b.thickness})
@@ -283,7 +309,7 @@ public:
     bool surface_mesh(Mesh& m) const override {
         m.clear();
         m.add_cylinder(shaft_r_, 0, length_, 16, true); // symmetric: it need not turn
-        const Real phi = angle(t_);
+        const Real phi = pose().angle;
         for (const Blade& b : blades_) {
             const Real a = b.angle + phi, c = std::cos(a), sn = std::sin(a);
             std::array<Vec3, 8> k;
@@ -298,8 +324,8 @@ public:
         return true;
     }
     void query(const SphereBatch& s, SurfaceHits& h) const override {
-        const Real phi = angle(t_);
-        const Real w = rate(t_);
+        const Real phi = pose().angle;
+        const Real w = pose().omega.z();
         for (std::size_t k = 0; k < s.n; ++k) {
             const Vec3& x = s.x[k];
             Real d = 0;
@@ -390,10 +416,9 @@ public:
     }
 
 private:
-    Real rpm_ = 40, omega_ = 0, start_ = 0, length_ = 0.15, shaft_r_ = 0.01, clearance_ = 0.007,
-         tip_ = 0.06;
+    Real rpm_ = 40, omega_ = 0, length_ = 0.15, shaft_r_ = 0.01, clearance_ = 0.007, tip_ = 0.06;
     int sign_ = 1;
-    Real t_ = 0, rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067, spin_up_ = 0;
+    Real rmin_ = kInf, rmax_ = 0, shaft_edge_ = 0, vessel_r_ = 0.067;
     bool side_memory_ = true;
     /// Side memory of a blade contact: set at the first touch from the centre's side of the
     /// blade's mid-plane, then moved with a centre that goes around an edge or the tip.

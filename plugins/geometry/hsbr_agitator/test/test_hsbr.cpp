@@ -666,3 +666,90 @@ geometry:
     }
     MESSAGE("wall candidates over 12 angles: " << total);
 }
+
+TEST_CASE("the agitator's rotation as a motion: the shorthand is a ramp, a schedule turns by its "
+          "integral, motions it cannot do are refused") {
+    auto scene = [](const std::string& agitator) {
+        return fmt::format(R"(
+time: {{dt: 1.0e-5, steps: 1}}
+gravity: [0, 0, 0]
+species: [{{name: pp, density: 650}}]
+particles:
+  - {{species: pp, placement: explicit, radius: 0.001, positions: [[0.05, -0.03, 0.07]]}}
+contact: [{{model: hertz}}]
+geometry:
+  - {{model: hsbr_agitator, name: agitator, {}}}
+)",
+                           agitator);
+    };
+    // 200 spheres near the blades, queried against every element at several times
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<Real> u(-0.06, 0.06), uz(0.0, 0.15);
+    const Index ne = 15;
+    std::vector<Vec3> x;
+    std::vector<Real> r;
+    std::vector<Index> el;
+    for (int k = 0; k < 200; ++k)
+        for (Index e = 0; e < ne; ++e) {
+            x.emplace_back(u(rng), u(rng), uz(rng));
+            r.push_back(0.002);
+            el.push_back(e);
+        }
+    struct Hits {
+        std::vector<Real> d;
+        std::vector<Vec3> n, v;
+        Vec3 w;
+    };
+    auto query = [&](Geometry& g, Real t) {
+        g.advance(t, 0.0);
+        Hits out{std::vector<Real>(x.size()), std::vector<Vec3>(x.size()),
+                 std::vector<Vec3>(x.size()), g.angular_velocity()};
+        SphereBatch s{x.size(), x.data(), r.data(), el.data()};
+        SurfaceHits h{out.d.data(), out.n.data(), out.v.data()};
+        g.query(s, h);
+        return out;
+    };
+    testing::Harness a(scene("rpm: 40, rotation_sign: -1, start_time: 0.2, spin_up: 0.3"));
+    testing::Harness b(scene("motion: {rpm: -40, start_time: 0.2, spin_up: 0.3}"));
+    Geometry& ga = *a.scene->geometries().at(0);
+    Geometry& gb = *b.scene->geometries().at(0);
+    CHECK(ga.max_surface_speed() == gb.max_surface_speed());
+    CHECK(ga.max_surface_speed() ==
+          doctest::Approx(40 * 2 * std::numbers::pi / 60 * 0.053)); // tip 67 - 14 mm
+    for (Real t : {0.0, 0.1, 0.25, 0.5, 0.51, 3.7}) {
+        const Hits ha = query(ga, t), hb = query(gb, t);
+        CHECK(ha.d == hb.d); // the same ramp: bitwise equal
+        CHECK(ha.n == hb.n);
+        CHECK(ha.v == hb.v);
+        CHECK(ha.w == hb.w);
+    }
+    CHECK(query(ga, 0.35).w.z() == doctest::Approx(-40 * 2 * std::numbers::pi / 60 * 0.5));
+    // a schedule 0 -> 60 rpm over 1 s turns by pi at t = 1 s: a ramp from 0 over 1 s at 60 rpm
+    testing::Harness c(scene("motion: {rpm_schedule: {t: [0, 1], rpm: [0, 60]}}"));
+    testing::Harness d(scene("rpm: 60, spin_up: 1"));
+    for (Real t : {0.4, 1.0, 2.5}) {
+        const Hits hc = query(*c.scene->geometries().at(0), t),
+                   hd = query(*d.scene->geometries().at(0), t);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            CHECK(hc.d[k] == doctest::Approx(hd.d[k]).epsilon(1e-12).scale(1e-3));
+            CHECK((hc.v[k] - hd.v[k]).norm() < 1e-12);
+        }
+        CHECK(hc.w.z() == doctest::Approx(hd.w.z()).epsilon(1e-14));
+    }
+    auto error = [&](const std::string& agitator) {
+        try {
+            testing::Harness h(scene(agitator));
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    CHECK(error("rpm: 40, motion: {rpm: 40}").find("'rpm'") != std::string::npos);
+    CHECK(error("motion: {rpm: 40, axis: [1, 0, 0]}").find("'axis'") != std::string::npos);
+    CHECK(error("motion: {rpm: 40, point: [0.01, 0, 0]}").find("'point'") != std::string::npos);
+    CHECK(error("motion: {rpm: 40, oscillation: {amplitude: [0, 0, 0.01], frequency: 1}}")
+              .find("does not translate") != std::string::npos);
+    CHECK(error("motion: {spin_up: 1}").find("'spin_up'") != std::string::npos);
+    CHECK(error("motion: {rpm: 10, rpm_schedule: {t: [0], rpm: [10]}}").find("not both") !=
+          std::string::npos);
+}

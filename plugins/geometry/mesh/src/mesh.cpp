@@ -4,7 +4,7 @@
 // meet at a convex edge or corner.
 #include "trimesh.hpp"
 
-#include <gmix/geometry/motion.hpp>
+#include <gmix/geometry/moving.hpp>
 #include <gmix/plugin/plugin.hpp>
 
 #include <fmt/format.h>
@@ -23,7 +23,7 @@ Eigen::Matrix3d rotation_xyz(const Vec3& deg) {
         .toRotationMatrix();
 }
 
-class MeshWall final : public Geometry {
+class MeshWall final : public MovingGeometry {
 public:
     explicit MeshWall(Params& p) {
         const std::string f = p.get<std::string>(
@@ -40,10 +40,10 @@ public:
             "side_memory", true, any(),
             "a contact over a face keeps the side of the surface it started on: a particle "
             "pushed past the surface is pushed back, never out of the far side (thin walls)");
-        motion_ = Motion::parse(p.child(
+        set_motion(Motion::parse(p.child(
             "motion", "prescribed motion: rotation {axis, point, rpm or rpm_schedule {t, rpm}} "
                       "and/or translation (velocity_schedule {t, vx, vy, vz}, oscillation "
-                      "{amplitude, frequency, phase}); the mesh as placed is its pose at t = 0"));
+                      "{amplitude, frequency, phase}); the mesh as placed is its pose at t = 0")));
         if (p.describing()) return;
         std::filesystem::path fp(f);
         if (fp.is_relative() && p.file().find('<') == std::string::npos)
@@ -64,37 +64,24 @@ public:
             box_.expand(b.hi);
         }
         for (const Vec3& x : m_.v) {
-            const Vec3 r = x - motion_.rotation().point();
+            const Vec3 r = x - motion().rotation().point();
             reach_ = std::max(reach_, r.norm());
-            arm_ = std::max(arm_, r.cross(motion_.rotation().axis()).norm());
+            arm_ = std::max(arm_, r.cross(motion().rotation().axis()).norm());
         }
-        pose_ = motion_.at(0);
     }
-    void advance(Real t, Real dt) override {
-        t_ = t + dt;
-        if (motion_.active()) pose_ = motion_.at(t_);
-    }
-    void save_state(StateWriter& w) const override { w.put_real("t", t_); }
-    void load_state(const StateReader& r) override {
-        t_ = r.real("t");
-        pose_ = motion_.at(t_);
-    }
-    Real max_surface_speed() const override { return motion_.max_speed(arm_); }
-    Vec3 angular_velocity() const override { return pose_.omega; }
-    Vec3 rotation_center() const override { return pose_.point + pose_.shift; }
-    Vec3 translation_velocity() const override { return pose_.velocity; }
+    Real motion_arm() const override { return arm_; }
     Aabb bounds(Real) const override {
-        if (!motion_.active()) return box_;
+        if (!moving()) return box_;
         Aabb b; // every orientation lies within the reach of the (moving) axis point
-        b.expand(pose_.point + pose_.shift - Vec3::Constant(reach_));
-        b.expand(pose_.point + pose_.shift + Vec3::Constant(reach_));
+        b.expand(rotation_center() - Vec3::Constant(reach_));
+        b.expand(rotation_center() + Vec3::Constant(reach_));
         return b;
     }
     int elements() const override { return static_cast<int>(m_.patches.size()); }
     std::string element_name(int e) const override { return fmt::format("patch {}", e); }
     bool element_bounds(int e, Aabb& b) const override {
         const Aabb& body = m_.patch_box[static_cast<std::size_t>(e)];
-        if (!motion_.active()) {
+        if (!moving()) {
             b = body;
             return true;
         }
@@ -109,7 +96,7 @@ public:
         for (std::size_t k = 0; k < s.n; ++k) {
             const auto e = static_cast<std::int32_t>(s.element[k]);
             // in the body frame (the mesh as placed at t = 0)
-            const Vec3 x = motion_.active() ? pose_.to_body(s.x[k]) : s.x[k];
+            const Vec3 x = to_body(s.x[k]);
             // nothing nearer than radius + margin matters: the search stops there
             const Real reach = s.radius[k] + s.margin;
             const TriMesh::Nearest nn = m_.nearest(static_cast<std::size_t>(e), x, reach * reach);
@@ -142,12 +129,12 @@ public:
                     h.distance[k] = -d;
                 }
             }
-            if (motion_.active()) {
-                h.normal[k] = pose_.R * nb;
+            if (moving()) {
+                h.normal[k] = pose().R * nb;
                 // the wall material at the contact point, the middle of the overlap (as the
                 // analytic agitator takes it)
                 const Real dist = h.distance[k] < 0 ? h.distance[k] : d;
-                h.velocity[k] = pose_.velocity_of(x - 0.5 * (s.radius[k] + dist) * nb);
+                h.velocity[k] = pose().velocity_of(x - 0.5 * (s.radius[k] + dist) * nb);
             } else {
                 h.normal[k] = nb;
                 h.velocity[k] = Vec3::Zero();
@@ -167,25 +154,23 @@ public:
                            m_.t.size(), m_.v.size(), m_.patches.size(), feature_, m_.open_edges,
                            m_.flipped_edges, box_.lo.x(), box_.lo.y(), box_.lo.z(), box_.hi.x(),
                            box_.hi.y(), box_.hi.z(), side_memory_ ? "on" : "off") +
-               (motion_.rotation().active()
+               (motion().rotation().active()
                     ? fmt::format("; rotating about ({:.4g}, {:.4g}, {:.4g}) through ({:.4g}, "
                                   "{:.4g}, {:.4g}) m, up to {:.4g} rad/s",
-                                  motion_.rotation().axis().x(), motion_.rotation().axis().y(),
-                                  motion_.rotation().axis().z(), motion_.rotation().point().x(),
-                                  motion_.rotation().point().y(), motion_.rotation().point().z(),
-                                  motion_.rotation().max_speed())
+                                  motion().rotation().axis().x(), motion().rotation().axis().y(),
+                                  motion().rotation().axis().z(), motion().rotation().point().x(),
+                                  motion().rotation().point().y(), motion().rotation().point().z(),
+                                  motion().rotation().max_speed())
                     : "") +
-               (motion_.translation().active() ? fmt::format("; translating at up to {:.4g} m/s",
-                                                             motion_.translation().max_speed())
-                                               : "") +
-               (motion_.active()
-                    ? fmt::format("; fastest surface point {:.4g} m/s", max_surface_speed())
-                    : "");
+               (motion().translation().active() ? fmt::format("; translating at up to {:.4g} m/s",
+                                                              motion().translation().max_speed())
+                                                : "") +
+               (moving() ? fmt::format("; fastest surface point {:.4g} m/s", max_surface_speed())
+                         : "");
     }
     const TriMesh& mesh() const { return m_; }
 
 private:
-    Vec3 to_world(const Vec3& body) const { return motion_.active() ? pose_.to_world(body) : body; }
     /// The closest point of patch e lies on an edge or vertex of triangle tri: the contact
     /// belongs to another patch at that feature if that patch is nearer, or as near and lower.
     bool owned_elsewhere(const Vec3& x, std::int32_t e, std::int32_t tri, int region,
@@ -210,11 +195,9 @@ private:
 
     TriMesh m_;
     Aabb box_;
-    Motion motion_;
     bool side_memory_ = true;
     static constexpr std::uint8_t kSideKnown = 0x10, kSideNeg = 0x20; // in kGeometryMemoryBits
-    Motion::Pose pose_;
-    Real t_ = 0, reach_ = 0, arm_ = 0;
+    Real reach_ = 0, arm_ = 0;
     Real scale_ = 1, feature_ = 30;
     Vec3 rot_deg_{0, 0, 0}, shift_{0, 0, 0};
 };
