@@ -6,7 +6,7 @@
 namespace {
 using namespace gmix;
 
-class MeanHeight final : public Observer {
+class MeanHeight final : public CheckpointFields<MeanHeight> {
 public:
     explicit MeanHeight(Params& p) : sched_(parse_schedule(p, 100)) {
         axis_ = p.get<int>("axis", 1, in_range(0, 2), "coordinate axis: 0 x, 1 y (up), 2 z");
@@ -26,16 +26,13 @@ public:
         out.write_table("", {"t", "mean_height"}, {t_, h_});
         out.attr("", "units", std::string("t: s, mean_height: m"));
     }
-    // Checkpoints: save what sample() accumulated, read it back on --restart. Without these
-    // three the kernel refuses checkpoint: for a scene that composes this observer.
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("mean_height", h_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        h_ = r.reals("mean_height");
+    // Checkpoints: what sample() accumulated, as one field list that CheckpointFields saves
+    // and reads back on --restart (gmix/io/state_fields.hpp). An observer without checkpoint
+    // state makes the kernel refuse checkpoint: for a scene that composes it.
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("mean_height", s.h_);
     }
 
 private:

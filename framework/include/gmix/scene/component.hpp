@@ -6,6 +6,7 @@
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
 #include <gmix/io/state.hpp>
+#include <gmix/io/state_fields.hpp>
 
 #include <functional>
 #include <map>
@@ -299,6 +300,26 @@ public:
     virtual std::size_t insert(Real t, ParticleStore&, const SourceContext&) {
         (void)t;
         return 0;
+    }
+};
+
+/// The checkpoint overrides of a component whose state is one declarative field list (see
+/// gmix/io/state_fields.hpp): Self declares
+///   template <class S, class IO> static void state_fields(S& s, IO& io) { io("t", s.t_); ... }
+/// and derives from CheckpointFields<Self> (an observer) or CheckpointFields<Self, Base> (Base
+/// being any component class, whose constructors it inherits).
+template <class Self, class Base = Observer>
+class CheckpointFields : public Base {
+public:
+    using Base::Base;
+    bool checkpointable() const override { return true; }
+    void save_state(StateWriter& w) const override {
+        StateSaver io(w);
+        Self::state_fields(static_cast<const Self&>(*this), io);
+    }
+    void load_state(const StateReader& r) override {
+        StateLoader io(r);
+        Self::state_fields(static_cast<Self&>(*this), io);
     }
 };
 

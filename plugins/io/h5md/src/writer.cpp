@@ -36,7 +36,7 @@ struct Series {
     std::size_t frames = 0;
 };
 
-class H5mdWriter final : public Observer {
+class H5mdWriter final : public CheckpointFields<H5mdWriter> {
 public:
     explicit H5mdWriter(Params& p) : sched_(parse_schedule(p, 1000)) {
         file_ = p.get<std::string>("file", "trajectory.h5", any(),
@@ -247,60 +247,34 @@ public:
         if (xdmf_) write_xdmf(path_, std::filesystem::path(path_).replace_extension(".xdmf"));
     }
 
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put_int("frames", static_cast<std::int64_t>(times_.size()));
-        w.put("times", times_);
-        w.put("steps", steps_);
-        w.put("row_of", row_of_);
-        w.put_int("next_row", static_cast<std::int64_t>(next_row_));
-        w.put_real("d_large", d_large_);
-        w.put_int("labelled", labelled_ ? 1 : 0);
-        w.put("label_axial", axial_);
-        w.put("label_radial", radial_);
-        std::vector<std::int64_t> gi, gv, gt;
-        std::string names;
-        for (const auto& gs : geo_) {
-            gi.push_back(static_cast<std::int64_t>(gs.index));
-            gv.push_back(static_cast<std::int64_t>(gs.vertices));
-            gt.push_back(static_cast<std::int64_t>(gs.triangles));
-            names += gs.name + "\n";
-        }
-        w.put("geometry_index", gi);
-        w.put("geometry_vertices", gv);
-        w.put("geometry_triangles", gt);
-        w.put("geometry_names", names);
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("times", s.times_);
+        io("steps", s.steps_);
+        io("row_of", s.row_of_);
+        io("next_row", s.next_row_);
+        io("d_large", s.d_large_);
+        io("labelled", s.labelled_);
+        io("label_axial", s.axial_);
+        io("label_radial", s.radial_);
+        io.rows("geometry", s.geo_, [](auto& g, auto& col) {
+            col("index", g.index);
+            col("vertices", g.vertices);
+            col("triangles", g.triangles);
+            col("name", g.name);
+        });
     }
     /// Continue the trajectory: reopen the .part file (or the finished file of a run that is
     /// being extended) and cut it back to the frames written before the checkpoint.
     void load_state(const StateReader& r) override {
-        const auto frames = static_cast<std::size_t>(r.integer("frames"));
-        times_ = r.reals("times");
-        steps_ = r.ints("steps");
-        row_of_ = r.ints("row_of");
-        next_row_ = static_cast<std::size_t>(r.integer("next_row"));
-        d_large_ = r.real("d_large");
-        labelled_ = r.integer("labelled") != 0;
-        axial_ = r.ints_as<std::int8_t>("label_axial");
-        radial_ = r.ints_as<std::int8_t>("label_radial");
         close();
         layout_.clear();
-        geo_.clear();
-        {
-            const auto gi = r.ints("geometry_index"), gv = r.ints("geometry_vertices"),
-                       gt = r.ints("geometry_triangles");
-            std::istringstream names(r.string("geometry_names"));
-            for (std::size_t k = 0; k < gi.size(); ++k) {
-                GeoSeries gs;
-                gs.index = static_cast<std::size_t>(gi[k]);
-                gs.vertices = static_cast<std::size_t>(gv.at(k));
-                gs.triangles = static_cast<std::size_t>(gt.at(k));
-                std::getline(names, gs.name);
-                gs.se.cols = 3;
-                gs.se.type = H5T_NATIVE_DOUBLE;
-                geo_.push_back(gs);
-            }
+        CheckpointFields::load_state(r);
+        for (GeoSeries& gs : geo_) {
+            gs.se.cols = 3;
+            gs.se.type = H5T_NATIVE_DOUBLE;
         }
+        const std::size_t frames = times_.size();
         if (frames == 0) return; // the file is created at the first frame
         namespace fs = std::filesystem;
         if (!fs::exists(tmp_) && fs::exists(path_)) fs::rename(path_, tmp_);

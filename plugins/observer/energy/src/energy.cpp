@@ -9,7 +9,7 @@
 namespace {
 using namespace gmix;
 
-class Energy final : public Observer {
+class Energy final : public CheckpointFields<Energy> {
 public:
     explicit Energy(Params& p) : sched_(parse_schedule(p, 100)) {}
     void declare(Requirements& r) const override { r.contact_energy = true; }
@@ -46,16 +46,11 @@ public:
         out.attr("", "units", std::string("t: s, energies: J"));
     }
 
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        for (std::size_t k = 0; k < col_.size(); ++k) w.put("col" + std::to_string(k), col_[k]);
-        w.put_real("e0", e0_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        for (std::size_t k = 0; k < col_.size(); ++k) col_[k] = r.reals("col" + std::to_string(k));
-        e0_ = r.real("e0");
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        for (std::size_t k = 0; k < s.col_.size(); ++k) io("col" + std::to_string(k), s.col_[k]);
+        io("e0", s.e0_);
     }
 
 private:

@@ -20,7 +20,7 @@ int axis_of(const std::string& a) {
     return a == "x" ? 0 : a == "y" ? 1 : 2;
 }
 
-class Lacey final : public Observer {
+class Lacey final : public CheckpointFields<Lacey> {
 public:
     explicit Lacey(Params& p) : sched_(parse_schedule(p, 1000)) {
         mode_ =
@@ -207,46 +207,21 @@ public:
         out.attr("fit", "t_threshold", fit::first_crossing(t_, m_, fopt_.threshold));
     }
 
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("M", m_);
-        w.put("sigma2", s2_);
-        w.put("n_mean", nm_);
-        w.put("n_eff", ne_);
-        w.put("S_eff", se_);
-        w.put("f", f_);
-        w.put("labels_by_id", by_id_);
-        w.put_real("label_split", label_split_);
-        w.put_real("label_f", label_f_);
-        w.put_real("label_time", label_time_);
-        w.put("edges", edges_);
-        std::vector<Real> ce;
-        for (const auto& row : cell_edges_) ce.insert(ce.end(), row.begin(), row.end());
-        w.put("cell_edges", ce);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        m_ = r.reals("M");
-        s2_ = r.reals("sigma2");
-        nm_ = r.reals("n_mean");
-        ne_ = r.reals("n_eff");
-        se_ = r.reals("S_eff");
-        f_ = r.reals("f");
-        by_id_ = r.ints_as<std::int8_t>("labels_by_id");
-        label_split_ = r.real("label_split");
-        label_f_ = r.real("label_f");
-        label_time_ = r.real("label_time");
-        edges_ = r.reals("edges");
-        const auto ce = r.reals("cell_edges");
-        cell_edges_.clear();
-        const std::size_t S = static_cast<std::size_t>(bins_);
-        if (!ce.empty()) {
-            if (ce.size() != S * S) r.fail("cell_edges", "size does not match bins");
-            for (std::size_t k = 0; k < S; ++k)
-                cell_edges_.emplace_back(ce.begin() + static_cast<std::ptrdiff_t>(k * S),
-                                         ce.begin() + static_cast<std::ptrdiff_t>((k + 1) * S));
-        }
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("M", s.m_);
+        io("sigma2", s.s2_);
+        io("n_mean", s.nm_);
+        io("n_eff", s.ne_);
+        io("S_eff", s.se_);
+        io("f", s.f_);
+        io("labels_by_id", s.by_id_);
+        io("label_split", s.label_split_);
+        io("label_f", s.label_f_);
+        io("label_time", s.label_time_);
+        io("edges", s.edges_);
+        io("cell_edges", s.cell_edges_);
     }
 
 private:

@@ -15,7 +15,7 @@
 namespace {
 using namespace gmix;
 
-class PackingFraction final : public Observer {
+class PackingFraction final : public CheckpointFields<PackingFraction> {
 public:
     explicit PackingFraction(Params& p) : sched_(parse_schedule(p, 1000)) {
         radius_ = p.get<Real>("cylinder_radius", gt(0),
@@ -86,24 +86,15 @@ public:
                    rho_b_ / phi);
     }
 
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("phi", phi_);
-        w.put("vmax", vmax_);
-        w.put("top", top_);
-        w.put("core", core_);
-        w.put_real("rho_used", rho_used_);
-        w.put_real("margin_used", margin_used_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        phi_ = r.reals("phi");
-        vmax_ = r.reals("vmax");
-        top_ = r.reals("top");
-        core_ = r.reals("core");
-        rho_used_ = r.real("rho_used");
-        margin_used_ = r.real("margin_used");
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("phi", s.phi_);
+        io("vmax", s.vmax_);
+        io("top", s.top_);
+        io("core", s.core_);
+        io("rho_used", s.rho_used_);
+        io("margin_used", s.margin_used_);
     }
 
 private:

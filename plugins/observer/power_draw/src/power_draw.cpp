@@ -12,7 +12,7 @@
 namespace {
 using namespace gmix;
 
-class PowerDraw final : public Observer {
+class PowerDraw final : public CheckpointFields<PowerDraw> {
 public:
     explicit PowerDraw(Params& p) : sched_(parse_schedule(p, 100)) {
         geometry_ = p.get<std::string>("geometry", "", any(),
@@ -77,20 +77,13 @@ public:
             std::string("t: s, shaft_torque: N m (motor), power: W, force_y: N (on the geometry)"));
     }
 
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("torque", torque_);
-        w.put("power", power_);
-        w.put("fy", fy_);
-        w.put_int("geometry_index", g_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        torque_ = r.reals("torque");
-        power_ = r.reals("power");
-        fy_ = r.reals("fy");
-        g_ = static_cast<int>(r.integer("geometry_index"));
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("torque", s.torque_);
+        io("power", s.power_);
+        io("fy", s.fy_);
+        io("geometry_index", s.g_);
     }
 
 private:

@@ -47,7 +47,7 @@ Real bin_width_of(Real key, const ParticleStore& P) {
     return 2 * rmax;
 }
 
-class HeapAngle final : public Observer {
+class HeapAngle final : public CheckpointFields<HeapAngle> {
 public:
     explicit HeapAngle(Params& p) : sched_(parse_schedule(p, 1000)) {
         center_ = p.get<Vec3>("center", Vec3::Zero(), any(),
@@ -109,20 +109,13 @@ public:
                    last_.angle_deg, last_.sd_deg, last_.fitted, last_.height, last_.foot_radius,
                    vmax_.empty() ? NAN : vmax_.back(), settled ? "" : "NOT ");
     }
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("angle", angle_);
-        w.put("sd", sd_);
-        w.put("height", height_);
-        w.put("vmax", vmax_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        angle_ = r.reals("angle");
-        sd_ = r.reals("sd");
-        height_ = r.reals("height");
-        vmax_ = r.reals("vmax");
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("angle", s.angle_);
+        io("sd", s.sd_);
+        io("height", s.height_);
+        io("vmax", s.vmax_);
     }
 
 private:
@@ -134,7 +127,7 @@ private:
     std::vector<Real> t_, angle_, sd_, height_, vmax_;
 };
 
-class DrumAngle final : public Observer {
+class DrumAngle final : public CheckpointFields<DrumAngle> {
 public:
     explicit DrumAngle(Params& p) : sched_(parse_schedule(p, 1000)) {
         axis_ = p.get<Vec3>("axis", Vec3(0, 0, 1), any(), "the drum's axis (any length)");
@@ -212,18 +205,12 @@ public:
         for (Real x : b) s2 += (x - mb) * (x - mb);
         return std::sqrt(s2 / Real(blocks - 1) / Real(blocks));
     }
-    bool checkpointable() const override { return true; }
-    void save_state(StateWriter& w) const override {
-        w.put("t", t_);
-        w.put("angle", angle_);
-        w.put("sigma", sigma_);
-        w.put("chord", chord_);
-    }
-    void load_state(const StateReader& r) override {
-        t_ = r.reals("t");
-        angle_ = r.reals("angle");
-        sigma_ = r.reals("sigma");
-        chord_ = r.reals("chord");
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("t", s.t_);
+        io("angle", s.angle_);
+        io("sigma", s.sigma_);
+        io("chord", s.chord_);
     }
 
 private:

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 namespace gmix::transport {
@@ -249,29 +250,20 @@ public:
         return s * h_ * h_ * L_;
     }
 
-    void save(StateWriter& w) const {
-        w.put_int("n", n_);
-        w.put("params", std::vector<Real>{R_, w_, L_, h_, norm_});
-        w.put_int("snapshots", static_cast<std::int64_t>(K_));
-        w.put("rho", rho_);
-        w.put("phi", phi_);
-        w.put("px", px_);
-        w.put("py", py_);
-    }
-    void load(const StateReader& r) {
-        n_ = static_cast<int>(r.integer("n"));
-        const auto p = r.reals("params");
-        if (p.size() != 5) r.fail("params", "expected 5 values");
-        R_ = p[0];
-        w_ = p[1];
-        L_ = p[2];
-        h_ = p[3];
-        norm_ = p[4];
-        K_ = static_cast<std::size_t>(r.integer("snapshots"));
-        rho_ = r.reals("rho");
-        phi_ = r.reals("phi");
-        px_ = r.reals("px");
-        py_ = r.reals("py");
+    /// The checkpoint fields (gmix/io/state_fields.hpp).
+    template <class S, class IO>
+    static void state_fields(S& s, IO& io) {
+        io("n", s.n_);
+        io("R", s.R_);
+        io("w", s.w_);
+        io("L", s.L_);
+        io("h", s.h_);
+        io("norm", s.norm_);
+        io("snapshots", s.K_);
+        io("rho", s.rho_);
+        io("phi", s.phi_);
+        io("px", s.px_);
+        io("py", s.py_);
     }
 
 private:
@@ -415,6 +407,21 @@ inline ConfinedFit confined_fit(const std::vector<Real>& dts,
     for (Real d : Dg) s += (d - mean) * (d - mean);
     out.sigma_D = std::sqrt(static_cast<double>(groups - 1) / static_cast<double>(groups) * s);
     return out;
+}
+
+/// Volume-weighted quantile of the diameters (e.g. d_v75).
+inline Real volume_quantile_diameter(const std::vector<Real>& radius, Real q) {
+    std::vector<std::size_t> idx(radius.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return radius[a] < radius[b]; });
+    Real tot = 0;
+    for (Real r : radius) tot += r * r * r;
+    Real acc = 0;
+    for (std::size_t i : idx) {
+        acc += radius[i] * radius[i] * radius[i];
+        if (acc >= q * tot) return 2 * radius[i];
+    }
+    return radius.empty() ? NAN : 2 * radius[idx.back()];
 }
 
 } // namespace gmix::transport
