@@ -102,10 +102,15 @@ public:
             }
         }
         const Real rpm = q.get<Real>("rpm", 0.0, any(), "constant speed (rev/min)");
+        // read only when given, so that a config without them resolves as before
+        const bool ramped = q.describing() || q.has("start_time") || q.has("spin_up");
         const Real start =
-            q.get<Real>("start_time", 0.0, ge(0), "at rest until this time (s), with rpm");
-        const Real spin_up = q.get<Real>(
-            "spin_up", 0.0, ge(0), "the speed ramps linearly from 0 to rpm over this time (s)");
+            ramped ? q.get<Real>("start_time", 0.0, ge(0), "at rest until this time (s), with rpm")
+                   : 0.0;
+        const Real spin_up =
+            ramped ? q.get<Real>("spin_up", 0.0, ge(0),
+                                 "the speed ramps linearly from 0 to rpm over this time (s)")
+                   : 0.0;
         r = ramp(axis.norm() > 0 ? Vec3(axis.normalized()) : axis, point, rpm, start, spin_up);
         r.axis_ = q.describing() ? axis : r.axis_;
         r.active_ = q.has("rpm");
