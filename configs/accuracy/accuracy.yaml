@@ -32,6 +32,7 @@ set:
   contact.0.stiffness_scale: "{kappa}"
   contact.0.tangential_damping: "{tdamp}"
   contact.0.pairs: "[{{species: [pp, wall], mu_s: {wall_mu}}}]"
+  contact.0.mu_s: 0.8                               # the map was measured at the scale-3 friction
   contact.0.mu_r: "{mu_r}"
   species: "[{{name: pp, density: 642.9}}, {{name: wall, density: 642.9}}]"
   geometry.0.species: wall

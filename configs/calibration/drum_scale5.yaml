@@ -23,7 +23,7 @@ particles:
              fill_radius: 0.05000, fill_length: 0.04, wall_margin: 0.0015, max_drop_height: 0.02}
 contact:
   - {model: hertz_mindlin_rolling, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5,
-     mu_s: 0.8, mu_r: 0.4}   # the scale-3 friction (the scale-5 calibration: docs/calibration.md)
+     mu_s: 0.3731, mu_r: 0.5573}   # calibrated at size scale 5 to the angles of repose the paper's friction gives at size scale 3: mu_s 0.3731 +- 0.039, mu_r 0.5573 +- 0.45 (docs/calibration.md)
 geometry:
   - {model: cylinder_shell, name: drum, radius: 0.05000, z_min: 0.0, z_max: 0.04,
      motion: {rpm_schedule: {t: [0.8, 1.3], rpm: [0, 15]}}}

@@ -22,7 +22,7 @@ particles:
     region: {min: [-0.03000, -0.03000, 0.0], max: [0.03000, 0.03000, 0.20000], cylinder_radius: 0.03000}
 contact:
   - {model: hertz_mindlin_rolling, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5,
-     mu_s: 0.8, mu_r: 0.4}   # the scale-3 friction (the scale-5 calibration: docs/calibration.md)
+     mu_s: 0.3731, mu_r: 0.5573}   # calibrated at size scale 5 to the angles of repose the paper's friction gives at size scale 3: mu_s 0.3731 +- 0.039, mu_r 0.5573 +- 0.45 (docs/calibration.md)
 geometry:
   - {model: plane, name: floor, point: [0, 0, 0], normal: [0, 0, 1]}
   - {model: cylinder_shell, name: cup, radius: 0.03000, z_min: 0.0, z_max: 0.20000, end_plates: false,

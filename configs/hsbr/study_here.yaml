@@ -24,6 +24,8 @@ set:
   observers.einstein.einstein_dt: 5.0                      # s: Einstein window for a 30 s run
   observers.einstein.alpha_range: [1.0, 10.0]
   checkpoint.wall_minutes: 10
+  contact.0.mu_s: 0.8                 # the study was run at the scale-3 friction, before the
+  contact.0.mu_r: 0.4                 # scale-5 calibration (docs/calibration.md)
 keep: ../../docs/results/study       # each finished case's config, summary and attempts
 threads: 1
 throughput: {particle_steps_per_second: 3.5e6, source: "the accuracy study, one case per core: 3.44e9 particle-steps in 978 s of CPU, 2026-12-17"}

@@ -25,7 +25,7 @@ particles:
              fill_radius: 0.067, fill_length: 0.15, wall_margin: 0.0015, max_drop_height: 0.02}
 contact:
   - {model: hertz_mindlin_rolling, E: 1.325e9, G: 4.0e8, nu: 0.25, moduli_mode: material_with_nu, stiffness_scale: 1.0e-3, restitution: 0.5,
-     mu_s: 0.8, mu_r: 0.4}   # the scale-3 friction (the scale-5 calibration: docs/calibration.md)
+     mu_s: 0.3731, mu_r: 0.5573}   # calibrated at size scale 5 to the angles of repose the paper's friction gives at size scale 3: mu_s 0.3731 +- 0.039, mu_r 0.5573 +- 0.45 (docs/calibration.md)
 geometry:
   - {model: cylinder_shell, name: vessel, radius: 0.067, z_min: 0.0, z_max: 0.15}
   - {model: hsbr_agitator, name: agitator, rpm: 20, start_time: 2.0, spin_up: 1.0, shaft_diameter: 0.02, vessel_radius: 0.067,
