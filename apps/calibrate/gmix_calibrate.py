@@ -27,7 +27,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "../common"))
 import calib_math as cm  # noqa: E402
+import gmix_tools  # noqa: E402
 
 ANSWERS = {"heap_angle": "heap_angle", "drum_angle": "drum_angle"}
 DEFAULT_TP = {"particle_steps_per_second": 3.5e6,
@@ -220,14 +222,8 @@ def write_study(C, out, name, config, points, seeds, fixed):
 
 
 def gmix_exe():
-    exe = os.environ.get("GMIX_EXE")
-    if exe and os.path.exists(exe):
-        return exe
-    for c in (os.path.join(HERE, "../../build/bin/gmix"), os.path.join(HERE, "../../bin/gmix")):
-        if os.path.exists(c):
-            return os.path.abspath(c)
-    found = shutil.which("gmix")
-    need(found, "cannot find the gmix program (set GMIX_EXE or run 'gmix calibrate')")
+    found = gmix_tools.gmix_exe(HERE, "calibrate")
+    need(found, gmix_tools.missing_gmix("calibrate"))
     return found
 
 

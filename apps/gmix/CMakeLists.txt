@@ -23,6 +23,7 @@ install(DIRECTORY ../python/gmix DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/pytho
   FILES_MATCHING PATTERN "*.py")
 install(FILES ../study/gmix_study.py ../study/Snakefile DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/study)
 install(FILES ../calibrate/gmix_calibrate.py ../calibrate/calib_math.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/calibrate)
+install(FILES ../common/gmix_tools.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/common)
 # the accuracy map gmix check quotes (written by apps/tools/accuracy_map.py)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/results/accuracy/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gmix/accuracy
   FILES_MATCHING PATTERN "accuracy_map.yaml" PATTERN "cases" EXCLUDE)

@@ -27,6 +27,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "../common"))
+import gmix_tools  # noqa: E402
 
 
 class StudyError(Exception):
@@ -389,16 +391,10 @@ def expand_cases(S, where):
 # ---- the study command ----------------------------------------------------------------------
 
 def gmix_exe():
-    exe = os.environ.get("GMIX_EXE")
-    if exe and os.path.exists(exe):
-        return os.path.abspath(exe)
-    for c in (os.path.join(HERE, "../../build/bin/gmix"), os.path.join(HERE, "../../bin/gmix")):
-        if os.path.exists(c):
-            return os.path.abspath(c)
-    found = shutil.which("gmix")
-    if found:
-        return found
-    raise StudyError("cannot find the gmix program (set GMIX_EXE or run 'gmix study')")
+    found = gmix_tools.gmix_exe(HERE, "study")
+    if not found:
+        raise StudyError(gmix_tools.missing_gmix("study"))
+    return found
 
 
 def check_case(gmix, study_dir, out, c, S):

@@ -500,34 +500,12 @@ void ContactEngine::index_pairs(const ParticleStore& P, const ContactStore& pp) 
     csr_starts(pp.j, np, jstart_);
     jlist_.resize(pp.j.size());
     csr_fill_.assign(jstart_.begin(), jstart_.end() - 1);
-    id_order(P);
+    P.id_order(by_id_, bucket_);
     for (Index a : by_id_)
         for (Index c = istart_[static_cast<std::size_t>(a)];
              c < istart_[static_cast<std::size_t>(a) + 1]; ++c)
             jlist_[static_cast<std::size_t>(
                 csr_fill_[static_cast<std::size_t>(pp.j[static_cast<std::size_t>(c)])]++)] = c;
-}
-
-void ContactEngine::id_order(const ParticleStore& P) {
-    // the storage indices in id order: by buckets when the ids are dense (they are numbered
-    // from 0 as the particles are placed), else by sorting
-    const std::size_t n = P.size();
-    std::int64_t hi = -1;
-    for (std::int64_t id : P.id) hi = std::max(hi, id);
-    by_id_.resize(n);
-    if (hi < 2 * static_cast<std::int64_t>(n)) {
-        bucket_.assign(static_cast<std::size_t>(hi + 1), -1);
-        for (std::size_t a = 0; a < n; ++a)
-            bucket_[static_cast<std::size_t>(P.id[a])] = static_cast<Index>(a);
-        std::size_t k = 0;
-        for (Index a : bucket_)
-            if (a >= 0) by_id_[k++] = a;
-        return;
-    }
-    for (std::size_t a = 0; a < n; ++a) by_id_[a] = static_cast<Index>(a);
-    std::sort(by_id_.begin(), by_id_.end(), [&](Index u, Index v) {
-        return P.id[static_cast<std::size_t>(u)] < P.id[static_cast<std::size_t>(v)];
-    });
 }
 
 void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {

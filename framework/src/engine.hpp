@@ -147,8 +147,7 @@ private:
     std::vector<WallScratch> wscratch_;
     // per-particle views of the candidates (built at rebuild) and batch position per candidate
     void index_pairs(const ParticleStore& P, const ContactStore& pp);
-    void id_order(const ParticleStore& P); // by_id_: the storage indices in id order
-    std::vector<Index> by_id_, bucket_;
+    std::vector<Index> by_id_, bucket_; // the storage indices in id order; its scratch
     static constexpr std::uint64_t kRunEnd = 0xffffffffu; // no id: the end of a candidate run
     void index_walls(std::size_t np, const ContactStore& pw);
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;

@@ -5,7 +5,9 @@
 #include <gmix/core/types.hpp>
 #include <gmix/io/state.hpp>
 
+#include <algorithm>
 #include <map>
+#include <numeric>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +46,17 @@ public:
     /// Checkpoint: every column, in storage order.
     void save(StateWriter& w) const;
     void load(const StateReader& r);
+    /// The storage indices in id order (order[k]: the index of the k-th smallest id; ids are
+    /// unique), the one order every sum that must not depend on the storage order walks. O(n)
+    /// when the ids are already in order or dense (as the kernel numbers them), a sort otherwise.
+    /// scratch is reused between calls, so a caller that keeps both allocates nothing per step.
+    template <class I>
+    void id_order(std::vector<I>& order, std::vector<I>& scratch) const;
+    template <class I>
+    void id_order(std::vector<I>& order) const {
+        std::vector<I> scratch;
+        id_order(order, scratch);
+    }
     /// Bytes per particle of every allocated column (for the composition report).
     std::vector<std::pair<std::string, std::size_t>> column_bytes() const;
 
@@ -59,5 +72,34 @@ private:
     bool rotation_ = false;
     std::map<std::string, ExtraColumn> extra_;
 };
+
+template <class I>
+void ParticleStore::id_order(std::vector<I>& order, std::vector<I>& scratch) const {
+    const std::size_t n = size();
+    order.resize(n);
+    bool sorted = true;
+    std::int64_t hi = -1;
+    for (std::size_t a = 0; a < n; ++a) {
+        if (a > 0 && id[a - 1] >= id[a]) sorted = false;
+        hi = std::max(hi, id[a]);
+    }
+    if (sorted) {
+        std::iota(order.begin(), order.end(), I{0});
+        return;
+    }
+    if (hi < 2 * static_cast<std::int64_t>(n) + 16) { // dense ids: scatter by id
+        scratch.assign(static_cast<std::size_t>(hi + 1), static_cast<I>(-1));
+        for (std::size_t a = 0; a < n; ++a)
+            scratch[static_cast<std::size_t>(id[a])] = static_cast<I>(a);
+        std::size_t k = 0;
+        for (I a : scratch)
+            if (a != static_cast<I>(-1)) order[k++] = a;
+        return;
+    }
+    std::iota(order.begin(), order.end(), I{0});
+    std::sort(order.begin(), order.end(), [&](I u, I v) {
+        return id[static_cast<std::size_t>(u)] < id[static_cast<std::size_t>(v)];
+    });
+}
 
 } // namespace gmix

@@ -7,7 +7,9 @@
 //               GMIX_OBSERVER(MyObserver, "my_observer", "What it measures"));
 //
 // The constructor reads its keys from Params; unknown keys are reported by the kernel afterwards.
-#include <gmix/io/trajectory.hpp>
+// This header brings the component interfaces (gmix/scene/component.hpp) and the registration
+// macros only; a plugin includes what else it uses (a reader: gmix/io/trajectory.hpp; an observer
+// that writes results: gmix/io/result_sink.hpp; a scene view: gmix/scene/scene.hpp).
 #include <gmix/plugin/abi.h>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/component.hpp>

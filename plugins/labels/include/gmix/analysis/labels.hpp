@@ -19,30 +19,9 @@ struct SplitLabels {
     Real red_fraction = NAN;        // red mass fraction
 };
 
-/// Storage indices of the particles in order of id (ids are unique).
+/// Storage indices of the particles in order of id (ids are unique): ParticleStore::id_order.
 inline void id_order(const ParticleStore& P, std::vector<std::size_t>& order) {
-    const std::size_t n = P.size();
-    order.resize(n);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    bool sorted = true;
-    std::int64_t maxid = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (i > 0 && P.id[i - 1] >= P.id[i]) sorted = false;
-        maxid = std::max(maxid, P.id[i]);
-    }
-    if (sorted) return;
-    if (maxid >= 0 && static_cast<std::size_t>(maxid) < 2 * n + 16) {
-        // ids are (nearly) dense, as the kernel assigns them: scatter by id, O(n)
-        std::vector<std::int64_t> at(static_cast<std::size_t>(maxid) + 1, -1);
-        for (std::size_t i = 0; i < n; ++i)
-            at[static_cast<std::size_t>(P.id[i])] = static_cast<std::int64_t>(i);
-        std::size_t k = 0;
-        for (std::int64_t a : at)
-            if (a >= 0) order[k++] = static_cast<std::size_t>(a);
-        return;
-    }
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
+    P.id_order(order);
 }
 
 /// axial: red below the split along the axis; radial: red outside (blue inner, r <= r_split).
