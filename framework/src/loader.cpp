@@ -10,6 +10,7 @@
 #include <cstring>
 #include <dlfcn.h>
 #include <filesystem>
+#include <limits>
 
 namespace fs = std::filesystem;
 
@@ -38,6 +39,14 @@ ContactModel::~ContactModel() = default;
 Geometry::~Geometry() = default;
 Integrator::~Integrator() = default;
 Observer::~Observer() = default;
+PostProcessor::~PostProcessor() = default;
+Schedule PostProcessor::schedule() const {
+    Schedule s; // never due: no sample at the start, at the end or in between
+    s.every_steps = std::numeric_limits<std::int64_t>::max() / 4;
+    s.at_start = false;
+    s.at_end = false;
+    return s;
+}
 Source::~Source() = default;
 Real Source::min_radius() const {
     const auto& r = planned_radius();

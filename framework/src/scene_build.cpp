@@ -509,6 +509,44 @@ struct Builder {
                             "keep overlaps small",
                             m.v_ref, ts.overlap_ratio, m.checks.warn_overlap));
     }
+    /// The observers observer k reads must exist, be of a model it accepts and finish before it.
+    void check_inputs(std::size_t k) {
+        const ObserverEntry& self = m.observers[k];
+        const auto* pp = dynamic_cast<const PostProcessor*>(self.obs);
+        const std::string where = pp ? pp->where() + ": " : "observers." + self.name + ": ";
+        auto listed = [&](const std::vector<std::string>& models) {
+            std::vector<std::string> parts;
+            for (const auto& model : models) {
+                std::vector<std::string> v;
+                for (const auto& e : m.observers)
+                    if (e.model == model) v.push_back(e.name);
+                parts.push_back(fmt::format("{} observers: {}", model,
+                                            v.empty() ? std::string("none")
+                                                      : fmt::format("{}", fmt::join(v, ", "))));
+            }
+            return fmt::format("{}", fmt::join(parts, "; "));
+        };
+        for (const ObserverInput& in : self.obs->inputs()) {
+            std::size_t at = m.observers.size();
+            for (std::size_t o = 0; o < m.observers.size(); ++o)
+                if (m.observers[o].name == in.name) at = o;
+            const bool ok = at < m.observers.size() &&
+                            std::find(in.models.begin(), in.models.end(), m.observers[at].model) !=
+                                in.models.end();
+            const std::string kinds = fmt::format("{}", fmt::join(in.models, " or "));
+            if (!ok && in.in_list)
+                throw ConfigError(fmt::format("{}'{}' names '{}', which is no {} observer ({})",
+                                              where, in.key, in.name, kinds, listed(in.models)));
+            if (!ok)
+                throw ConfigError(fmt::format("{}'{}: {}' names no {} observer ({})", where, in.key,
+                                              in.name, kinds, listed(in.models)));
+            if (at > k)
+                throw ConfigError(fmt::format("{}the {} observer '{}' is listed after {}; list {} "
+                                              "after it",
+                                              where, m.observers[at].model, in.name, self.model,
+                                              self.model));
+        }
+    }
     void bind_others() {
         ctx.dt = m.dt;
         ctx.t_end = m.t_end;
@@ -521,8 +559,10 @@ struct Builder {
             if (is_model) continue;
             ctx.self_observer = -1;
             for (std::size_t k = 0; k < m.observers.size(); ++k)
-                if (static_cast<Component*>(m.observers[k].obs) == c.get())
+                if (static_cast<Component*>(m.observers[k].obs) == c.get()) {
                     ctx.self_observer = static_cast<int>(k);
+                    check_inputs(k);
+                }
             c->bind(ctx);
         }
         ctx.observers = nullptr;

@@ -252,6 +252,14 @@ struct StepInfo {
 /// Reads the common schedule keys of an observer: every (steps) or interval (s).
 GMIX_API Schedule parse_schedule(Params& p, std::int64_t default_every);
 
+/// Another observer whose results an observer reads in finish() (ResultSink::read...).
+struct ObserverInput {
+    std::string key;                 // the config key that names it (for the error message)
+    std::string name;                // the observer's name
+    std::vector<std::string> models; // the models it may be
+    bool in_list = false;            // the key holds a list of names
+};
+
 class GMIX_API Observer : public Component {
 public:
     ~Observer() override;
@@ -259,6 +267,28 @@ public:
     virtual void sample(const SceneView&, const StepInfo&) = 0;
     virtual void finish(ResultSink&) = 0;
     bool checkpointable() const override { return false; }
+    /// The observers whose results this one reads in finish(). The kernel checks before the
+    /// run that each exists, is of one of the models given and is listed before this one (the
+    /// observers finish in config order), naming the key and the fix otherwise.
+    virtual std::vector<ObserverInput> inputs() const { return {}; }
+};
+
+/// A post-processing observer: it samples nothing and works at the end of the run on the
+/// results of the observers it declares in inputs() (a model fitted to another observer's
+/// curve, say). It has no state of its own, so it does not stop a checkpoint.
+class GMIX_API PostProcessor : public Observer {
+public:
+    explicit PostProcessor(Params& p) : where_(p.where()) {}
+    ~PostProcessor() override;
+    Schedule schedule() const final;
+    void sample(const SceneView&, const StepInfo&) final {}
+    bool checkpointable() const override { return true; }
+    std::vector<ObserverInput> inputs() const override = 0;
+    /// Where its config entry is (file:line:column), for messages.
+    const std::string& where() const { return where_; }
+
+private:
+    std::string where_;
 };
 
 /// What a particle source is handed when it plans, places and inserts.

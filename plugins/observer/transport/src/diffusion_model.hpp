@@ -29,9 +29,9 @@ void put_prediction(ResultSink& out, const std::string& g, const fit::DiffusionM
     out.attr(g, "t99_pred", p.t99);
 }
 
-class DiffusionModelObs final : public Observer {
+class DiffusionModelObs final : public PostProcessor {
 public:
-    explicit DiffusionModelObs(Params& p) {
+    explicit DiffusionModelObs(Params& p) : PostProcessor(p) {
         lacey_ = p.get<std::string>("lacey", "lacey_axial", any(),
                                     "name of the axial lacey observer (listed before this one)");
         disp_ = p.get<std::vector<std::string>>(
@@ -47,66 +47,21 @@ public:
                             "model f_i at bin centres or averaged over the bin") == "bin_average";
         do_fit_ = p.get<bool>("fit", true, any(), "fit D to the DEM curve");
         t_max_ = p.get<Real>("fit_end", kInf, gt(0), "use t' <= this in the fit and RMS (s)");
-        where_ = p.where();
     }
-    Schedule schedule() const override {
-        Schedule s;
-        s.every_steps = std::numeric_limits<std::int64_t>::max() / 4;
-        s.at_start = false;
-        s.at_end = false;
-        return s;
+    /// The lacey and dispersion observers it reads (checked by the kernel before the run).
+    std::vector<ObserverInput> inputs() const override {
+        std::vector<ObserverInput> in{{"lacey", lacey_, {"lacey"}, false}};
+        for (const auto& d : disp_)
+            in.push_back({"dispersion", d, {"einstein_dispersion", "cycle_dispersion"}, true});
+        return in;
     }
-    void sample(const SceneView&, const StepInfo&) override {}
-    /// The observers it reads must exist, be of the right kind and finish before it: checked
-    /// before the run, so that a wrong name cannot waste it.
-    void bind(const BindContext& ctx) override {
-        if (!ctx.observers || ctx.self_observer < 0) return;
-        const auto& obs = *ctx.observers;
-        auto find = [&](const std::string& name) -> int {
-            for (std::size_t k = 0; k < obs.size(); ++k)
-                if (obs[k].first == name) return static_cast<int>(k);
-            return -1;
-        };
-        auto listed = [&](const char* model) {
-            std::vector<std::string> v;
-            for (const auto& [n, m] : obs)
-                if (m == model) v.push_back(n);
-            return v.empty() ? std::string("none") : fmt::format("{}", fmt::join(v, ", "));
-        };
-        const int l = find(lacey_);
-        if (l < 0 || obs[static_cast<std::size_t>(l)].second != "lacey")
-            throw ConfigError(fmt::format("{}: 'lacey: {}' names no lacey observer (lacey "
-                                          "observers: {})",
-                                          where_, lacey_, listed("lacey")));
-        if (l > ctx.self_observer)
-            throw ConfigError(fmt::format("{}: the lacey observer '{}' is listed after "
-                                          "diffusion_model; list diffusion_model after it",
-                                          where_, lacey_));
-        for (const auto& d : disp_) {
-            const int k = find(d);
-            const bool ok =
-                k >= 0 && (obs[static_cast<std::size_t>(k)].second == "einstein_dispersion" ||
-                           obs[static_cast<std::size_t>(k)].second == "cycle_dispersion");
-            if (!ok)
-                throw ConfigError(fmt::format(
-                    "{}: 'dispersion' names '{}', which is no einstein_dispersion or "
-                    "cycle_dispersion observer (those: {}, {})",
-                    where_, d, listed("einstein_dispersion"), listed("cycle_dispersion")));
-            if (k > ctx.self_observer)
-                throw ConfigError(fmt::format("{}: the dispersion observer '{}' is listed after "
-                                              "diffusion_model; list diffusion_model after it",
-                                              where_, d));
-        }
-    }
-    /// Works on the other observers' results in finish(): no state of its own.
-    bool checkpointable() const override { return true; }
     void finish(ResultSink& out) override {
         const std::string lg = "/observers/" + lacey_;
         if (!out.has(lg + "/t"))
             throw RuntimeError(fmt::format(
                 "{}: no results of the lacey observer '{}' (name it in 'lacey:' and list "
                 "diffusion_model after it)",
-                where_, lacey_));
+                where(), lacey_));
         fit::DiffusionModel m;
         m.L = L_;
         m.bins = static_cast<int>(out.read_attr_real(lg, "bins"));
@@ -117,7 +72,8 @@ public:
                   ? out.read_attr_real(lg, "label_red_mass_fraction")
                   : 0.5;
         if (out.read_attr_string(lg, "mode") != "axial")
-            throw RuntimeError(fmt::format("{}: lacey observer '{}' is not axial", where_, lacey_));
+            throw RuntimeError(
+                fmt::format("{}: lacey observer '{}' is not axial", where(), lacey_));
         // the curves cover every sample from t_L on; the fit and the RMS use t' <= fit_end
         std::vector<Real> ta, Ma, t, M;
         {
@@ -146,7 +102,7 @@ public:
             if (!out.has(g, "D"))
                 throw RuntimeError(fmt::format(
                     "{}: no D from the dispersion observer '{}' (list diffusion_model after it)",
-                    where_, d));
+                    where(), d));
             const Real D = out.read_attr_real(g, "D");
             std::vector<Real> c(ta.size());
             for (std::size_t k = 0; k < ta.size(); ++k) c[k] = fit::diffusion_lacey(m, ta[k], D);
@@ -181,7 +137,7 @@ public:
     }
 
 private:
-    std::string lacey_, where_;
+    std::string lacey_;
     std::vector<std::string> disp_;
     Real L_ = 0.15, f_ = NAN, t_max_ = kInf;
     bool bin_avg_ = false, do_fit_ = true;
