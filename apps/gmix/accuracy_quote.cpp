@@ -26,34 +26,36 @@ std::optional<YAML::Node> at(YAML::Node n, const std::string& dotted) {
     return n;
 }
 
-/// A composed law ("hertz_mindlin_rolling") carries the keys of each of its parts.
-bool model_matches(const YAML::Node& el, const std::string& model) {
+/// A composed law ("hertz_mindlin_rolling") carries the keys of each of its laws.
+bool model_matches(const YAML::Node& el, const std::string& block, const std::string& model,
+                   const ModelParts& parts) {
     if (model.empty()) return true;
     if (!el.IsMap() || !el["model"]) return false;
-    std::stringstream parts(el["model"].as<std::string>());
-    std::string part;
-    while (std::getline(parts, part, '_'))
-        if (part == model) return true;
-    return false;
+    const auto has = parts(block, el["model"].as<std::string>());
+    return std::find(has.begin(), has.end(), model) != has.end();
 }
+
+constexpr const char* kPairsPrefix = "pairs.";
 
 /// The config's values for an axis of the map (several when the block is a list).
 std::vector<YAML::Node> config_values(const YAML::Node& cfg, const std::string& block,
-                                      const std::string& model, const std::string& key) {
+                                      const std::string& model, const std::string& key,
+                                      const ModelParts& parts) {
     std::vector<YAML::Node> out;
     const YAML::Node b = cfg[block];
     if (!b) return out;
     auto one = [&](const YAML::Node& el) {
-        if (!model_matches(el, model)) return;
-        if (key == "pairs.mu_s") { // friction on the walls: a pair entry, else the law's own
+        if (!model_matches(el, block, model, parts)) return;
+        if (key.starts_with(kPairsPrefix)) { // the pairs' values, else the block's own
+            const std::string k = key.substr(std::string(kPairsPrefix).size());
             bool any = false;
             if (el["pairs"] && el["pairs"].IsSequence())
                 for (const auto& p : el["pairs"])
-                    if (p["mu_s"]) {
-                        out.push_back(p["mu_s"]);
+                    if (p[k]) {
+                        out.push_back(p[k]);
                         any = true;
                     }
-            if (!any && el["mu_s"]) out.push_back(el["mu_s"]);
+            if (!any && el[k]) out.push_back(el[k]);
             return;
         }
         if (auto v = at(el, key)) out.push_back(*v);
@@ -82,7 +84,8 @@ struct Entry {
 
 } // namespace
 
-std::string accuracy_quote(const std::string& resolved_yaml, const std::string& map_path) {
+std::string accuracy_quote(const std::string& resolved_yaml, const std::string& map_path,
+                           const ModelParts& parts) {
     YAML::Node map;
     try {
         map = YAML::LoadFile(map_path);
@@ -129,7 +132,7 @@ std::string accuracy_quote(const std::string& resolved_yaml, const std::string& 
     for (const auto& id : order) {
         const auto& [block, model, key] = id;
         auto& es = axes[id];
-        for (const auto& v : config_values(cfg, block, model, key)) {
+        for (const auto& v : config_values(cfg, block, model, key, parts)) {
             const auto x = number(v);
             const Entry* hit = nullptr;
             for (const auto& e : es) {
@@ -138,7 +141,8 @@ std::string accuracy_quote(const std::string& resolved_yaml, const std::string& 
                            : v.Scalar() == e.value.Scalar())
                     hit = &e;
             }
-            const std::string what = key == "pairs.mu_s" ? "wall friction" : block + "." + key;
+            const std::string what =
+                key.starts_with(kPairsPrefix) ? block + " " + key : block + "." + key;
             if (hit) {
                 lines += fmt::format("    {}: {} (cost x {:.2f})\n", hit->setting, hit->says,
                                      hit->rel_cost);

@@ -384,9 +384,11 @@ int cmd_plugins() {
     for (Kind k : {Kind::contact, Kind::geometry, Kind::integrator, Kind::observer, Kind::source,
                    Kind::reader})
         for (const auto& c : reg.components())
-            if (c.kind == k)
+            if (c.kind == k) {
                 fmt::print("{:<11} {:<24} {:<8} {}\n{:<45}file: {}\n", kind_name(c.kind), c.name,
                            c.version, c.summary, "", c.file);
+                if (!c.parts.empty()) fmt::print("{:<45}laws: {}\n", "", fmt::join(c.parts, ", "));
+            }
     if (reg.components().empty())
         fmt::print("(no plugins found; searched: {})\n",
                    fmt::join(PluginRegistry::default_dirs(), ", "));
@@ -546,6 +548,24 @@ void refuse_several_processes() {
     }
 }
 
+/// What the accuracy map says about the config's settings, next to the time-step report.
+void quote_accuracy_map(std::string& report, const Params& root, const PluginRegistry& reg) {
+    const std::string map = accuracy_map_path();
+    if (map.empty()) return;
+    std::string quote;
+    try {
+        quote = accuracy_quote(root.resolved_yaml(), map,
+                               [&](const std::string& block, const std::string& model) {
+                                   if (block != "contact") return std::vector{model};
+                                   return reg.parts(Kind::contact, model);
+                               });
+    } catch (const std::runtime_error& e) {
+        throw ConfigError(e.what());
+    }
+    const auto at = report.find("\n  checks every ");
+    report.insert(at == std::string::npos ? report.size() : at + 1, quote);
+}
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
@@ -560,17 +580,7 @@ int cmd_run(const Cli& cli, bool check_only) {
     auto scene = Scene::build(root, reg, opt);
     if (!cli.restart.empty()) scene->load_checkpoint(cli.restart, cli.restart_force);
     std::string report = scene->composition_report();
-    if (check_only) // what the accuracy map says, next to the time-step report
-        if (const std::string map = accuracy_map_path(); !map.empty()) {
-            std::string quote;
-            try {
-                quote = accuracy_quote(root.resolved_yaml(), map);
-            } catch (const std::runtime_error& e) {
-                throw ConfigError(e.what());
-            }
-            const auto at = report.find("\n  checks every ");
-            report.insert(at == std::string::npos ? report.size() : at + 1, quote);
-        }
+    if (check_only) quote_accuracy_map(report, root, reg);
     std::cout << report;
     std::cout.flush();
     if (check_only) {

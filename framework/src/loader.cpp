@@ -162,7 +162,19 @@ void PluginRegistry::load_impl(const std::string& path, bool from_scan) {
                            d->name ? d->name : "?",
                            d->version ? d->version : "?",
                            canon,
+                           {},
                            &c};
+        if (c.parts) {
+            std::string part;
+            for (const char* q = c.parts;; ++q)
+                if (*q == ' ' || *q == 0) {
+                    if (!part.empty()) info.parts.push_back(part);
+                    part.clear();
+                    if (*q == 0) break;
+                } else {
+                    part += *q;
+                }
+        }
         for (const auto& e : components_)
             if (e.kind == info.kind && e.name == info.name)
                 throw PluginError(fmt::format("duplicate {} '{}': provided by both '{}' and '{}'; "
@@ -185,6 +197,12 @@ const ComponentInfo* PluginRegistry::find(Kind kind, const std::string& name) co
     for (const auto& c : components_)
         if (c.kind == kind && c.name == name) return &c;
     return nullptr;
+}
+
+std::vector<std::string> PluginRegistry::parts(Kind kind, const std::string& name) const {
+    const ComponentInfo* c = find(kind, name);
+    if (c && !c->parts.empty()) return c->parts;
+    return {name};
 }
 
 std::vector<std::string> PluginRegistry::names(Kind kind) const {

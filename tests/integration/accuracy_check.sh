@@ -51,6 +51,21 @@ expect "between" "time.dt.rayleigh_fraction = 0.15: between dt 0.1 x Rayleigh" \
     --set time.dt.rayleigh_fraction=0.15
 expect "outside" "time.dt.rayleigh_fraction = 0.25: outside the measured range" \
     --set time.dt.rayleigh_fraction=0.25 --set time.dt_check=warn
+# the map's entry for model 'rolling' applies to a block of the fused model, which the registry
+# says is made of hertz, mindlin and rolling
+fused="$work/fused_scene.yaml"
+"$py" - "$scene" "$fused" <<'PYEOF' || fail "fused scene"
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+at = lines.index("contact:")
+lines[at + 1:at + 4] = ["  - {model: hertz_mindlin_rolling, E: 1.325e9, G: 4.0e8, nu: 0.25, "
+                        "stiffness_scale: 1.0e-3, restitution: 0.5, mu_s: 0.8, mu_r: 0.4}"]
+open(sys.argv[2], "w").write("\n".join(lines) + "\n")
+PYEOF
+scene_plain=$scene
+scene=$fused
+expect "measured, fused model" "rolling mu_r 0.0: " --set contact.0.mu_r=0
+scene=$scene_plain
 if out=$(GMIX_ACCURACY_MAP="$work/none.yaml" "$gmix" check "$scene" 2>&1); then
     fail "a missing map file was accepted"
 fi

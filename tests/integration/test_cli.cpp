@@ -104,12 +104,42 @@ TEST_CASE("a good config runs and writes results and the resolved config") {
     CHECK(r2.code == 0);
 }
 
+TEST_CASE("the linear tangential law is off (no history, no rotation) when no pair has friction") {
+    auto composition = [](const std::string& name, const std::string& contact) {
+        const std::string f =
+            write(name + ".yaml", with(kGood,
+                                       "contact: {model: linear_spring_dashpot, kn: 1000, "
+                                       "restitution: 0.5}",
+                                       "contact: {model: linear_spring_dashpot, kn: 1000, "
+                                       "restitution: 0.5, " +
+                                           contact + "}"));
+        const std::string out = (kTmp / name).string();
+        const Result r = sh(run_gmix("run " + f + " --out " + out + " --set time.steps=20"));
+        INFO(r.out);
+        REQUIRE(r.code == 0);
+        return gmix::read_string(out + "/results.h5", "/composition");
+    };
+    const std::string off = composition("frictionless", "mu_s: 0");
+    CHECK(off.find("lsd_tangential_spring") == std::string::npos);
+    CHECK(off.find("linear_tangential") == std::string::npos);
+    CHECK(off.find("rotation: no") != std::string::npos);
+    CHECK(off.find("linear_spring_dashpot [normal]") != std::string::npos);
+    const std::string pair =
+        composition("pair_friction", "mu_s: 0, pairs: [{species: [glass, glass], mu_s: 0.3}]");
+    CHECK(pair.find("lsd_tangential_spring") != std::string::npos);
+    CHECK(pair.find("linear_spring_dashpot [normal+tangential]") != std::string::npos);
+    CHECK(pair.find("linear_tangential: kt = 0.285714 kn, mu_s = 0") != std::string::npos);
+}
+
 TEST_CASE("gmix plugins lists the six first plugins; gmix describe prints keys") {
     const Result r = sh(run_gmix("plugins"));
     REQUIRE(r.code == 0);
     for (const char* n :
          {"linear_spring_dashpot", "plane", "box", "velocity_verlet", "energy", "progress"})
         CHECK(r.out.find(n) != std::string::npos);
+    // the registry says which laws a composed model is made of
+    CHECK(r.out.find("laws: linear_normal, linear_tangential") != std::string::npos);
+    CHECK(r.out.find("laws: hertz, mindlin, rolling") != std::string::npos);
     const Result d = sh(run_gmix("describe box"));
     CHECK(d.code == 0);
     CHECK(d.out.find("open") != std::string::npos);

@@ -9,6 +9,7 @@ namespace {
 using namespace gmix;
 
 struct KelvinVoigt {
+    static constexpr const char* name = "kelvin_voigt"; // the law's name (the registry's parts)
     static constexpr unsigned slots = slot_normal | slot_damping;
 
     KelvinVoigt(Params& p, const LawSetup&)

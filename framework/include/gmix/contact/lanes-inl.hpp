@@ -85,3 +85,45 @@ inline PairKinematics<V> pair_kinematics(D d, const V3<V>& xi, const V3<V>& xj, 
     k.vt = vc - scale(k.vn, k.n);
     return k;
 }
+
+// ------------------------------------------------------------ the history-spring update
+// Shared by every law with a tangential or rolling spring (mindlin, rolling, the linear
+// tangential law): rotate the spring into the current tangent plane, add the increment, then
+// the Coulomb bound.
+
+/// Rotate a history spring into the plane normal to n (rescale: keep its length).
+template <class D, class V>
+inline V3<V> rotate_into_plane(D d, V3<V> xi, const V3<V>& n, bool rescale) {
+    const V len2 = dot(xi, xi);
+    xi = xi - scale(dot(xi, n), n);
+    if (!rescale) return xi;
+    const V nl2 = dot(xi, xi);
+    const auto keep = And(nl2 > Set(d, 1e-24), len2 > Set(d, 0));
+    return select(keep, scale(Sqrt(len2 / nl2), xi), xi);
+}
+
+/// A history spring k xi with a dashpot gamma v under the Coulomb bound mu F_n; the force on i.
+/// spring test: cap mu max(F_n, 0) on the spring force alone; while sliding the dashpot is
+/// dropped and xi = -F/k; while sticking the total is clipped to the cap with the spring
+/// untouched. total test: cap mu |F_n| on spring + dashpot, reset xi = -(F + gamma v)/k.
+template <class D, class V>
+inline V3<V> coulomb_spring(D d, bool total, V k, V gamma, V mu, V fn, V3<V>& xi, const V3<V>& v) {
+    const V zero = Set(d, 0);
+    const V3<V> trial = scale(Neg(k), xi) - scale(gamma, v);
+    const V tl = Sqrt(dot(trial, trial));
+    if (total) {
+        const V cap = mu * IfThenElse(fn > zero, fn, Neg(fn));
+        const auto slide = tl > cap;
+        const V3<V> f = select(slide, scale(cap / tl, trial), trial);
+        xi = select(slide, scale(Set(d, 1) / k, neg(f + scale(gamma, v))), xi);
+        return f;
+    }
+    const V cap = mu * IfThenElseZero(fn > zero, fn);
+    const V fs = k * Sqrt(dot(xi, xi));
+    const auto slide = fs > cap;
+    const V3<V> xs = scale(cap / fs, xi);
+    const V3<V> stick = select(tl > cap, scale(cap / tl, trial), trial);
+    const V3<V> f = select(slide, scale(Neg(k), xs), stick);
+    xi = select(slide, xs, xi);
+    return f;
+}

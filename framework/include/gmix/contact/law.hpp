@@ -4,6 +4,7 @@
 // A law is a struct with its parameters and a force() on one contact:
 //
 //   struct Hooke {
+//       static constexpr const char* name = "hooke";      // the law's name in the registry
 //       static constexpr unsigned slots = gmix::slot_normal;
 //       Hooke(gmix::Params& p, const gmix::LawSetup&)
 //           : k(p.get<gmix::Real>("k", gmix::gt(0), "spring stiffness (N/m)")) {}
@@ -19,12 +20,15 @@
 //
 // GMIX_LAWS(NAME, SUMMARY, Law1, Law2, ...) composes several laws into one plugin: one pass over
 // the batch, the laws called in the order given for every contact, so a fused model equals the
-// same laws composed as separate slot plugins bit for bit.
+// same laws composed as separate slot plugins bit for bit. The registry knows which laws a model
+// is made of (ComponentInfo::parts: the laws' names).
 //
 // Optional members a law may have (detected at compile time):
 //   // c.root = sqrt(R* delta) and c.rootm = sqrt(c.root m*), computed once per contact:
 //   static constexpr bool needs_root = true;
 //   static std::vector<gmix::PairKey> pair_keys();  // its keys in the shared 'pairs:' list
+//   bool active() const;   // false: the law is off in this config (its slots, requirements and
+//                          // force are skipped; decided after construction, pairs included)
 //   void declare(gmix::Requirements&) const;   // rotation, history, published pair tables
 //   void bind(const gmix::BindContext&);       // build per-pair tables
 //   gmix::Real energy(const gmix::ContactBatch&, const gmix::Contact&) const;  // stored energy (J)
@@ -38,6 +42,7 @@
 #include <gmix/plugin/plugin.hpp>
 #include <gmix/scene/component.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -54,6 +59,18 @@ struct PairKey {
     const char* key;
     const char* doc;
     Bound bound;
+};
+
+/// A real-valued key of a law, declared once: get() reads it from the law's block, pair() is the
+/// same key in the 'pairs:' list, and pair_table() below builds its per-pair table from it.
+struct LawKey {
+    const char* key;
+    Real def;
+    Bound bound;
+    const char* doc;      // in the law's block
+    const char* pair_doc; // in a 'pairs:' entry (nullptr: not a per-pair key)
+    Real get(Params& p) const { return p.get<Real>(key, def, bound, doc); }
+    PairKey pair() const { return {key, pair_doc, bound}; }
 };
 
 /// One entry of 'pairs:': two species and the values given for them.
@@ -98,6 +115,20 @@ inline std::vector<Real> pair_table(const BindContext& ctx, Real def,
             }
     }
     return t;
+}
+
+/// The same for a declared key, its law-wide value def.
+inline std::vector<Real> pair_table(const BindContext& ctx, Real def,
+                                    const std::vector<PairOverride>& overrides, const LawKey& key) {
+    return pair_table(ctx, def, overrides, std::string(key.key));
+}
+
+/// Whether any entry of 'pairs:' gives key a value above zero.
+inline bool any_pair_positive(const std::vector<PairOverride>& overrides, const LawKey& key) {
+    for (const auto& o : overrides)
+        for (const auto& [k, v] : o.values)
+            if (k == key.key && v > 0) return true;
+    return false;
 }
 
 // ------------------------------------------------------------------ the law interface
@@ -150,6 +181,17 @@ concept law_no_time_scales = requires {
     { L::no_time_scales } -> std::convertible_to<const char*>;
 };
 template <class L>
+concept law_switchable = requires(const L& l) {
+    { l.active() } -> std::convertible_to<bool>;
+};
+template <class L>
+bool law_active(const L& l) {
+    if constexpr (law_switchable<L>)
+        return l.active();
+    else
+        return true;
+}
+template <class L>
 constexpr bool law_needs_root() {
     if constexpr (requires { L::needs_root; })
         return L::needs_root;
@@ -160,6 +202,7 @@ template <class L>
 concept contact_law = requires(const L& l, ContactBatch& b, const Contact& c, Params& p,
                                const LawSetup& s) {
     { L::slots } -> std::convertible_to<unsigned>;
+    { L::name } -> std::convertible_to<const char*>;
     l.force(b, c);
     L(p, s);
 }
@@ -172,6 +215,25 @@ constexpr bool disjoint_slots() {
     ((ok = ok && (seen & L::slots) == 0, seen |= L::slots), ...);
     return ok;
 }
+
+/// The laws' names joined by spaces, at compile time (a component's parts).
+template <class... L>
+struct JoinedNames {
+    static constexpr std::size_t size() {
+        return ((std::char_traits<char>::length(L::name) + 1) + ...);
+    }
+    static constexpr std::array<char, size()> make() {
+        std::array<char, size()> a{};
+        std::size_t at = 0;
+        auto one = [&](const char* s) {
+            if (at > 0) a[at++] = ' ';
+            for (; *s; ++s) a[at++] = *s;
+        };
+        (one(L::name), ...);
+        return a; // the last byte stays 0
+    }
+    static constexpr std::array<char, size()> text = make();
+};
 
 /// The time scales of several laws as one: the shortest times, the fastest coupled mode.
 inline void merge_time_scales(TimeScales& into, const TimeScales& t) {
@@ -194,6 +256,8 @@ requires(sizeof...(Laws) > 0 && (detail::contact_law<Laws> && ...)) class LawMod
 
 public:
     static constexpr unsigned kSlots = (Laws::slots | ...);
+    /// The laws' names, space-separated (the registry's ComponentInfo::parts).
+    static constexpr const char* kParts = detail::JoinedNames<Laws...>::text.data();
 
     explicit LawModel(Params& p) : laws_{Laws(p, LawSetup{sizeof...(Laws) > 1, &pairs_})...} {
         std::vector<PairKey> keys;
@@ -209,13 +273,20 @@ public:
         if (!keys.empty()) pairs_ = parse_pairs(p, keys);
     }
 
-    unsigned slots() const override { return kSlots; }
+    unsigned slots() const override {
+        unsigned s = 0;
+        std::apply(
+            [&](const Laws&... l) { ((s |= detail::law_active(l) ? Laws::slots : 0u), ...); },
+            laws_);
+        return s;
+    }
 
     void declare(Requirements& r) const override {
         std::apply(
             [&](const Laws&... l) {
                 auto one = [&](const auto& law) {
-                    if constexpr (detail::law_declares<std::decay_t<decltype(law)>>) law.declare(r);
+                    if constexpr (detail::law_declares<std::decay_t<decltype(law)>>)
+                        if (detail::law_active(law)) law.declare(r);
                 };
                 (one(l), ...);
             },
@@ -226,7 +297,8 @@ public:
         std::apply(
             [&](Laws&... l) {
                 auto one = [&](auto& law) {
-                    if constexpr (detail::law_binds<std::decay_t<decltype(law)>>) law.bind(ctx);
+                    if constexpr (detail::law_binds<std::decay_t<decltype(law)>>)
+                        if (detail::law_active(law)) law.bind(ctx);
                 };
                 (one(l), ...);
             },
@@ -239,6 +311,14 @@ public:
     [[gnu::flatten]] void compute(ContactBatch& b) const override {
         std::apply(
             [&](const Laws&... l) {
+                const std::array<bool, sizeof...(Laws)> on{detail::law_active(l)...};
+                auto call = [&]<std::size_t I, class L>(const L& law, const Contact& c) {
+                    if constexpr (detail::law_switchable<L>) {
+                        if (on[I]) law.force(b, c);
+                    } else {
+                        law.force(b, c);
+                    }
+                };
                 for_each_contact(b, [&](std::size_t k) {
                     Contact c;
                     c.k = k;
@@ -247,7 +327,10 @@ public:
                         c.root = std::sqrt(b.rstar[k] * b.overlap[k]);
                         c.rootm = std::sqrt(c.root * b.mstar[k]);
                     }
-                    (l.force(b, c), ...);
+                    [&]<std::size_t... I>(std::index_sequence<I...>) {
+                        (call.template operator()<I>(l, c), ...);
+                    }
+                    (std::index_sequence_for<Laws...>{});
                 });
             },
             laws_);
@@ -259,7 +342,7 @@ public:
             [&](const Laws&... l) {
                 auto one = [&](const auto& law) {
                     if constexpr (detail::law_energy<std::decay_t<decltype(law)>>)
-                        for (std::size_t k = 0; k < b.n; ++k) {
+                        for (std::size_t k = 0; k < b.n && detail::law_active(law); ++k) {
                             Contact c;
                             c.k = k;
                             c.pair = static_cast<std::size_t>(b.pair[k]);
@@ -298,6 +381,7 @@ public:
             [&](const Laws&... l) {
                 auto one = [&](const auto& law) {
                     if constexpr (detail::law_reports<std::decay_t<decltype(law)>>) {
+                        if (!detail::law_active(law)) return;
                         const std::string s = law.report();
                         if (!s.empty()) r += (r.empty() ? "" : "\n") + s;
                     }
@@ -326,5 +410,6 @@ private:
          GMIX_KIND_CONTACT),                                                                       \
             NAME, ::gmix::LawModel<__VA_ARGS__>::kSlots, SUMMARY,                                  \
             &::gmix::detail::create_component<::gmix::LawModel<__VA_ARGS__>>,                      \
-            &::gmix::detail::destroy_component<::gmix::LawModel<__VA_ARGS__>>                      \
+            &::gmix::detail::destroy_component<::gmix::LawModel<__VA_ARGS__>>,                     \
+            ::gmix::LawModel<__VA_ARGS__>::kParts                                                  \
     }

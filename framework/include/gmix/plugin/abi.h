@@ -3,7 +3,7 @@
 #define GMIX_PLUGIN_ABI_H
 #include <stdint.h>
 
-#define GMIX_ABI_VERSION 11u
+#define GMIX_ABI_VERSION 12u
 #define GMIX_PLUGIN_ENTRY_SYMBOL "gmix_plugin_entry"
 
 #ifdef __cplusplus
@@ -27,6 +27,8 @@ typedef struct gmix_component_desc {
     /* params: a gmix::Params*; returns a gmix::Component* of the kind above. May throw. */
     void* (*create)(void* params);
     void (*destroy)(void* component);
+    /* contact models made of laws: the laws' names, space-separated; NULL otherwise */
+    const char* parts;
 } gmix_component_desc;
 
 typedef struct gmix_plugin_desc {

@@ -26,6 +26,14 @@ template <class T>
 void destroy_component(void* c) {
     delete static_cast<Component*>(c);
 }
+/// T::kParts (the laws a composed contact model is made of), or NULL.
+template <class T>
+constexpr const char* component_parts() {
+    if constexpr (requires { T::kParts; })
+        return T::kParts;
+    else
+        return nullptr;
+}
 template <class Base, class T>
 constexpr bool check_kind() {
     static_assert(std::is_base_of_v<Base, T>, "component registered under the wrong kind");
@@ -37,7 +45,8 @@ constexpr bool check_kind() {
 #define GMIX_COMPONENT_(KIND, BASE, TYPE, NAME, SLOTS, SUMMARY)                                    \
     gmix_component_desc {                                                                          \
         (::gmix::detail::check_kind<BASE, TYPE>(), KIND), NAME, SLOTS, SUMMARY,                    \
-            &::gmix::detail::create_component<TYPE>, &::gmix::detail::destroy_component<TYPE>      \
+            &::gmix::detail::create_component<TYPE>, &::gmix::detail::destroy_component<TYPE>,     \
+            ::gmix::detail::component_parts<TYPE>()                                                \
     }
 /// Contact models declare the slots they can fill once, as static constexpr unsigned kSlots.
 #define GMIX_CONTACT(TYPE, NAME, SUMMARY)                                                          \

@@ -21,6 +21,9 @@ struct ComponentInfo {
     std::string plugin;  // plugin name
     std::string version; // plugin version
     std::string file;    // path of the .so
+    /// A contact model made of laws: the laws' names in order (hertz_mindlin_rolling: hertz,
+    /// mindlin, rolling); empty for any other component.
+    std::vector<std::string> parts;
     const gmix_component_desc* desc = nullptr;
 };
 
@@ -49,6 +52,9 @@ public:
     void load(const std::string& path);
 
     const ComponentInfo* find(Kind kind, const std::string& name) const;
+    /// The laws a contact model is made of (ComponentInfo::parts), or {name} when it is not
+    /// composed, not a contact model or not known.
+    std::vector<std::string> parts(Kind kind, const std::string& name) const;
     std::vector<std::string> names(Kind kind) const;
     const std::vector<ComponentInfo>& components() const { return components_; }
     const std::vector<std::string>& warnings() const { return warnings_; }

@@ -18,10 +18,13 @@ namespace gmix::hm {
 
 // ---------------------------------------------------------------------------- configuration
 
-inline const PairKey kRestitutionKey{"restitution", "restitution of this pair",
-                                     in_range_open_lo(0, 1)};
-inline const PairKey kMuKey{"mu_s", "sliding friction of this pair", ge(0)};
-inline const PairKey kMuRKey{"mu_r", "rolling friction of this pair", ge(0)};
+// the keys that also take per-pair values, each declared once
+inline const LawKey kRestitution{"restitution", 0.5, in_range_open_lo(0, 1),
+                                 "coefficient of restitution", "restitution of this pair"};
+inline const LawKey kMuS{"mu_s", 0.8, ge(0), "Coulomb sliding friction coefficient",
+                         "sliding friction of this pair"};
+inline const LawKey kMuR{"mu_r", 0.4, ge(0), "rolling friction coefficient",
+                         "rolling friction of this pair"};
 
 struct Material {
     Real E = 1.325e9, G = 4e8, nu = 0.25;
@@ -54,7 +57,7 @@ inline HertzConfig parse_hertz(Params& p) {
         "how E, G, nu become E*, G* (see the hertz README)");
     c.kappa = p.get<Real>("stiffness_scale", 1e-3, gt(0),
                           "factor on E and G (stiffness reduction); density is not scaled");
-    c.e = p.get<Real>("restitution", 0.5, in_range_open_lo(0, 1), "coefficient of restitution");
+    c.e = kRestitution.get(p);
     c.clamp = p.get<bool>("clamp_tensile_normal", false, any(),
                           "clamp F_n >= 0 (raises the effective restitution)");
     for (Params q : p.list("materials", "per-species moduli overriding E, G, nu")) {
@@ -150,7 +153,7 @@ inline const char* kCoulombDoc =
 
 inline MindlinConfig parse_mindlin(Params& p) {
     MindlinConfig c;
-    c.mu = p.get<Real>("mu_s", 0.8, ge(0), "Coulomb sliding friction coefficient");
+    c.mu = kMuS.get(p);
     c.ct = p.get<Real>("tangential_stiffness_factor", 1.0, gt(0),
                        "c_t on the spring 8 G* sqrt(R* delta) (MercuryDPM Mindlin: 2/3)");
     c.damping = p.get<bool>("tangential_damping", true, any(), "tangential dashpot");
@@ -170,7 +173,7 @@ struct RollingConfig {
 /// share a block with mindlin's (the fused law), so that both Coulomb tests can be chosen.
 inline RollingConfig parse_rolling(Params& p, bool fused = false) {
     RollingConfig c;
-    c.mu_r = p.get<Real>("mu_r", 0.4, ge(0), "rolling friction coefficient");
+    c.mu_r = kMuR.get(p);
     c.fr = p.get<Real>("rolling_damping_factor", 1.0, ge(0), "f_r on the rolling dashpot (0: off)");
     c.two_rstar = p.choice("rolling_lever", "Rstar", {"Rstar", "2Rstar"},
                            "rolling lever: R* (MercuryDPM since 2021) or 2 R*") == "2Rstar";
@@ -324,7 +327,7 @@ inline HertzBound bind_hertz(const HertzConfig& c, const BindContext& ctx) {
     h.kappa = c.kappa;
     h.mats = species_materials(c, ctx);
     const std::size_t ns = ctx.n_species();
-    h.e = pair_table(ctx, c.e, c.pairs, "restitution");
+    h.e = pair_table(ctx, c.e, c.pairs, kRestitution);
     h.Estar.resize(ns * ns);
     h.Gstar.resize(ns * ns);
     h.beta.resize(ns * ns);

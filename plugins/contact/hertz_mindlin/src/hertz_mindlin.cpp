@@ -13,9 +13,10 @@ namespace {
 using namespace gmix;
 
 struct HertzLaw {
+    static constexpr const char* name = "hertz";
     static constexpr unsigned slots = slot_normal | slot_damping;
     static constexpr bool needs_root = true;
-    static std::vector<PairKey> pair_keys() { return {hm::kRestitutionKey}; }
+    static std::vector<PairKey> pair_keys() { return {hm::kRestitution.pair()}; }
 
     HertzLaw(Params& p, const LawSetup& s) : cfg(hm::parse_hertz(p)), setup(s) {}
     void declare(Requirements& r) const {
@@ -68,11 +69,12 @@ struct HertzLaw {
 };
 
 struct MindlinLaw {
+    static constexpr const char* name = "mindlin";
     static constexpr unsigned slots = slot_tangential;
     static constexpr bool needs_root = true;
     static constexpr const char* no_time_scales =
         "mindlin: the tangential spring enters the normal law's coupled-mode check";
-    static std::vector<PairKey> pair_keys() { return {hm::kMuKey}; }
+    static std::vector<PairKey> pair_keys() { return {hm::kMuS.pair()}; }
 
     MindlinLaw(Params& p, const LawSetup& s) : cfg(hm::parse_mindlin(p)), setup(s) {}
     void declare(Requirements& r) const {
@@ -85,7 +87,7 @@ struct MindlinLaw {
     void bind(const BindContext& ctx) {
         gstar = ctx.pair_table("Gstar");
         beta = ctx.pair_table("restitution_beta");
-        mu = pair_table(ctx, cfg.mu, *setup.pairs, "mu_s");
+        mu = pair_table(ctx, cfg.mu, *setup.pairs, hm::kMuS);
         damp_t.resize(gstar.size());
         for (std::size_t q = 0; q < gstar.size(); ++q)
             damp_t[q] = hm::damp_factor(beta[q], 8 * gstar[q]);
@@ -123,11 +125,12 @@ struct MindlinLaw {
 };
 
 struct RollingLaw {
+    static constexpr const char* name = "rolling";
     static constexpr unsigned slots = slot_rolling;
     static constexpr bool needs_root = true;
     static constexpr const char* no_time_scales =
         "rolling: the rolling spring enters the normal law's coupled-mode check";
-    static std::vector<PairKey> pair_keys() { return {hm::kMuRKey}; }
+    static std::vector<PairKey> pair_keys() { return {hm::kMuR.pair()}; }
 
     // fused: the keys share a block with mindlin's, so the Coulomb test is rolling_coulomb_test
     RollingLaw(Params& p, const LawSetup& s) : cfg(hm::parse_rolling(p, s.fused)), setup(s) {}
@@ -142,7 +145,7 @@ struct RollingLaw {
     void bind(const BindContext& ctx) {
         gstar = ctx.pair_table("Gstar");
         beta = ctx.pair_table("restitution_beta");
-        mu_r = pair_table(ctx, cfg.mu_r, *setup.pairs, "mu_r");
+        mu_r = pair_table(ctx, cfg.mu_r, *setup.pairs, hm::kMuR);
         damp_r.resize(gstar.size());
         for (std::size_t q = 0; q < gstar.size(); ++q)
             damp_r[q] = cfg.fr * hm::damp_factor(beta[q], 8 * gstar[q]);

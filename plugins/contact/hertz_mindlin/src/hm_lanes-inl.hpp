@@ -1,5 +1,7 @@
 // The Hertz-Mindlin-rolling laws, lane-generic (no include guard, no namespace): included in
-// gmix::hm::lane for one lane (hm_lanes.hpp) and per instruction set in the fused pass.
+// gmix::hm::lane for one lane (hm_lanes.hpp) and per instruction set in the fused pass. The
+// history-spring update they share with other laws (rotate_into_plane, coulomb_spring) is the
+// kernel's, in gmix/contact/lanes-inl.hpp.
 
 /// Hertz normal force 4/3 E* s delta - gamma_n v_n (s = sqrt(R* delta), q = sqrt(s m*)).
 template <class D, class V>
@@ -8,43 +10,6 @@ inline V hertz_normal(D d, bool clamp, V Estar, V damp_n, V delta, V s, V q, V v
     const V fn = Set(d, 4.0 / 3.0) * Estar * s * delta - gn * vn;
     if (!clamp) return fn;
     return IfThenElseZero(fn > Set(d, 0), fn);
-}
-
-/// Rotate a history spring into the plane normal to n (rescale: keep its length).
-template <class D, class V>
-inline V3<V> rotate_into_plane(D d, V3<V> xi, const V3<V>& n, bool rescale) {
-    const V len2 = dot(xi, xi);
-    xi = xi - scale(dot(xi, n), n);
-    if (!rescale) return xi;
-    const V nl2 = dot(xi, xi);
-    const auto keep = And(nl2 > Set(d, 1e-24), len2 > Set(d, 0));
-    return select(keep, scale(Sqrt(len2 / nl2), xi), xi);
-}
-
-/// A history spring k xi with a dashpot gamma v under the Coulomb bound mu F_n; the force on i.
-/// spring test: cap mu max(F_n, 0) on the spring force alone; while sliding the dashpot is
-/// dropped and xi = -F/k; while sticking the total is clipped to the cap with the spring
-/// untouched. total test: cap mu |F_n| on spring + dashpot, reset xi = -(F + gamma v)/k.
-template <class D, class V>
-inline V3<V> coulomb_spring(D d, bool total, V k, V gamma, V mu, V fn, V3<V>& xi, const V3<V>& v) {
-    const V zero = Set(d, 0);
-    const V3<V> trial = scale(Neg(k), xi) - scale(gamma, v);
-    const V tl = Sqrt(dot(trial, trial));
-    if (total) {
-        const V cap = mu * IfThenElse(fn > zero, fn, Neg(fn));
-        const auto slide = tl > cap;
-        const V3<V> f = select(slide, scale(cap / tl, trial), trial);
-        xi = select(slide, scale(Set(d, 1) / k, neg(f + scale(gamma, v))), xi);
-        return f;
-    }
-    const V cap = mu * IfThenElseZero(fn > zero, fn);
-    const V fs = k * Sqrt(dot(xi, xi));
-    const auto slide = fs > cap;
-    const V3<V> xs = scale(cap / fs, xi);
-    const V3<V> stick = select(tl > cap, scale(cap / tl, trial), trial);
-    const V3<V> f = select(slide, scale(Neg(k), xs), stick);
-    xi = select(slide, xs, xi);
-    return f;
 }
 
 /// Mindlin tangential force on i (spring 8 G* s c_t); updates the spring xi.
