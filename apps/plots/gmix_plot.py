@@ -209,10 +209,14 @@ def report(res, out, snapshots):
 # ---- snapshots --------------------------------------------------------------------------------
 
 def lacey_labelling(res):
-    """(t_label, axial split, radial split) from the run's Lacey observers, or None."""
+    """(t_label, axial split, radial split) from the run's labeller (mixing_labels) or its
+    Lacey observers, or None."""
     ax_split = rad_split = None
     t_label = None
     with h5py.File(res, "r") as f:
+        for name, g in f.get("observers", {}).items():
+            if attr(g, "model") == "mixing_labels" and num(g, "labelled") == 1:
+                return num(g, "labelled_at"), num(g, "axial_split"), num(g, "radial_split")
         for name, g in f.get("observers", {}).items():
             if attr(g, "model") != "lacey" or "label_split" not in g.attrs:
                 continue

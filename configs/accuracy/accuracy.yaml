@@ -38,12 +38,12 @@ set:
   geometry.0.species: wall
   geometry.1.species: wall
   particles.0.radius.psd.size_scale: "{scale}"
-  observers.2.d_large: "{scale} * 1.123e-3"         # m: d_v75 at this scale
-  observers.3.d_large: "{scale} * 1.123e-3"
-  observers.4.d_large: "{scale} * 1.123e-3"
-  observers.4.einstein_dt: 1.5                      # s: Einstein window for 8 s
-  observers.4.alpha_range: [0.25, 2.5]
-  observers.9.interval: 1.0                         # s between trajectory frames
+  observers.cycle_time.d_large: "{scale} * 1.123e-3"         # m: d_v75 at this scale
+  observers.cycle_dispersion.d_large: "{scale} * 1.123e-3"
+  observers.einstein.d_large: "{scale} * 1.123e-3"
+  observers.einstein.einstein_dt: 1.5                      # s: Einstein window for 8 s
+  observers.einstein.alpha_range: [0.25, 2.5]
+  observers.h5md_writer.interval: 1.0                         # s between trajectory frames
   checkpoint.wall_minutes: 10
 keep: ../../docs/results/accuracy       # each finished case's config, summary and attempts
 threads: 1

@@ -40,6 +40,7 @@ Geometry::~Geometry() = default;
 Integrator::~Integrator() = default;
 Observer::~Observer() = default;
 PostProcessor::~PostProcessor() = default;
+Labeller::~Labeller() = default;
 Schedule PostProcessor::schedule() const {
     Schedule s; // never due: no sample at the start, at the end or in between
     s.every_steps = std::numeric_limits<std::int64_t>::max() / 4;

@@ -30,6 +30,7 @@ struct Builder {
     Real squeeze_omega = 0; // the coupled mode's frequency there (rad/s); 0: no squeeze check
     std::string details;    // their lines for the report
     std::vector<std::pair<std::string, std::string>> obs_names;
+    std::vector<std::string> label_columns;
 
     /// The plugins the config names (a failure aborts before anything is built), name, seed.
     void plugins_and_name() {
@@ -267,7 +268,8 @@ struct Builder {
     /// Allocate what was declared; the neighbour search from the planned radii.
     void resolve() {
         if (req.rotation) m.P.enable_rotation();
-        for (const auto& col : req.columns) m.P.add_column(col.name, col.type, "component");
+        for (const auto& col : req.columns)
+            m.P.add_column(col.name, col.type, "component", col.fill);
         m.history = req.history;
         m.pp.set_specs(m.history);
         m.pw.set_specs(m.history);
@@ -553,6 +555,17 @@ struct Builder {
         for (const auto& e : m.observers) obs_names.push_back({e.name, e.model});
         ctx.geometry_names = &m.geom_names;
         ctx.observers = &obs_names;
+        ctx.label_time = NAN;
+        m.sample_order.clear();
+        for (std::size_t k = 0; k < m.observers.size(); ++k)
+            if (const auto* l = dynamic_cast<const Labeller*>(m.observers[k].obs)) {
+                if (std::isnan(ctx.label_time)) ctx.label_time = l->label_time();
+                for (const auto& c : l->label_columns()) label_columns.push_back(c);
+                m.sample_order.push_back(k);
+            }
+        for (std::size_t k = 0; k < m.observers.size(); ++k)
+            if (!dynamic_cast<const Labeller*>(m.observers[k].obs)) m.sample_order.push_back(k);
+        ctx.label_columns = &label_columns;
         for (auto& c : m.owned) {
             bool is_model = false;
             for (auto& [cm, nm] : m.models) is_model |= (static_cast<Component*>(cm) == c.get());
@@ -567,6 +580,7 @@ struct Builder {
         }
         ctx.observers = nullptr;
         ctx.self_observer = -1;
+        ctx.label_columns = nullptr;
     }
     void schedules() {
         for (std::size_t o = 0; o < m.observers.size(); ++o) {
@@ -633,7 +647,7 @@ std::unique_ptr<Scene> Scene::build(Params root, PluginRegistry& reg, const Buil
     m->root = root;
     m->reg = &reg;
     m->opt = opt;
-    Builder b{*m, reg, m->opt, m->root, opt.offline, {}, {}, {}, {}, {}, 0, 0, {}, {}};
+    Builder b{*m, reg, m->opt, m->root, opt.offline, {}, {}, {}, {}, {}, 0, 0, {}, {}, {}};
     b.plugins_and_name();
     b.kernel_blocks();
     b.species();

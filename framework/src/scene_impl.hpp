@@ -127,6 +127,9 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     Integrator* integ = nullptr;
     std::string integ_name;
     std::vector<ObserverEntry> observers;
+    /// The order observers sample in at a step: the labellers first (config order), then the
+    /// others (config order). They finish in config order.
+    std::vector<std::size_t> sample_order;
     std::vector<HistorySpec> history;
     Real dt = 0, t_end = 0, t = 0;
     std::int64_t step = 0, total = 0;

@@ -155,8 +155,9 @@ RunSummary Scene::advance_timed(std::int64_t n) {
         const auto c8 = clock::now();
         info.step = m.step;
         info.t = m.t;
-        for (auto& o : m.observers)
-            if (o.due(m.step, false, m.step == m.total)) o.obs->sample(view, info);
+        for (std::size_t i : m.sample_order)
+            if (auto& o = m.observers[i]; o.due(m.step, false, m.step == m.total))
+                o.obs->sample(view, info);
         ph[static_cast<std::size_t>(Phase::observe)] +=
             std::chrono::duration<double>(clock::now() - c8).count();
         if (m.step % m.checks.every == 0) m.run_checks();
@@ -189,9 +190,8 @@ RunSummary Scene::run() {
         info.step = m.step;
         info.t = m.t;
         info.wall_seconds = secs(t_start, clock::now());
-        for (auto& o : m.observers) {
-            if (o.due(m.step, start, end)) o.obs->sample(view, info);
-        }
+        for (std::size_t i : m.sample_order)
+            if (auto& o = m.observers[i]; o.due(m.step, start, end)) o.obs->sample(view, info);
     };
     const bool restarted = m.first_step > 0 || !m.restarted_from.empty();
     info.first_step = m.step;
@@ -333,9 +333,9 @@ RunSummary Scene::analyze() {
         info.step = m.step;
         info.t = m.t;
         info.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
-        for (auto& o : m.observers) {
-            if (o.due(m.step, m.step == 0, k + 1 == F)) o.obs->sample(view, info);
-        }
+        for (std::size_t i : m.sample_order)
+            if (auto& o = m.observers[i]; o.due(m.step, m.step == 0, k + 1 == F))
+                o.obs->sample(view, info);
     }
     RunSummary S;
     S.steps = static_cast<std::int64_t>(F);

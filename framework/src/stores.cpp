@@ -65,7 +65,7 @@ void ParticleStore::resize(std::size_t n) {
     }
     for (auto& [name, c] : extra_) {
         if (c.type == ColumnType::real) c.real.resize(n, 0);
-        if (c.type == ColumnType::integer) c.integer.resize(n, 0);
+        if (c.type == ColumnType::integer) c.integer.resize(n, c.integer_fill);
         if (c.type == ColumnType::vec3) c.vec3.resize(n, Vec3::Zero());
     }
 }
@@ -76,10 +76,10 @@ void ParticleStore::enable_rotation() {
 }
 
 ExtraColumn& ParticleStore::add_column(const std::string& name, ColumnType type,
-                                       const std::string& owner) {
+                                       const std::string& owner, std::int64_t fill) {
     auto it = extra_.find(name);
     if (it != extra_.end()) {
-        if (it->second.type != type)
+        if (it->second.type != type || it->second.integer_fill != fill)
             throw ConfigError(fmt::format("per-particle column '{}' is declared by '{}' and '{}' "
                                           "with different types",
                                           name, it->second.owner, owner));
@@ -88,6 +88,7 @@ ExtraColumn& ParticleStore::add_column(const std::string& name, ColumnType type,
     ExtraColumn& c = extra_[name];
     c.type = type;
     c.owner = owner;
+    c.integer_fill = fill;
     resize(size());
     return c;
 }

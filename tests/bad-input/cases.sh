@@ -355,6 +355,8 @@ bad lacey_split_nan_word 2 "a number, got 'nan'" check {base} --set observers.la
 bad lacey_split_dotnan 2 "expected a finite number, got '.nan'" check {base} --set observers.lacey_axial.split=.nan
 bad lacey_split_junk 2 "expected midplane | mass_median | a number, got '0.07abc'" check {base} --set observers.lacey_axial.split=0.07abc
 bad h5md_label_split_junk 2 "got '0.07abc'" check {src}/configs/examples/trajectory_box.yaml --set observers.0.label_split=0.07abc
+bad h5md_labels_twice 2 "the labels come from the scene's labeller (mixing_labels)" check {src}/configs/hsbr/demo.yaml --set observers.h5md_writer.label_time=3.0
+bad labeller_time_missing 2 "'time'" check {src}/configs/hsbr/demo.yaml --set "observers.labels={model: mixing_labels, name: labels}"
 bad data_missing_file 2 'cannot open data file' check {files}/data_scene.yaml --set particles.0.file=nothere.data
 bad data_is_directory 2 'not a regular file' check {files}/data_scene.yaml --set particles.0.file=.
 bad data_atom_behind_wall 2 'atom id 2 at (0.01, 0, -0.01) m lies behind a wall' check {files}/data_scene.yaml --set particles.0.file=behind_wall.data

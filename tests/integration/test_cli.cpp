@@ -184,7 +184,7 @@ TEST_CASE("bad input: one line, file, key and fix, exit code 2") {
         with(kGood, "model: energy", "model: energi"),
         "valid observer models: cg_angular_velocity, cycle_dispersion, cycle_time, "
         "diffusion_model, drum_angle, einstein_dispersion, energy, h5md_writer, heap_angle, "
-        "lacey, packing_fraction, power_draw, progress");
+        "lacey, mixing_labels, packing_fraction, power_draw, progress");
     expect_error(with(kGood, "count: 50", "count: many"),
                  "'count' in particles[0] (particles) at " + (kTmp / "bad.yaml").string() +
                      ":6:12: expected an integer, got 'many'");

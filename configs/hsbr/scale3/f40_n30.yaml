@@ -32,16 +32,17 @@ geometry:
      tip_clearance: 0.01, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
      blade_pair_spacing_deg: 90, blade_position_offset_deg: 180}   # at rest while filling, then ramped up while settling
 observers:
-  - {model: lacey, name: lacey_axial, mode: axial, label_source: axial_split, t_label: 3.0, interval: 0.1}
-  - {model: lacey, name: lacey_radial, mode: cross_section, label_source: radial_split, t_label: 3.0, interval: 0.1}
-  - {model: cycle_time, name: cycle_time, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03}   # d_v75 = s x 1123 um
-  - {model: cycle_dispersion, name: cycle_dispersion, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03}
-  - {model: einstein_dispersion, name: einstein, t_label: 3.0, interval: 0.02, d_large: 3.3690e-03, einstein_dt: 50, alpha_range: [25, 100]}
-  - {model: cg_angular_velocity, name: cg, t_label: 3.0, interval: 0.1, window: [0, 120], radius: 0.067, length: 0.15, r_exclude: 0.01}
+  - {model: mixing_labels, name: labels, time: 3.0, interval: 0.1}   # the labels at t_L, the one labelling time of every observer (on the Lacey grid)
+  - {model: lacey, name: lacey_axial, mode: axial, label_source: column, label_column: label_axial, interval: 0.1}
+  - {model: lacey, name: lacey_radial, mode: cross_section, label_source: column, label_column: label_radial, interval: 0.1}
+  - {model: cycle_time, name: cycle_time, interval: 0.02, d_large: 3.3690e-03}   # d_v75 = s x 1123 um
+  - {model: cycle_dispersion, name: cycle_dispersion, interval: 0.02, d_large: 3.3690e-03}
+  - {model: einstein_dispersion, name: einstein, interval: 0.02, d_large: 3.3690e-03, einstein_dt: 50, alpha_range: [25, 100]}
+  - {model: cg_angular_velocity, name: cg, interval: 0.1, window: [0, 120], radius: 0.067, length: 0.15, r_exclude: 0.01}
   - {model: diffusion_model, name: diffusion_model, lacey: lacey_axial, dispersion: [einstein, cycle_dispersion]}
   - {model: power_draw, interval: 0.01, average_from: 3.0}
   - {model: energy, interval: 0.1}
-  - {model: h5md_writer, interval: 1.0, fields: [position, velocity, radius, species, id, labels], label_time: 3.0}   # trajectory.h5 + .xdmf (ParaView), gmix analyze / gmix plot
+  - {model: h5md_writer, interval: 1.0, fields: [position, velocity, radius, species, id, labels]}   # trajectory.h5 + .xdmf (ParaView), gmix analyze / gmix plot
   - {model: progress}
 checkpoint: {wall_minutes: 30, at_end: true}   # and at SIGINT/SIGTERM; continue with --restart out/.../checkpoint.h5
 checks:

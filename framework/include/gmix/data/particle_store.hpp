@@ -22,6 +22,7 @@ struct GMIX_API ExtraColumn {
     std::vector<Real> real;
     std::vector<std::int64_t> integer;
     std::vector<Vec3> vec3;
+    std::int64_t integer_fill = 0; // an integer column's value for a new particle
     std::size_t bytes_per_particle() const;
 };
 
@@ -35,7 +36,9 @@ public:
     /// Called by resolve() when a component needs rotation.
     void enable_rotation();
     /// Add a named extra column; the name must be unique.
-    ExtraColumn& add_column(const std::string& name, ColumnType type, const std::string& owner);
+    /// fill: an integer column's value for new particles (e.g. -1: not labelled yet).
+    ExtraColumn& add_column(const std::string& name, ColumnType type, const std::string& owner,
+                            std::int64_t fill = 0);
     ExtraColumn* column(const std::string& name);
     const ExtraColumn* column(const std::string& name) const;
     const std::map<std::string, ExtraColumn>& columns() const { return extra_; }

@@ -8,6 +8,7 @@
 #include <gmix/io/state.hpp>
 #include <gmix/io/state_fields.hpp>
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <random>
@@ -30,6 +31,7 @@ struct GMIX_API Requirements {
     struct Column {
         std::string name;
         ColumnType type;
+        std::int64_t fill = 0; // an integer column's value for new particles
     };
     std::vector<Column> columns; // extra per-particle columns
     bool contact_energy = false; // contact models asked for their stored energy
@@ -39,7 +41,9 @@ struct GMIX_API Requirements {
 
     void need_rotation() { rotation = true; }
     void add_history(const std::string& name, int width) { history.push_back({name, width, {}}); }
-    void add_column(const std::string& name, ColumnType t) { columns.push_back({name, t}); }
+    void add_column(const std::string& name, ColumnType t, std::int64_t fill = 0) {
+        columns.push_back({name, t, fill});
+    }
     void provide_pair_table(const std::string& name) { provides.push_back(name); }
     void need_pair_table(const std::string& name) { needs.push_back(name); }
 };
@@ -76,6 +80,11 @@ struct GMIX_API BindContext {
     const std::vector<std::string>* geometry_names = nullptr;
     const std::vector<std::pair<std::string, std::string>>* observers = nullptr;
     int self_observer = -1;
+    /// The labelling time of the scene's first labeller (gmix::Labeller, s), the default of
+    /// every observer that measures from a labelling time (t_label); NaN without a labeller.
+    Real label_time = NAN;
+    /// The integer columns the scene's labellers set (e.g. label_axial, label_radial).
+    const std::vector<std::string>* label_columns = nullptr;
     void publish_pair_table(const std::string& name, std::vector<Real> table) const;
     const std::vector<Real>& pair_table(const std::string& name) const;
     /// Index of a declared history column (throws if it was not declared).
@@ -289,6 +298,39 @@ public:
 
 private:
     std::string where_;
+};
+
+/// An observer that labels the particles: it declares integer columns (Requirements::add_column)
+/// and sets them at label_time() for the other observers to read (lacey's label_source column,
+/// the trajectory's labels). The kernel samples every labeller before the other observers at a
+/// step, so a label set at a step is seen by all of them at that step; the first labeller's
+/// time is BindContext::label_time, so that the labelling time is given once.
+class GMIX_API Labeller : public Observer {
+public:
+    ~Labeller() override;
+    /// When the labels are set (s): at the first sample at or after this time.
+    virtual Real label_time() const = 0;
+    /// The columns it sets (declared in declare()).
+    virtual std::vector<std::string> label_columns() const = 0;
+};
+
+/// The labelling time an observer measures from (its t_label key): the value given, else the
+/// scene's labeller's (BindContext::label_time), else 0. Read it in the constructor and resolve
+/// it in bind(), before the kernel asks for the schedule.
+struct LabelTime {
+    Real value = 0;
+    bool given = false;
+    void read(Params& p, const std::string& doc, const char* key = "t_label") {
+        if (auto v = p.maybe<Real>(key, ge(0),
+                                   doc + "; default: the time of the scene's labeller "
+                                         "(mixing_labels), else 0")) {
+            value = *v;
+            given = true;
+        }
+    }
+    void bind(const BindContext& ctx) {
+        if (!given && std::isfinite(ctx.label_time)) value = ctx.label_time;
+    }
 };
 
 /// What a particle source is handed when it plans, places and inserts.

@@ -67,8 +67,11 @@ public:
         geometry_ = p.get<bool>("geometry", true, any(),
                                 "write the geometries' surface triangles at every frame "
                                 "(/geometry/<name>; the agitator turns in ParaView)");
-        label_time_ = p.get<Real>("label_time", 0.0, ge(0),
-                                  "labels: the labelling time t_L (s), as lacey's t_label");
+        label_time_key_.read(p, "labels: the labelling time t_L (s), as lacey's t_label",
+                             "label_time");
+        label_time_ = label_time_key_.value;
+        own_label_keys_ = p.has("label_axis") || p.has("label_split") ||
+                          p.has("label_split_range") || p.has("label_time");
         label_axis_ = p.choice("label_axis", "z", {"x", "y", "z"}, "labels: the vessel axis");
         label_split_ = p.word_or_real("label_split", "midplane", {"midplane", "mass_median"},
                                       label_value_, any(),
@@ -124,6 +127,7 @@ public:
             if (subset_ == "all" || 2 * r > d_large_) ++rows_;
         rotation_ = ctx.particles->has_rotation();
         dt_ = ctx.dt;
+        bind_labels(ctx);
         for (const auto& sp : *ctx.species) {
             species_names_ += sp.name + "\n";
             species_density_.push_back(sp.density);
@@ -170,7 +174,7 @@ public:
                          mass_rows_.data()) < 0)
                 throw RuntimeError(fmt::format("{}: cannot write '{}' (disk full?)", where_, tmp_));
         }
-        if (!labelled_ && labels_on() && info.t + 1e-12 >= label_time_) {
+        if (!from_columns_ && !labelled_ && labels_on() && info.t + 1e-12 >= label_time_) {
             const int ax = label_axis_ == "x" ? 0 : label_axis_ == "y" ? 1 : 2;
             axial_ = labels::split(P, true, ax, label_split_, label_value_, label_range_[0],
                                    label_range_[1])
@@ -209,9 +213,11 @@ public:
                 else if (name == "id")
                     ibuf_[k] = P.id[i];
                 else if (name == "label_axial")
-                    ibuf_[k] = label(axial_, P.id[i]);
+                    ibuf_[k] = from_columns_ ? P.column("label_axial")->integer[i]
+                                             : label(axial_, P.id[i]);
                 else if (name == "label_radial")
-                    ibuf_[k] = label(radial_, P.id[i]);
+                    ibuf_[k] = from_columns_ ? P.column("label_radial")->integer[i]
+                                             : label(radial_, P.id[i]);
             }
             append(se, info.step, info.t,
                    is_int_field(name) ? static_cast<const void*>(ibuf_.data())
@@ -383,6 +389,23 @@ private:
     bool labels_on() const {
         return std::find(fields_.begin(), fields_.end(), "label_axial") != fields_.end();
     }
+    /// With a labeller in the scene that sets label_axial and label_radial (mixing_labels), the
+    /// labels field writes its columns; otherwise the writer labels by its own keys.
+    void bind_labels(const BindContext& ctx) {
+        label_time_key_.bind(ctx);
+        label_time_ = label_time_key_.value;
+        const auto& cols = ctx.label_columns ? *ctx.label_columns : std::vector<std::string>{};
+        auto has = [&](const char* c) {
+            return std::find(cols.begin(), cols.end(), c) != cols.end();
+        };
+        from_columns_ = labels_on() && has("label_axial") && has("label_radial");
+        if (from_columns_ && own_label_keys_)
+            throw ConfigError(fmt::format("{}: the labels come from the scene's labeller "
+                                          "(mixing_labels), which sets their time and split; "
+                                          "remove label_time, label_axis, label_split and "
+                                          "label_split_range here",
+                                          where_));
+    }
     void open(const SceneView& view) {
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         std::error_code ec;
@@ -486,7 +509,10 @@ private:
                                      "later); {}",
                                      label_time_,
                                      f == "label_axial"
-                                         ? "red below the axial split (" + label_split_ + ")"
+                                         ? "red below the axial split (" +
+                                               (from_columns_ ? std::string("mixing_labels")
+                                                              : label_split_) +
+                                               ")"
                                          : std::string("red outside the mass-median radius")));
             const char* unit = f == "position" || f == "radius" ? "m"
                                : f == "velocity"                ? "m s-1"
@@ -687,6 +713,8 @@ private:
     std::vector<std::int64_t> fresh_, ibuf_, steps_;
     std::vector<Real> buf_, times_;
     // labels
+    LabelTime label_time_key_;
+    bool own_label_keys_ = false, from_columns_ = false;
     Real label_time_ = 0, label_value_ = NAN;
     std::string label_axis_ = "z", label_split_ = "midplane";
     std::vector<Real> label_range_;

@@ -32,7 +32,8 @@ public:
                            "1000)");
         source_ = p.choice(
             "label_source", "species", {"species", "column", "axial_split", "radial_split"},
-            "which particles are 'red': a species, a non-zero integer column, or labels set "
+            "which particles are 'red': a species, a positive integer column (mixing_labels' "
+            "label_axial or label_radial: 1 red, 0 blue, -1 not labelled), or labels set "
             "at t_label: axial_split (red below the split along the axis), radial_split "
             "(red outside the mass-median distance from the axis)");
         const std::string split_word = p.word_or_real(
@@ -54,7 +55,8 @@ public:
         red_species_ = p.get<std::string>("red_species", "", any(),
                                           "label_source species: the red species name");
         column_ = p.get<std::string>("label_column", "", any(),
-                                     "label_source column: the per-particle integer column");
+                                     "label_source column: the per-particle integer column "
+                                     "(> 0: red)");
         den_ = p.choice("denominator", "S-1", {"S-1", "S"},
                         "sigma^2 denominator (S-1: the paper)") == "S"
                    ? lacey::Denominator::s
@@ -70,8 +72,8 @@ public:
             p.choice("bin_mode", "dynamic", {"dynamic", "frozen"},
                      "equal-mass bins recomputed at every sample, or edges frozen at the first") ==
             "frozen";
-        t_label_ = p.get<Real>("t_label", 0.0, ge(0),
-                               "labelling time t_L (s): samples from t_L on, time t' = t - t_L");
+        t_label_key_.read(p, "labelling time t_L (s): samples from t_L on, time t' = t - t_L");
+        t_label_ = t_label_key_.value;
         sched_.from = t_label_;
         do_fit_ = p.get<bool>("fit", true, any(), "fit the mixing time in finish()");
         fopt_.threshold =
@@ -91,6 +93,9 @@ public:
     }
     Schedule schedule() const override { return sched_; }
     void bind(const BindContext& ctx) override {
+        t_label_key_.bind(ctx);
+        t_label_ = t_label_key_.value;
+        sched_.from = t_label_;
         if (source_ == "axial_split" || source_ == "radial_split") {
             return;
         } else if (source_ == "species") {
@@ -125,7 +130,16 @@ public:
             for (std::size_t k = 0; k < n; ++k) red_[k] = P.species[order_[k]] == red_id_;
         else {
             const ExtraColumn* c = P.column(column_);
-            for (std::size_t k = 0; k < n; ++k) red_[k] = c->integer[order_[k]] != 0;
+            for (std::size_t k = 0; k < n; ++k) red_[k] = c->integer[order_[k]] > 0;
+            if (std::isnan(label_f_)) { // the red mass fraction at the first sample, in id order
+                Real mt = 0, mr = 0;
+                for (std::size_t k = 0; k < n; ++k) {
+                    mt += mass_[k];
+                    if (red_[k]) mr += mass_[k];
+                }
+                label_f_ = mt > 0 ? mr / mt : NAN;
+                label_time_ = t_label_;
+            }
         }
         lacey::Result r;
         if (mode_ == "axial") {
@@ -177,8 +191,8 @@ public:
                  : source_ == "column"
                      ? "column " + column_
                      : source_ + (source_ == "axial_split" ? " (" + split_ + ")" : ""));
-        if (!by_id_.empty()) {
-            out.attr("", "label_split", label_split_);
+        if (!by_id_.empty()) out.attr("", "label_split", label_split_);
+        if (!by_id_.empty() || (source_ == "column" && !std::isnan(label_time_))) {
             out.attr("", "label_red_mass_fraction", label_f_);
             out.attr("", "label_time", label_time_);
         }
@@ -287,6 +301,7 @@ private:
     }
 
     Schedule sched_;
+    LabelTime t_label_key_;
     std::string mode_, source_, red_species_, column_, where_;
     int axis_ = 2, bins_ = 10, red_id_ = -1;
     lacey::Variance den_;

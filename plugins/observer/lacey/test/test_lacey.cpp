@@ -272,3 +272,54 @@ observers:
     CHECK(Mx.back() > Mx.front());
     std::filesystem::remove_all(out);
 }
+
+TEST_CASE("labels_bitwise: mixing_labels' columns give the Lacey observers' own labels, bitwise") {
+    const auto tmp = std::filesystem::temp_directory_path();
+    const std::string scene = R"(
+time: {dt: 1.0e-5, end: 0.3}
+gravity: [0, 0, 0]
+species: [{name: pp, density: 2500}]
+particles:
+  - {species: pp, count: 500, radius: {uniform: [0.7e-3, 0.9e-3]}, velocity_spread: 0.5, region: {min: [0, 0, 0], max: [0.02, 0.02, 0.02]}}
+contact: {model: linear_spring_dashpot, kn: 1000, restitution: 1.0, mu_s: 0}
+geometry: [{model: box, min: [0, 0, 0], max: [0.02, 0.02, 0.02]}]
+observers:
+)";
+    const std::string own = R"(
+  - {model: lacey, name: ax, mode: axial, axis: x, label_source: axial_split, split_range: [0, 0.02], t_label: 0.1, interval: 0.005}
+  - {model: lacey, name: rad, mode: cross_section, axis: x, bins: 4, label_source: radial_split, t_label: 0.1, interval: 0.005}
+)";
+    const std::string shared = R"(
+  - {model: lacey, name: ax, mode: axial, axis: x, label_source: column, label_column: label_axial, interval: 0.005}
+  - {model: lacey, name: rad, mode: cross_section, axis: x, bins: 4, label_source: column, label_column: label_radial, interval: 0.005}
+  - {model: mixing_labels, name: labels, time: 0.1, axis: x, split_range: [0, 0.02], interval: 0.005}
+)";
+    auto run = [&](const std::string& obs, const std::string& name) {
+        const std::string out = (tmp / name).string();
+        std::filesystem::remove_all(out);
+        testing::Harness h(scene + obs, {}, {}, true, out);
+        h.scene->run();
+        return out + "/results.h5";
+    };
+    const std::string a = run(own, "gmix_labels_own"), b = run(shared, "gmix_labels_shared");
+    for (const char* g : {"/observers/ax", "/observers/rad"}) {
+        const auto Ma = read_dataset(a, std::string(g) + "/M");
+        const auto Mb = read_dataset(b, std::string(g) + "/M");
+        REQUIRE(Ma.size() == 41);                      // t' = 0, 0.005, ..., 0.2
+        CHECK(Ma == Mb);                               // bitwise
+        CHECK(read_attr_real(b, g, "t_label") == 0.1); // the labeller's time
+        CHECK(read_attr_real(a, g, "label_red_mass_fraction") ==
+              read_attr_real(b, g, "label_red_mass_fraction"));
+    }
+    // the labeller is listed last, but sampled first: the labels exist at the Lacey observers'
+    // first sample
+    CHECK(read_attr_real(b, "/observers/labels", "labelled_at") ==
+          read_dataset(a, "/observers/ax/t").front() + 0.1);
+    CHECK(read_attr_real(b, "/observers/labels", "axial_split") ==
+          read_attr_real(a, "/observers/ax", "label_split"));
+    CHECK(read_attr_real(b, "/observers/labels", "radial_split") ==
+          read_attr_real(a, "/observers/rad", "label_split"));
+    const auto M = read_dataset(a, "/observers/ax/M");
+    CHECK(M.front() < 0); // labelled segregated, then mixing
+    CHECK(M.back() > M.front() + 0.1);
+}

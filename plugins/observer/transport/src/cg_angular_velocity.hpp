@@ -20,7 +20,8 @@ public:
     explicit CgAngularVelocity(Params& p) {
         sched_.every_time = p.get<Real>("interval", 0.1, gt(0), "snapshot interval snap_dt (s)");
         sched_.at_end = false;
-        t_label_ = p.get<Real>("t_label", 0.0, ge(0), "labelling time t_L (s): t' = t - t_L");
+        t_label_key_.read(p, "labelling time t_L (s): t' = t - t_L");
+        t_label_ = t_label_key_.value;
         sched_.from = t_label_;
         window_ = p.get<std::vector<Real>>("window", {0.0, 120.0}, any(),
                                            "time-average window [t'_start, t'_end] (s)");
@@ -49,7 +50,12 @@ public:
         where_ = p.where();
     }
     Schedule schedule() const override { return sched_; }
-    void bind(const BindContext& ctx) override { geoms_ = ctx.geometries; }
+    void bind(const BindContext& ctx) override {
+        t_label_key_.bind(ctx);
+        t_label_ = t_label_key_.value;
+        sched_.from = t_label_;
+        geoms_ = ctx.geometries;
+    }
     template <class S, class IO>
     static void state_fields(S& s, IO& io) {
         io("width", s.width_);
@@ -174,6 +180,7 @@ public:
 
 private:
     Schedule sched_;
+    LabelTime t_label_key_;
     Real t_label_ = 0, width_ = NAN, R_ = 0.067, L_ = 0.15, r_ex_ = 0.01, phi_min_ = 1e-3,
          d_large_ = NAN, mass_sum_ = 0, t_first_ = NAN, t_last_ = NAN;
     int cells_ = 50, sign_ = 0;

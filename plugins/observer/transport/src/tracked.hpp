@@ -24,8 +24,8 @@ public:
         sched_.every_time = p.get<Real>("interval", default_interval, gt(0),
                                         std::string("sampling interval (s): ") + what);
         sched_.at_end = false; // keep the samples evenly spaced
-        t_label_ = p.get<Real>("t_label", 0.0, ge(0),
-                               "labelling time t_L (s): samples from t_L on, t' = t - t_L");
+        t_label_key_.read(p, "labelling time t_L (s): samples from t_L on, t' = t - t_L");
+        t_label_ = t_label_key_.value;
         sched_.from = t_label_;
         size_class_ = p.choice("size_class", "large", {"large", "all"},
                                "tracked particles: large (d > d_large) or all");
@@ -38,6 +38,9 @@ public:
     }
     Schedule schedule() const override { return sched_; }
     void bind(const BindContext& ctx) override {
+        t_label_key_.bind(ctx);
+        t_label_ = t_label_key_.value;
+        sched_.from = t_label_;
         geoms_ = ctx.geometries;
         if (ctx.planned_radius) {
             planned_ = ctx.planned_radius->size();
@@ -120,6 +123,7 @@ protected:
     }
 
     Schedule sched_;
+    LabelTime t_label_key_;
     Real t_label_ = 0, d_large_ = NAN, t_select_ = NAN, t_end_ = 0;
     std::string size_class_, where_;
     std::vector<std::int64_t> slot_; // id -> tracked index or -1
