@@ -1,7 +1,18 @@
 // Checks: geometry overlap at build, and the run-time tripwires (finite state, speed, overlap).
-#include "scene_impl.hpp"
+#include "scene_monitor.hpp"
+
+#include <gmix/core/mesh.hpp>
+#include <gmix/io/result_sink.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 namespace gmix {
+namespace fs = std::filesystem;
 
 /// Signed distances (m) of the points x to element e of geometry g (negative: behind its
 /// surface, inside its solid).
@@ -48,7 +59,8 @@ void check_geometry_overlap(const std::vector<Geometry*>& geoms,
 
 /// A checkpoint's particles and contacts must make sense before the run uses them as indices
 
-void Scene::Impl::check_finite() const {
+void RunMonitor::check_finite(const MonitorView& v) const {
+    const ParticleStore& P = v.P;
     const bool rot = P.has_rotation();
     for (std::size_t a = 0; a < P.size(); ++a) {
         const char* what = !P.x[a].allFinite()                ? "position"
@@ -57,16 +69,19 @@ void Scene::Impl::check_finite() const {
                            : (rot && !P.omega[a].allFinite()) ? "angular velocity"
                                                               : nullptr;
         if (what) {
-            dump_state("non-finite state");
+            dump_state(v, "non-finite state");
             throw RuntimeError(fmt::format(
                 "particle id {} has a non-finite {} at step {} (t = {:.6g} s): the simulation "
                 "became unstable; reduce time.dt (now {:.4g} s) or check the contact stiffness",
-                P.id[a], what, step, t, dt));
+                P.id[a], what, v.step, v.t, v.dt));
         }
     }
 }
 
-void Scene::Impl::record_overlaps() {
+void RunMonitor::record_overlaps(const MonitorView& v) {
+    const ParticleStore& P = v.P;
+    const ContactEngine& eng = v.eng;
+    const Real t = v.t, dt = v.dt;
     const auto& o = eng.overlap_stats();
     while (phase_now + 1 < phases.size() && t > phases[phase_now].t_to + 1e-12 * dt) ++phase_now;
     PhaseOverlap& ph = phases[phase_now];
@@ -89,8 +104,8 @@ void Scene::Impl::record_overlaps() {
         const auto g = static_cast<std::size_t>(B.j[k]);
         ph.where_pw = fmt::format(
             "{:.3g} R*: particle id {} (r = {:.4g} m) at {} on geometry '{}' {}, t = {:.6g} s",
-            o.max_pw, P.id[a], P.radius[a], pos(a), geom_names[g],
-            geoms[g]->element_name(pw.element[static_cast<std::size_t>(B.row[k])]), t);
+            o.max_pw, P.id[a], P.radius[a], pos(a), v.geom_names[g],
+            v.geoms[g]->element_name(v.pw.element[static_cast<std::size_t>(B.row[k])]), t);
     }
     ph.max_pp = std::max(ph.max_pp, o.max_pp);
     ph.max_pw = std::max(ph.max_pw, o.max_pw);
@@ -105,10 +120,10 @@ void Scene::Impl::record_overlaps() {
     }
     const Real mx = std::max(o.max_pp, o.max_pw);
     max_overlap_seen = std::max(max_overlap_seen, mx);
-    if (mx > checks.abort_overlap) run_checks(); // names the contact and stops
+    if (mx > checks.abort_overlap) run_checks(v); // names the contact and stops
 }
 
-std::string Scene::Impl::depth_warning() const {
+std::string RunMonitor::depth_warning() const {
     if (phases.empty()) return "";
     const PhaseOverlap& q = phases.back();
     const Real f = q.fraction_above(true);
@@ -121,13 +136,16 @@ std::string Scene::Impl::depth_warning() const {
                        f, q.name, checks.deep_above, checks.warn_deep_fraction, q.mean_depth());
 }
 
-void Scene::Impl::run_checks() {
-    check_finite();
+void RunMonitor::run_checks(const MonitorView& v) {
+    const ParticleStore& P = v.P;
+    const std::int64_t step = v.step;
+    const Real t = v.t, dt = v.dt;
+    check_finite(v);
     const Real vmax = checks.max_speed_factor * v_ref;
     for (std::size_t a = 0; a < P.size(); ++a) {
         const Real sp = P.v[a].norm();
         if (sp > vmax) {
-            dump_state("speed tripwire");
+            dump_state(v, "speed tripwire");
             throw RuntimeError(fmt::format(
                 "particle id {} moves at {:.4g} m/s at step {} (t = {:.6g} s), more than "
                 "checks.max_speed_factor = {} x {:.3g} m/s: the run is unstable (reduce time.dt, "
@@ -146,12 +164,12 @@ void Scene::Impl::run_checks() {
             const std::size_t a = static_cast<std::size_t>(B.i[k]);
             const std::string other =
                 wall ? fmt::format("geometry '{}' element {}",
-                                   geom_names[static_cast<std::size_t>(B.j[k])],
-                                   geoms[static_cast<std::size_t>(B.j[k])]->element_name(
-                                       pw.element[static_cast<std::size_t>(B.row[k])]))
+                                   v.geom_names[static_cast<std::size_t>(B.j[k])],
+                                   v.geoms[static_cast<std::size_t>(B.j[k])]->element_name(
+                                       v.pw.element[static_cast<std::size_t>(B.row[k])]))
                      : fmt::format("particle id {}", P.id[static_cast<std::size_t>(B.j[k])]);
             if (r > checks.abort_overlap) {
-                dump_state("overlap tripwire");
+                dump_state(v, "overlap tripwire");
                 throw RuntimeError(fmt::format(
                     "overlap {:.3g} R* between particle id {} and {} at step {} (t = {:.6g} s) "
                     "exceeds checks.abort_overlap = {} (speed {:.3g} m/s): a pinched particle or "
@@ -166,18 +184,20 @@ void Scene::Impl::run_checks() {
                              static_cast<long long>(step), P.v[a].norm(), checks.warn_overlap);
         }
     };
-    scan(eng.pp_batch, false);
-    scan(eng.pw_batch, true);
+    scan(v.eng.pp_batch, false);
+    scan(v.eng.pw_batch, true);
 }
 
-void Scene::Impl::dump_state(const std::string& why) const {
-    if (opt.out_dir.empty()) return;
+void RunMonitor::dump_state(const MonitorView& v, const std::string& why) {
+    const ParticleStore& P = v.P;
+    const std::string& out_dir = v.out_dir;
+    if (out_dir.empty()) return;
     try {
-        fs::create_directories(opt.out_dir);
-        ResultSink sink((fs::path(opt.out_dir) / "abort_state.h5").string());
+        fs::create_directories(out_dir);
+        ResultSink sink((fs::path(out_dir) / "abort_state.h5").string());
         sink.attr("/", "reason", why);
-        sink.attr("/", "step", static_cast<Real>(step));
-        sink.attr("/", "t", t);
+        sink.attr("/", "step", static_cast<Real>(v.step));
+        sink.attr("/", "t", v.t);
         std::vector<Real> xs;
         for (const auto& x : P.x) xs.insert(xs.end(), {x.x(), x.y(), x.z()});
         sink.write("/particles/position", xs, 3);
@@ -188,7 +208,7 @@ void Scene::Impl::dump_state(const std::string& why) const {
         sink.write_int("/particles/id", P.id);
         sink.commit();
         std::fprintf(stderr, "gmix: state at the stop written to %s/abort_state.h5\n",
-                     opt.out_dir.c_str());
+                     out_dir.c_str());
     } catch (const std::exception&) {
         // the dump is a courtesy; the original error is what matters
     }

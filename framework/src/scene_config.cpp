@@ -1,7 +1,14 @@
 // The kernel's own configuration blocks (time, checks, checkpoint, neighbor/kernel), each a
 // typed struct that reads itself. Read in this order by Scene::build (the resolved config and the
 // generated reference follow it).
-#include "scene_impl.hpp"
+#include "scene_config.hpp"
+
+#include <gmix/io/trajectory.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace gmix {
 

@@ -1,14 +1,18 @@
 #pragma once
 // The scene's private state, shared by the files that implement Scene: scene.cpp (accessors),
-// scene_config.cpp (the kernel's config blocks), scene_build.cpp (compose, resolve, bind,
-// advise, report), scene_run.cpp (the stepper), scene_checks.cpp (run-time checks),
-// scene_checkpoint.cpp and scene_output.cpp.
+// scene_build.cpp (compose, resolve, bind, advise, report), scene_run.cpp (the stepper),
+// scene_checkpoint.cpp and scene_output.cpp. Two parts stand alone: the kernel's config blocks
+// (scene_config.hpp, parsed by scene_config.cpp) and the run-time checks with the overlap record
+// (scene_monitor.hpp, scene_checks.cpp), which see the particles, the engine and the
+// geometries through a MonitorView, not the scene.
 #include <gmix/core/version.hpp>
 #include <gmix/io/result_sink.hpp>
 #include <gmix/plugin/build_id.hpp>
 #include <gmix/scene/scene.hpp>
 
 #include "checkpoint.hpp"
+#include "scene_config.hpp"
+#include "scene_monitor.hpp"
 
 #include "engine.hpp"
 #include "parallel.hpp"
@@ -32,85 +36,8 @@
 namespace gmix {
 namespace fs = std::filesystem;
 
-/// time: the time step (a value or a fraction of the Rayleigh time), the run length and the
-/// time-step checks.
-struct TimeConfig {
-    Params node;                // time: (for errors found once the time scales are known)
-    Real dt = 0;                // s; 0 with rayleigh_fraction
-    Real rayleigh_fraction = 0; // > 0: dt from the Rayleigh time
-    std::optional<Real> t_end;
-    std::optional<std::int64_t> steps;
-    std::string dt_check = "error";
-    Real min_steps = 8, warn_steps = 10, max_coupled_wdt = 1.0, v_check = 1.0;
-    Real squeeze_overlap = 0.5; // overlap / R* of the squeeze check (moving walls); 0: off
-    static TimeConfig parse(Params& root, const TrajectoryReader* offline, Real analyze_until);
-};
-
-/// checks: the run-time tripwires and the overlap record's phases.
-struct ChecksConfig {
-    std::int64_t every = 100;
-    Real warn_overlap = 0.1, abort_overlap = 0.5, max_speed_factor = 20;
-    bool memory_error = true;
-    Real count_above = 0.3, deep_above = 0.5;
-    Real warn_deep_fraction = 2e-4; // of the last phase's contact-steps above deep_above
-    std::vector<PhaseOverlap> phases;
-    static ChecksConfig parse(Params& root);
-};
-
-/// checkpoint: when to write one and where.
-struct CheckpointConfig {
-    std::int64_t every = 0;
-    Real minutes = 0;
-    std::string file = "checkpoint.h5";
-    bool at_signal = true, at_end = false;
-    bool periodic_or_end() const { return every > 0 || minutes > 0 || at_end; }
-    /// After step `step` (the run's last if last), seconds since the previous checkpoint.
-    bool due(std::int64_t step, bool last, double seconds) const {
-        if (last) return at_end;
-        return (every > 0 && step % every == 0) || (minutes > 0 && seconds >= 60.0 * minutes);
-    }
-    static CheckpointConfig parse(Params& root);
-};
-
-/// neighbor and kernel: the neighbour search and execution options.
-struct NeighbourConfig {
-    Params node; // neighbor: (the default skin is recorded once the radii are known)
-    std::optional<Real> skin;
-    bool fuse_slots = false, wall_bounds = true, fine_grid = false, fused_pairs = true;
-    Real rebuild_fraction = 0.5;
-    int sort_every = 10;
-    static NeighbourConfig parse(Params& root);
-};
-
-/// Bounds checked before any particle is sampled: a hard ceiling on the number of particles,
-/// and the memory a run of that many would need against what the machine has.
-struct ParticleLimits {
-    double max_particles = 1e9;
-    double bytes_per_particle = 2560; // measured resident size of a stirred-bed run
-    double available_bytes = 0;       // 0: unknown (no check)
-    bool memory_error = true;         // false: only warn
-    std::vector<std::string>* warnings = nullptr;
-    double planned_total = 0;
-    /// A source asks for n more particles (how: the key that gave the number).
-    void reserve(const Params& p, double n, const std::string& how);
-};
-
-struct ObserverEntry {
-    Observer* obs = nullptr;
-    std::string name, model;
-    std::int64_t every = 1;
-    Schedule sched;
-    /// The one rule for every sampling path (run, offline analysis, timed advance): every
-    /// `every` steps; the first sample (step 0 of a run, not of a restart) only if at_start;
-    /// the last step of the run always if at_end.
-    bool due(std::int64_t step, bool start, bool end) const {
-        if (start) return sched.at_start || (end && sched.at_end);
-        return step % every == 0 || (end && sched.at_end);
-    }
-};
-
 // Hidden: the nested class would otherwise inherit the exported visibility of Scene.
-struct __attribute__((visibility("hidden"))) Scene::Impl {
+struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     Params root;
     PluginRegistry* reg = nullptr;
     BuildOptions opt;
@@ -139,23 +66,14 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
     TimeConfig time;
-    ChecksConfig checks;
     CheckpointConfig ck;
     NeighbourConfig nb;
-    Real v_ref = 1.0;
     std::string dt_report;
     std::map<std::string, std::vector<Real>> pair_tables;
-    // run-time checks
-    Real max_overlap_seen = 0;
-    std::int64_t overlap_warnings = 0;
-    std::vector<PhaseOverlap> phases;
-    std::size_t phase_now = 0;
-    void record_overlaps();
-    void run_checks();
-    /// At the end of a run: the warning when the last phase ran deep (checks.warn_deep_fraction),
-    /// or "" (printed to stderr and written to results.h5 as /run/overlap warning).
-    std::string depth_warning() const;
-    void dump_state(const std::string& why) const;
+    /// What the run-time checks (RunMonitor, the base) read at this step.
+    MonitorView monitor_view() const {
+        return {P, eng, pw, geoms, geom_names, step, t, dt, opt.out_dir};
+    }
     std::string report;
     std::vector<std::string> warnings;
     RunSummary summary;
@@ -204,30 +122,19 @@ struct __attribute__((visibility("hidden"))) Scene::Impl {
         return v;
     }
     void body_forces();
-    void check_finite() const;
     std::size_t candidate_bytes() const;
     double memory_estimate_mb() const;
     void build_report();
     void write_results(const RunSummary& s);
 };
 
-/// Frames of an offline analysis: those at t <= until (the frames are in time order).
-std::size_t analyzed_frames(const TrajectoryReader& tr, Real until);
 std::string slots_text(unsigned s);
 int lowest_slot(unsigned s);
-/// Signed distances (m) of the points x to element e of geometry g (negative: behind it).
-std::vector<Real> distances_to(const Geometry& g, int e, const std::vector<Vec3>& x,
-                               const std::vector<Real>& r);
-/// No geometry reaches into another: the surface-mesh vertices of each against the others.
-void check_geometry_overlap(const std::vector<Geometry*>& geoms,
-                            const std::vector<std::string>& names, std::vector<Params>& params);
 /// A checkpoint's particles and contacts must make sense before the run uses them.
 void validate_loaded(const StateReader& r, const ParticleStore& P, std::size_t n_species,
                      const ContactStore& pp, const ContactStore& pw,
                      const std::vector<Geometry*>& geoms);
 /// The current time as ISO 8601 UTC text (for provenance).
 std::string utc_now_text();
-/// Memory the machine can give a new run (MemAvailable, bytes); 0 when unknown.
-double available_memory_bytes();
 
 } // namespace gmix

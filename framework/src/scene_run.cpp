@@ -92,7 +92,7 @@ void Scene::Impl::step_once(PhaseTimes* ph) {
     t = t_origin + static_cast<Real>(step - origin_step) * dt;
     lap(Phase::move_geometry);
     compute_forces(true, ph); // times neighbor .. assemble itself
-    if (!models.empty()) record_overlaps();
+    if (!models.empty()) record_overlaps(monitor_view());
     if (ph) last = clock::now();
     body_forces();
     lap(Phase::body_forces);
@@ -128,9 +128,9 @@ void Scene::advance(std::int64_t n) {
     }
     for (std::int64_t k = 0; k < n; ++k) {
         m.step_once(nullptr);
-        if (m.step % m.checks.every == 0) m.run_checks();
+        if (m.step % m.checks.every == 0) m.run_checks(m.monitor_view());
     }
-    m.run_checks();
+    m.run_checks(m.monitor_view());
 }
 
 RunSummary Scene::advance_timed(std::int64_t n) {
@@ -160,7 +160,7 @@ RunSummary Scene::advance_timed(std::int64_t n) {
                 o.obs->sample(view, info);
         ph[static_cast<std::size_t>(Phase::observe)] +=
             std::chrono::duration<double>(clock::now() - c8).count();
-        if (m.step % m.checks.every == 0) m.run_checks();
+        if (m.step % m.checks.every == 0) m.run_checks(m.monitor_view());
     }
     fill_rates(s, m, n, std::chrono::duration<double>(clock::now() - t0).count(), r0);
     s.phase_seconds = ph;
@@ -214,7 +214,7 @@ RunSummary Scene::run() {
         const bool last = (m.step == m.total);
         sample_due(false, last);
         ph[static_cast<std::size_t>(Phase::observe)] += secs(c8, clock::now());
-        if (m.step % m.checks.every == 0 || last) m.run_checks();
+        if (m.step % m.checks.every == 0 || last) m.run_checks(m.monitor_view());
         const int sig = m.opt.stop_flag ? static_cast<int>(*m.opt.stop_flag) : 0;
         const bool stop_here = m.opt.stop_at >= 0 && m.step >= m.opt.stop_at && !last;
         if ((sig != 0 && !last) || stop_here) {
