@@ -1,6 +1,7 @@
 // ParticleStore and ContactStore.
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
+#include <gmix/io/state_fields.hpp>
 
 #include <fmt/format.h>
 
@@ -118,77 +119,65 @@ std::vector<std::pair<std::string, std::size_t>> ParticleStore::column_bytes() c
     return out;
 }
 
+namespace {
+/// The per-particle columns of a checkpoint, named once for saving, loading and the length check
+/// (the rotation columns only with rotation; the extra columns by name under columns/).
+template <class S, class IO>
+void particle_fields(S& P, IO& io, bool rotation) {
+    io("id", P.id);
+    io("x", P.x);
+    io("v", P.v);
+    io("f", P.f);
+    io("radius", P.radius);
+    io("mass", P.mass);
+    io("inv_mass", P.inv_mass);
+    io("species", P.species);
+    if (rotation) {
+        io("omega", P.omega);
+        io("torque", P.torque);
+        io("inertia", P.inertia);
+        io("inv_inertia", P.inv_inertia);
+    }
+}
+
+template <class Extra, class IO>
+void extra_fields(Extra& extra, IO& io) {
+    for (auto& [name, c] : extra) {
+        const std::string key = "columns/" + name;
+        if (c.type == ColumnType::real) io(key, c.real);
+        if (c.type == ColumnType::integer) io(key, c.integer);
+        if (c.type == ColumnType::vec3) io(key, c.vec3);
+    }
+}
+
+/// Every loaded column must have one entry per particle.
+struct LengthCheck {
+    const StateReader& r;
+    std::size_t n;
+    template <class T>
+    void operator()(const std::string& key, const std::vector<T>& v) const {
+        if (v.size() != n) r.fail(key, fmt::format("{} entries, expected {}", v.size(), n));
+    }
+};
+} // namespace
+
 void ParticleStore::save(StateWriter& w) const {
-    w.put("id", id);
-    w.put("x", x);
-    w.put("v", v);
-    w.put("f", f);
-    w.put("radius", radius);
-    w.put("mass", mass);
-    w.put("inv_mass", inv_mass);
-    w.put("species", species);
+    StateSaver io(w);
+    particle_fields(*this, io, rotation_);
     w.put_int("rotation", rotation_ ? 1 : 0);
-    if (rotation_) {
-        w.put("omega", omega);
-        w.put("torque", torque);
-        w.put("inertia", inertia);
-        w.put("inv_inertia", inv_inertia);
-    }
-    for (const auto& [name, c] : extra_) {
-        if (c.type == ColumnType::real) w.put("columns/" + name, c.real);
-        if (c.type == ColumnType::integer) w.put("columns/" + name, c.integer);
-        if (c.type == ColumnType::vec3) w.put("columns/" + name, c.vec3);
-    }
+    extra_fields(extra_, io);
 }
 
 void ParticleStore::load(const StateReader& r) {
     if ((r.integer("rotation") != 0) != rotation_)
         r.fail("rotation", "the checkpoint and the config differ in rotation (compose the same "
                            "contact models)");
-    id = r.ints("id");
-    const std::size_t n = id.size();
-    auto check = [&](const char* key, std::size_t got) {
-        if (got != n) r.fail(key, fmt::format("{} entries, expected {}", got, n));
-    };
-    x = r.vec3s("x");
-    check("x", x.size());
-    v = r.vec3s("v");
-    check("v", v.size());
-    f = r.vec3s("f");
-    check("f", f.size());
-    radius = r.reals("radius");
-    check("radius", radius.size());
-    mass = r.reals("mass");
-    check("mass", mass.size());
-    inv_mass = r.reals("inv_mass");
-    check("inv_mass", inv_mass.size());
-    species = r.ints_as<std::int32_t>("species");
-    check("species", species.size());
-    if (rotation_) {
-        omega = r.vec3s("omega");
-        check("omega", omega.size());
-        torque = r.vec3s("torque");
-        check("torque", torque.size());
-        inertia = r.reals("inertia");
-        check("inertia", inertia.size());
-        inv_inertia = r.reals("inv_inertia");
-        check("inv_inertia", inv_inertia.size());
-    }
-    for (auto& [name, c] : extra_) {
-        const std::string key = "columns/" + name;
-        if (c.type == ColumnType::real) {
-            c.real = r.reals(key);
-            check(key.c_str(), c.real.size());
-        }
-        if (c.type == ColumnType::integer) {
-            c.integer = r.ints(key);
-            check(key.c_str(), c.integer.size());
-        }
-        if (c.type == ColumnType::vec3) {
-            c.vec3 = r.vec3s(key);
-            check(key.c_str(), c.vec3.size());
-        }
-    }
+    StateLoader io(r);
+    particle_fields(*this, io, rotation_);
+    extra_fields(extra_, io);
+    const LengthCheck check{r, id.size()};
+    particle_fields(*this, check, rotation_);
+    extra_fields(extra_, check);
 }
 
 // ---------------------------------------------------------------------------------------------
