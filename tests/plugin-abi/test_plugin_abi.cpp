@@ -135,7 +135,8 @@ TEST_CASE("unknown model lists the valid names and the expected file") {
     CHECK(e.find("unknown observer model 'enrgy' in observers[0] at <test>:6:5; did you mean "
                  "'energy'?; valid observer models: cg_angular_velocity, cycle_dispersion, "
                  "cycle_time, diffusion_model, drum_angle, einstein_dispersion, energy, "
-                 "h5md_writer, heap_angle, lacey, packing_fraction, power_draw, progress") == 0);
+                 "h5md_writer, heap_angle, lacey, mixing_labels, packing_fraction, power_draw, "
+                 "progress") == 0);
     CHECK(e.find("libgmix_enrgy.so") != std::string::npos);
 }
 
