@@ -1,7 +1,7 @@
 # The distributed run's pieces, under mpirun on 1 to 4 ranks (GMIX_MPI builds only).
-foreach(t test_rcb test_halo)
+foreach(t test_rcb test_halo test_forces)
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE gmix_dist)
+  target_link_libraries(${t} PRIVATE gmix_dist gmix)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/bin)
   foreach(np 1 2 3 4)
     add_test(NAME mpi_${t}_np${np} COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np}
