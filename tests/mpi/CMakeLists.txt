@@ -10,3 +10,5 @@ foreach(t test_rcb test_halo test_forces)
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endforeach()
 endforeach()
+# test_forces builds its scene from the plugins of the stirred bed
+add_dependencies(test_forces gmix_hertz_mindlin gmix_placement gmix_velocity_verlet)
