@@ -186,6 +186,9 @@ public:
             if (!labelled_ || id < 0 || static_cast<std::size_t>(id) >= by.size()) return -1;
             return by[static_cast<std::size_t>(id)];
         };
+        // the labeller's columns, looked up once per frame (not per particle)
+        const ExtraColumn* col_axial = from_columns_ ? P.column("label_axial") : nullptr;
+        const ExtraColumn* col_radial = from_columns_ ? P.column("label_radial") : nullptr;
         for (auto& [name, se] : series_) {
             buf_.assign(rows_ * static_cast<std::size_t>(se.cols), NAN);
             ibuf_.assign(rows_, -1);
@@ -213,11 +216,9 @@ public:
                 else if (name == "id")
                     ibuf_[k] = P.id[i];
                 else if (name == "label_axial")
-                    ibuf_[k] = from_columns_ ? P.column("label_axial")->integer[i]
-                                             : label(axial_, P.id[i]);
+                    ibuf_[k] = col_axial ? col_axial->integer[i] : label(axial_, P.id[i]);
                 else if (name == "label_radial")
-                    ibuf_[k] = from_columns_ ? P.column("label_radial")->integer[i]
-                                             : label(radial_, P.id[i]);
+                    ibuf_[k] = col_radial ? col_radial->integer[i] : label(radial_, P.id[i]);
             }
             append(se, info.step, info.t,
                    is_int_field(name) ? static_cast<const void*>(ibuf_.data())
