@@ -38,6 +38,7 @@ if(GMIX_MPI)
   # the C interface only (Open MPI would pull in its deprecated C++ bindings)
   target_compile_definitions(gmix_dist PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
   target_link_libraries(gmix PRIVATE gmix_dist)
+  target_sources(gmix PRIVATE src/dist/domain.cpp)
   target_compile_definitions(gmix PRIVATE GMIX_MPI=1)
 endif()
 # Hidden by default: only what the public headers mark GMIX_API is exported.

@@ -244,6 +244,18 @@ std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a,
     return used;
 }
 
+namespace {
+/// A ghost's candidates [first, used) of out, compacted to the owned partners (index < owned);
+/// returns their count.
+std::size_t owned_partners(std::vector<std::uint64_t>& out, std::size_t first, std::size_t used,
+                           std::size_t owned) {
+    std::size_t k = first;
+    for (std::size_t u = first; u < used; ++u)
+        if ((out[u] & 0xffffffffu) < owned) out[k++] = out[u];
+    return k - first;
+}
+} // namespace
+
 void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
                             ContactStore& pp, ContactStore& pw) {
     ++rebuilds;
@@ -274,6 +286,7 @@ void ContactEngine::rebuild(const ParticleStore& P, const std::vector<Geometry*>
                 // partners in id order (a few per particle: insertion sort): each particle's
                 // forces are then summed in an order that depends on the ids alone, not on
                 // where the particles are stored
+                if (a >= owned) used = first + owned_partners(out, first, used, owned);
                 for (std::size_t u = first + 1; u < used; ++u)
                     for (std::size_t w = u; w > first && out[w] < out[w - 1]; --w)
                         std::swap(out[w], out[w - 1]);
@@ -347,7 +360,7 @@ void ContactEngine::sort_wall_keys() {
 void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geometry*>& G, Real t,
                                   ContactStore& pw) {
     ++wall_rebuilds;
-    const std::size_t n = P.size();
+    const std::size_t n = std::min(P.size(), owned); // ghosts have no wall candidates
     x_walls_ = P.x;
     t_walls_ = t;
     // ---- particle-geometry: every element of every geometry against every particle
@@ -436,7 +449,7 @@ void ContactEngine::rebuild_walls(const ParticleStore& P, const std::vector<Geom
     }
     sort_wall_keys();
     pw.replace(key_, ki_, kj_, ke_);
-    index_walls(n, pw);
+    index_walls(P.size(), pw);
     pw_batch.reserve(pw.size(), P.has_rotation());
 }
 

@@ -49,6 +49,9 @@ public:
     bool use_bounds = true;      // cull wall queries by the geometries' element bounds
     Real rebuild_fraction = 0.5; // rebuild when something moved more than this x skin
     bool fine_grid = false;      // size-aware search: cells of 2 R_min + skin, reach per particle
+    /// A distributed run: the particles [0, owned) are this process's, the rest ghost copies.
+    /// Pairs of two ghosts and the walls of ghosts are not candidates (no process needs them).
+    std::size_t owned = static_cast<std::size_t>(-1);
 
     /// Overlap tests and kinematics of every candidate; fills the batches, zeroes ended history.
     void kinematics(const ParticleStore& P, const std::vector<Geometry*>& G,

@@ -149,6 +149,35 @@ Real Scene::contact_potential_energy() const {
     return e;
 }
 
+#ifndef GMIX_MPI
+std::unique_ptr<Domain> make_domain(ParticleStore&, std::uint64_t) {
+    throw ConfigError("this gmix was built without MPI: a distributed run needs a build "
+                      "configured with -DGMIX_MPI=ON");
+}
+#endif
+
+void Scene::distribute(std::uint64_t stress_seed) {
+    Impl& m = *impl_;
+    if (m.domain) throw ConfigError("the run is distributed already");
+    if (m.forces_valid || m.step != 0 || m.pp.size() + m.pw.size() > 0)
+        throw ConfigError("a run is distributed after build and before its first step");
+    bool inserts = false;
+    for (const Source* src : m.sources) inserts = inserts || src->next_time() < kInf;
+    if (inserts)
+        throw ConfigError("a distributed run cannot insert particles during the run yet "
+                          "(place them at build time, or run on one process)");
+    if (!m.observers.empty())
+        throw ConfigError(fmt::format("a distributed run has no observers yet ('{}' is one): "
+                                      "run on one process",
+                                      m.observers.front().name));
+    m.domain = make_domain(m.P, stress_seed);
+    m.eng.owned = m.domain->owned();
+}
+
+std::size_t Scene::owned_particles() const {
+    return impl_->domain ? impl_->domain->owned() : impl_->P.size();
+}
+
 Real Scene::max_overlap_ratio() const {
     return impl_->max_overlap_seen;
 }

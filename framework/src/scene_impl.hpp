@@ -11,6 +11,7 @@
 #include <gmix/scene/scene.hpp>
 
 #include "checkpoint.hpp"
+#include "domain.hpp"
 #include "scene_config.hpp"
 #include "scene_monitor.hpp"
 
@@ -65,6 +66,7 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     std::int64_t origin_step = 0;
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
+    std::unique_ptr<Domain> domain; // a distributed run's processes (null: serial)
     TimeConfig time;
     CheckpointConfig ck;
     NeighbourConfig nb;

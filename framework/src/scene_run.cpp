@@ -30,8 +30,14 @@ void Scene::Impl::compute_forces(bool allow_rebuild, PhaseTimes* ph) {
         for (auto& tq : P.torque) tq.setZero();
     if (models.empty()) return;
     if (allow_rebuild) {
-        const int r = eng.needs_rebuild(P, geoms, t);
-        if (r == 2 && eng.sort_every > 0 && eng.rebuilds % eng.sort_every == 0) sort_particles();
+        int r = eng.needs_rebuild(P, geoms, t);
+        if (domain) r = domain->agree(r);
+        if (r == 2 && !domain && eng.sort_every > 0 && eng.rebuilds % eng.sort_every == 0)
+            sort_particles();
+        if (r == 2 && domain) {
+            domain->redistribute(P, pp, pw, eng.skin);
+            eng.owned = domain->owned();
+        }
         if (r == 2) eng.rebuild(P, geoms, t, pp, pw);
         if (r == 1) eng.rebuild_walls(P, geoms, t, pw);
     }
@@ -85,6 +91,7 @@ void Scene::Impl::step_once(PhaseTimes* ph) {
     };
     maybe_insert();
     integ->pre(P, dt);
+    if (domain) domain->refresh_ghosts(P);
     lap(Phase::integrate_pre); // insertion counts with the first phase
     const Real t0 = t;
     for (Geometry* g : moving) g->advance(t0, dt);

@@ -232,6 +232,16 @@ std::size_t ContactStore::bytes_per_contact() const {
     return b;
 }
 
+void ContactStore::reset(std::size_t n, bool walls) {
+    key.assign(n, 0);
+    i.assign(n, 0);
+    j.assign(n, 0);
+    element.assign(n, walls ? 0 : -1);
+    touching.assign(n, 0);
+    for (std::size_t h = 0; h < specs_.size(); ++h)
+        hist_[h].assign(n * static_cast<std::size_t>(specs_[h].width), 0.0);
+}
+
 void ContactStore::clear_history(std::size_t c) {
     for (std::size_t h = 0; h < specs_.size(); ++h) {
         const std::size_t w = static_cast<std::size_t>(specs_[h].width);

@@ -1,5 +1,5 @@
 # The distributed run's pieces, under mpirun on 1 to 4 ranks (GMIX_MPI builds only).
-foreach(t test_rcb test_halo test_forces)
+foreach(t test_rcb test_halo test_forces test_run)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE gmix_dist gmix)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/bin)
@@ -12,3 +12,5 @@ foreach(t test_rcb test_halo test_forces)
 endforeach()
 # test_forces builds its scene from the plugins of the stirred bed
 add_dependencies(test_forces gmix_hertz_mindlin gmix_placement gmix_velocity_verlet)
+add_dependencies(test_run gmix_hertz_mindlin gmix_placement gmix_velocity_verlet gmix_cylinder_shell
+  gmix_hsbr_agitator)

@@ -4,6 +4,7 @@
 // what arrives is in the order (source rank, send order), which no result depends on.
 #include "comm.hpp"
 #include "rcb.hpp"
+#include "rows.hpp"
 
 #include <cstring>
 #include <type_traits>
@@ -16,27 +17,11 @@ template <class Row>
 std::vector<Row> exchange(const Comm& c, const std::vector<Row>& rows,
                           const std::vector<std::vector<int>>& to) {
     static_assert(std::is_trivially_copyable_v<Row>);
-    const auto P = static_cast<std::size_t>(c.size());
-    std::vector<int> scount(P, 0), rcount(P, 0), sdisp(P, 0), rdisp(P, 0);
-    for (const auto& d : to)
-        for (int q : d) scount[static_cast<std::size_t>(q)] += static_cast<int>(sizeof(Row));
-    MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, c.native());
-    for (std::size_t q = 1; q < P; ++q) {
-        sdisp[q] = sdisp[q - 1] + scount[q - 1];
-        rdisp[q] = rdisp[q - 1] + rcount[q - 1];
-    }
-    std::vector<unsigned char> sbuf(static_cast<std::size_t>(sdisp[P - 1] + scount[P - 1]));
-    std::vector<unsigned char> rbuf(static_cast<std::size_t>(rdisp[P - 1] + rcount[P - 1]));
-    std::vector<int> fill = sdisp;
-    for (std::size_t k = 0; k < rows.size(); ++k)
-        for (int q : to[k]) {
-            std::memcpy(sbuf.data() + fill[static_cast<std::size_t>(q)], &rows[k], sizeof(Row));
-            fill[static_cast<std::size_t>(q)] += static_cast<int>(sizeof(Row));
-        }
-    MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_BYTE, rbuf.data(), rcount.data(),
-                  rdisp.data(), MPI_BYTE, c.native());
-    std::vector<Row> got(rbuf.size() / sizeof(Row));
-    if (!got.empty()) std::memcpy(got.data(), rbuf.data(), rbuf.size());
+    std::vector<unsigned char> b(rows.size() * sizeof(Row));
+    if (!rows.empty()) std::memcpy(b.data(), rows.data(), b.size());
+    const std::vector<unsigned char> r = exchange_bytes(c, b, sizeof(Row), to);
+    std::vector<Row> got(r.size() / sizeof(Row));
+    if (!got.empty()) std::memcpy(got.data(), r.data(), r.size());
     return got;
 }
 

@@ -52,10 +52,10 @@ Rcb::Rcb(const Comm& c) : comm_(c) {
     zz_ = Zoltan_Create(c.native());
     if (!zz_) throw std::runtime_error("Zoltan: Zoltan_Create failed");
     const std::pair<const char*, const char*> params[] = {
-        {"LB_METHOD", "RCB"},     {"NUM_GID_ENTRIES", "1"},  {"NUM_LID_ENTRIES", "1"},
-        {"OBJ_WEIGHT_DIM", "1"},  {"RETURN_LISTS", "PARTS"}, {"KEEP_CUTS", "1"},
-        {"DEBUG_LEVEL", "0"},     {"RCB_OUTPUT_LEVEL", "0"}, {"AVERAGE_CUTS", "1"},
-        {"IMBALANCE_TOL", "1.05"}};
+        {"DEBUG_LEVEL", "0"}, // first: Zoltan reports the other settings at its default level
+        {"LB_METHOD", "RCB"},      {"NUM_GID_ENTRIES", "1"},  {"NUM_LID_ENTRIES", "1"},
+        {"OBJ_WEIGHT_DIM", "1"},   {"RETURN_LISTS", "PARTS"}, {"KEEP_CUTS", "1"},
+        {"RCB_OUTPUT_LEVEL", "0"}, {"AVERAGE_CUTS", "1"},     {"IMBALANCE_TOL", "1.05"}};
     for (const auto& [k, v] : params) check(Zoltan_Set_Param(zz_, k, v), k);
     Zoltan_Set_Num_Obj_Fn(zz_, &RcbCallbacks::num_obj, this);
     Zoltan_Set_Obj_List_Fn(zz_, &RcbCallbacks::obj_list, this);

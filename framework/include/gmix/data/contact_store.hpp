@@ -50,6 +50,9 @@ public:
     /// The particles were permuted (new index = new_of_old[old index]): map i (and j for
     /// particle pairs), rebuild the keys and restore the key order, history rows included.
     void renumber(const std::vector<Index>& new_of_old, bool walls);
+    /// n entries, every column zeroed (element -1 for particle pairs): for a caller that then fills
+    /// the candidates and their history itself (a distributed run, after migration), sorted by key.
+    void reset(std::size_t n, bool walls);
     /// Zero the history of contact c (contact ended).
     void clear_history(std::size_t c);
     /// Checkpoint: candidates, touching flags and every history column (by name).

@@ -118,6 +118,14 @@ public:
     /// gmix build or from another configuration (time.end, time.steps and checkpoint: may
     /// differ) unless force is set.
     void load_checkpoint(const std::string& path, bool force = false);
+    /// Split the case over the processes of MPI_COMM_WORLD (a build with -DGMIX_MPI=ON; after
+    /// build, before the first step; every process built the same scene). Each process then
+    /// holds its owned particles, [0, owned_particles()) of particles(), followed by ghost copies;
+    /// the owned particles follow the serial run bit for bit. Not yet with particle sources or
+    /// observers (ConfigError). stress_seed > 0 moves the cuts at every rebuild (tests).
+    void distribute(std::uint64_t stress_seed = 0);
+    /// The particles of particles() this process owns (all of them in a serial run).
+    std::size_t owned_particles() const;
     /// Largest overlap / R* seen so far (every step).
     Real max_overlap_ratio() const;
     /// The run's overlap record per phase (checks.phases; one phase 'run' by default) and the

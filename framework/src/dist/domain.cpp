@@ -1,0 +1,288 @@
+// The distributed run's domain over MPI (see domain.hpp): owners by recursive coordinate
+// bisection at every full neighbour rebuild, migration of particles with every column and of the
+// touching contacts' history by particle id, ghosts within the search's reach, refreshed every
+// step. What a process computes on its owned particles does not depend on which of their
+// partners are ghosts (a contact is a pure function of both particles and its history, and each
+// particle sums its contacts in the id order of its partners), so the owned particles follow the
+// serial run bit for bit.
+#include "../domain.hpp"
+
+#include "comm.hpp"
+#include "exchange.hpp"
+#include "rcb.hpp"
+#include "rows.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+namespace gmix {
+namespace {
+
+/// The touching contacts of a store as rows: three integers (pairs: id_i, id_j, 0; walls: id_i,
+/// geometry, element), the touching flag, then every history column's values.
+struct ContactRows {
+    std::size_t B = 0; // bytes per row
+    std::vector<unsigned char> buf;
+    std::vector<std::vector<int>> to;
+    static constexpr std::size_t kHead = 4 * sizeof(std::int64_t);
+
+    explicit ContactRows(const ContactStore& s) {
+        B = kHead;
+        for (std::size_t h = 0; h < s.specs().size(); ++h)
+            B += static_cast<std::size_t>(s.width(static_cast<int>(h))) * sizeof(Real);
+    }
+    void add(const ContactStore& s, std::size_t c, const std::int64_t head[3],
+             std::vector<int> dest) {
+        const std::size_t k = to.size();
+        buf.resize((k + 1) * B);
+        unsigned char* row = buf.data() + k * B;
+        const std::int64_t h4[4] = {head[0], head[1], head[2], s.touching[c]};
+        std::memcpy(row, h4, kHead);
+        std::size_t off = kHead;
+        for (std::size_t h = 0; h < s.specs().size(); ++h) {
+            const auto w = static_cast<std::size_t>(s.width(static_cast<int>(h)));
+            std::memcpy(row + off, s.history(static_cast<int>(h)) + c * w, w * sizeof(Real));
+            off += w * sizeof(Real);
+        }
+        std::sort(dest.begin(), dest.end());
+        dest.erase(std::unique(dest.begin(), dest.end()), dest.end());
+        to.push_back(std::move(dest));
+    }
+};
+
+/// Rows received: sorted by their three integers, duplicates (a pair sent by the old owners of
+/// both its particles: the same bits) dropped.
+std::vector<const unsigned char*> unique_rows(const std::vector<unsigned char>& got,
+                                              std::size_t B) {
+    std::vector<const unsigned char*> r;
+    for (std::size_t k = 0; k + B <= got.size(); k += B) r.push_back(got.data() + k);
+    auto head = [](const unsigned char* a, int q) {
+        std::int64_t v;
+        std::memcpy(&v, a + q * sizeof(std::int64_t), sizeof v);
+        return v;
+    };
+    std::sort(r.begin(), r.end(), [&](const unsigned char* a, const unsigned char* b) {
+        for (int q = 0; q < 3; ++q)
+            if (head(a, q) != head(b, q)) return head(a, q) < head(b, q);
+        return false;
+    });
+    r.erase(std::unique(r.begin(), r.end(),
+                        [&](const unsigned char* a, const unsigned char* b) {
+                            return std::memcmp(a, b, 3 * sizeof(std::int64_t)) == 0;
+                        }),
+            r.end());
+    return r;
+}
+
+class MpiDomain final : public Domain {
+public:
+    MpiDomain(ParticleStore& P, std::uint64_t seed) : rcb_(comm_), rng_(seed), stress_(seed > 0) {
+        std::vector<Index> keep;
+        for (std::size_t k = 0; k < P.size(); ++k)
+            if (static_cast<int>(k % static_cast<std::size_t>(comm_.size())) == comm_.rank())
+                keep.push_back(static_cast<Index>(k));
+        P.permute(keep);
+        owned_ = P.size();
+    }
+    std::size_t owned() const override { return owned_; }
+    int agree(int rebuild) override { return static_cast<int>(comm_.max(std::int64_t{rebuild})); }
+    void redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) override;
+    void refresh_ghosts(ParticleStore& P) override;
+    Traffic traffic() const override { return tr_; }
+
+private:
+    struct Kin {
+        Vec3 x, v, w;
+    };
+    dist::Comm comm_;
+    dist::Rcb rcb_;
+    std::mt19937_64 rng_;
+    bool stress_ = false;
+    std::size_t owned_ = 0;
+    std::vector<std::vector<Index>> send_; // per process: the owned particles it holds as ghosts
+    std::vector<int> scount_, sdisp_, rcount_, rdisp_;
+    std::vector<Kin> sbuf_, rbuf_;
+    Traffic tr_;
+
+    dist::Partition partition(const ParticleStore& P, const ContactStore& pp);
+    void collect(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
+                 const dist::Partition& p, ContactRows& pr, ContactRows& wr) const;
+    void ghosts(ParticleStore& P, const dist::Partition& p, Real skin);
+    void restore(const ParticleStore& P, ContactStore& s, const std::vector<unsigned char>& got,
+                 std::size_t B, bool walls) const;
+};
+
+dist::Partition MpiDomain::partition(const ParticleStore& P, const ContactStore& pp) {
+    // weights: 1 + the touching contacts of each owned particle (the work it brings)
+    std::vector<std::int64_t> ids(P.id.begin(), P.id.begin() + static_cast<std::ptrdiff_t>(owned_));
+    std::vector<Vec3> x(P.x.begin(), P.x.begin() + static_cast<std::ptrdiff_t>(owned_));
+    std::vector<Real> w(owned_, 1.0);
+    for (std::size_t c = 0; c < pp.size(); ++c) {
+        if (!pp.touching[c]) continue;
+        for (Index a : {pp.i[c], pp.j[c]})
+            if (static_cast<std::size_t>(a) < owned_) w[static_cast<std::size_t>(a)] += 1;
+    }
+    if (stress_) {
+        std::uniform_real_distribution<Real> u(1, 20);
+        for (Real& v : w) v = u(rng_);
+    }
+    return rcb_.partition(ids, x, w);
+}
+
+void MpiDomain::collect(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
+                        const dist::Partition& p, ContactRows& pr, ContactRows& wr) const {
+    // each touching pair to the new owners of its particles that this process owns (the old
+    // owner of the other particle sends it to that one's new owner); each wall contact to the
+    // new owner of its particle
+    for (std::size_t c = 0; c < pp.size(); ++c) {
+        if (!pp.touching[c]) continue;
+        const auto i = static_cast<std::size_t>(pp.i[c]), j = static_cast<std::size_t>(pp.j[c]);
+        std::vector<int> d;
+        if (i < owned_) d.push_back(p.owner[i]);
+        if (j < owned_) d.push_back(p.owner[j]);
+        const std::int64_t head[3] = {P.id[i], P.id[j], 0};
+        pr.add(pp, c, head, std::move(d));
+    }
+    for (std::size_t c = 0; c < pw.size(); ++c) {
+        if (!pw.touching[c]) continue;
+        const auto i = static_cast<std::size_t>(pw.i[c]);
+        const std::int64_t head[3] = {P.id[i], pw.j[c], pw.element[c]};
+        wr.add(pw, c, head, {p.owner[i]});
+    }
+}
+
+void MpiDomain::ghosts(ParticleStore& P, const dist::Partition& p, Real skin) {
+    Real rmax = 0;
+    for (std::size_t k = 0; k < owned_; ++k) rmax = std::max(rmax, P.radius[k]);
+    rmax = comm_.max(rmax);
+    const auto R = static_cast<std::size_t>(comm_.size());
+    send_.assign(R, {});
+    std::vector<std::vector<int>> to(owned_);
+    std::vector<Index> all(owned_);
+    for (std::size_t k = 0; k < owned_; ++k) {
+        all[k] = static_cast<Index>(k);
+        to[k] = dist::halo_ranks(p, P.x[k], P.radius[k] + rmax + skin, comm_.rank());
+        for (int q : to[k]) send_[static_cast<std::size_t>(q)].push_back(static_cast<Index>(k));
+    }
+    const std::size_t B = dist::row_bytes(P);
+    dist::append_rows(P, dist::exchange_bytes(comm_, dist::pack_rows(P, all), B, to));
+    // the counts of every step's refresh (the same ghosts, in the same order, until the next
+    // redistribution)
+    scount_.assign(R, 0);
+    rcount_.assign(R, 0);
+    sdisp_.assign(R, 0);
+    rdisp_.assign(R, 0);
+    for (std::size_t q = 0; q < R; ++q)
+        scount_[q] = static_cast<int>(send_[q].size() * sizeof(Kin));
+    MPI_Alltoall(scount_.data(), 1, MPI_INT, rcount_.data(), 1, MPI_INT, comm_.native());
+    for (std::size_t q = 1; q < R; ++q) {
+        sdisp_[q] = sdisp_[q - 1] + scount_[q - 1];
+        rdisp_[q] = rdisp_[q - 1] + rcount_[q - 1];
+    }
+    tr_.ghosts = static_cast<std::int64_t>(P.size() - owned_);
+}
+
+void MpiDomain::restore(const ParticleStore& P, ContactStore& s,
+                        const std::vector<unsigned char>& got, std::size_t B, bool walls) const {
+    // the local index of every id held here
+    std::vector<std::pair<std::int64_t, Index>> at(P.size());
+    for (std::size_t k = 0; k < P.size(); ++k) at[k] = {P.id[k], static_cast<Index>(k)};
+    std::sort(at.begin(), at.end());
+    auto index_of = [&](std::int64_t id) {
+        auto it = std::lower_bound(at.begin(), at.end(), std::make_pair(id, Index{-1}));
+        if (it == at.end() || it->first != id)
+            throw std::runtime_error("distributed run: the history of a contact arrived without "
+                                     "its particle (a bug in the halo)");
+        return it->second;
+    };
+    struct Entry {
+        std::uint64_t key;
+        Index i, j, e;
+        const unsigned char* row;
+    };
+    std::vector<Entry> es;
+    for (const unsigned char* row : unique_rows(got, B)) {
+        std::int64_t h[4];
+        std::memcpy(h, row, sizeof h);
+        const Index i = index_of(h[0]);
+        if (walls)
+            es.push_back({(static_cast<std::uint64_t>(h[1]) << 56) |
+                              (static_cast<std::uint64_t>(h[2]) << 32) |
+                              static_cast<std::uint64_t>(i),
+                          i, static_cast<Index>(h[1]), static_cast<Index>(h[2]), row});
+        else
+            es.push_back({ContactStore::pair_key(i, h[1]), i, index_of(h[1]), Index{-1}, row});
+    }
+    std::sort(es.begin(), es.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+    s.reset(es.size(), walls);
+    for (std::size_t c = 0; c < es.size(); ++c) {
+        s.key[c] = es[c].key;
+        s.i[c] = es[c].i;
+        s.j[c] = es[c].j;
+        s.element[c] = es[c].e;
+        std::int64_t flag;
+        std::memcpy(&flag, es[c].row + 3 * sizeof(std::int64_t), sizeof flag);
+        s.touching[c] = static_cast<std::uint8_t>(flag);
+        std::size_t off = ContactRows::kHead;
+        for (std::size_t h = 0; h < s.specs().size(); ++h) {
+            const auto w = static_cast<std::size_t>(s.width(static_cast<int>(h)));
+            std::memcpy(s.history(static_cast<int>(h)) + c * w, es[c].row + off, w * sizeof(Real));
+            off += w * sizeof(Real);
+        }
+    }
+}
+
+void MpiDomain::redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) {
+    const dist::Partition p = partition(P, pp);
+    ContactRows pr(pp), wr(pw);
+    collect(P, pp, pw, p, pr, wr);
+    // the owned particles to their new owners; the ghosts are dropped
+    std::vector<std::vector<int>> to(owned_);
+    std::vector<Index> mine(owned_);
+    for (std::size_t k = 0; k < owned_; ++k) {
+        to[k] = {p.owner[k]};
+        mine[k] = static_cast<Index>(k);
+        tr_.migrated += p.owner[k] != comm_.rank();
+    }
+    const std::size_t B = dist::row_bytes(P);
+    const std::vector<unsigned char> got =
+        dist::exchange_bytes(comm_, dist::pack_rows(P, mine), B, to);
+    P.resize(0);
+    dist::append_rows(P, got);
+    owned_ = P.size();
+    ghosts(P, p, skin);
+    restore(P, pp, dist::exchange_bytes(comm_, pr.buf, pr.B, pr.to), pr.B, false);
+    restore(P, pw, dist::exchange_bytes(comm_, wr.buf, wr.B, wr.to), wr.B, true);
+    ++tr_.redistributions;
+}
+
+void MpiDomain::refresh_ghosts(ParticleStore& P) {
+    const auto R = static_cast<std::size_t>(comm_.size());
+    sbuf_.clear();
+    const bool rot = P.has_rotation();
+    for (std::size_t q = 0; q < R; ++q)
+        for (Index k : send_[q]) {
+            const auto a = static_cast<std::size_t>(k);
+            sbuf_.push_back({P.x[a], P.v[a], rot ? P.omega[a] : Vec3::Zero()});
+        }
+    rbuf_.resize(P.size() - owned_);
+    MPI_Alltoallv(sbuf_.data(), scount_.data(), sdisp_.data(), MPI_BYTE, rbuf_.data(),
+                  rcount_.data(), rdisp_.data(), MPI_BYTE, comm_.native());
+    for (std::size_t g = 0; g < rbuf_.size(); ++g) {
+        const std::size_t a = owned_ + g;
+        P.x[a] = rbuf_[g].x;
+        P.v[a] = rbuf_[g].v;
+        if (rot) P.omega[a] = rbuf_[g].w;
+    }
+    tr_.refresh_bytes += static_cast<std::int64_t>(sbuf_.size() * sizeof(Kin));
+}
+
+} // namespace
+
+std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed) {
+    return std::make_unique<MpiDomain>(P, stress_seed);
+}
+
+} // namespace gmix

@@ -1,0 +1,43 @@
+#pragma once
+// The scene's view of a distributed run (kernel-private): the processes a case is split over,
+// each holding its owned particles followed by ghost copies of the particles of other processes
+// within the neighbour search's reach. A serial run has none. Implemented over MPI in
+// dist/domain.cpp (builds with -DGMIX_MPI=ON).
+#include <gmix/data/contact_store.hpp>
+#include <gmix/data/particle_store.hpp>
+
+#include <cstdint>
+#include <memory>
+
+namespace gmix {
+
+class Domain {
+public:
+    virtual ~Domain() = default;
+    /// The particles [0, owned()) of the store are this process's; the rest are ghosts.
+    virtual std::size_t owned() const = 0;
+    /// The rebuild decision of every process (0, 1 or 2, see ContactEngine::needs_rebuild),
+    /// agreed: the largest, so that every process rebuilds at the steps the serial run does.
+    virtual int agree(int rebuild) = 0;
+    /// At a full rebuild, before the neighbour search: new owners by recursive coordinate
+    /// bisection, the particles that change owner sent with every column, new ghosts, and the
+    /// touching contacts' history rows sent to the new owners of their particles (by id).
+    virtual void redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) = 0;
+    /// Every step, after the drift: the ghosts' positions, velocities and spins from their
+    /// owners.
+    virtual void refresh_ghosts(ParticleStore& P) = 0;
+    /// Statistics for the report: ghosts now, particles sent, messages and bytes so far.
+    struct Traffic {
+        std::int64_t ghosts = 0, migrated = 0, redistributions = 0, refresh_bytes = 0;
+    };
+    virtual Traffic traffic() const = 0;
+};
+
+/// The domain of MPI_COMM_WORLD for a scene whose every process holds all particles and no
+/// contacts yet: keeps every size-th particle (the first redistribution gives them their
+/// owners). stress_seed > 0 weights the bisection at random at every redistribution, so that
+/// the cuts move and particles and contact history migrate at every rebuild (tests).
+/// MPI builds only (else a ConfigError).
+std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed);
+
+} // namespace gmix
