@@ -14,6 +14,7 @@ add_library(gmix SHARED
   src/scene_checks.cpp
   src/scene_checkpoint.cpp
   src/scene_output.cpp
+  src/scene_dist.cpp
   src/state.cpp
   src/trajectory.cpp)
 add_library(gmix::gmix ALIAS gmix)

@@ -533,19 +533,23 @@ std::string check_json(const Cli& cli, const Scene& scene) {
                        scene.memory_estimate_mb());
 }
 
-/// Started as several MPI processes (mpirun -np N with N > 1): each would run the whole case
+/// How many MPI processes gmix was started as (mpirun -np N), from the launcher's environment.
+int launched_processes() {
+    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+        if (const char* v = std::getenv(var); v && std::atoi(v) > 1) return std::atoi(v);
+    return 1;
+}
+
+/// Started as several processes by a gmix built without MPI: each would run the whole case
 /// into the same output folder, so gmix refuses before it reads anything.
-void refuse_several_processes() {
-    for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
-        const char* v = std::getenv(var);
-        if (v && std::atoi(v) > 1)
-            throw ConfigError(fmt::format(
-                "gmix run was started as {} MPI processes ({}={}): one case runs in one process "
-                "in this version (the distributed run is not finished), and {} copies would "
-                "write the same output folder; start it without mpirun and give threads with "
-                "--threads N (a study spreads its cases over processes or Slurm jobs)",
-                v, var, v, v));
-    }
+void refuse_several_processes(int n) {
+    if (n > 1 && !processes::available())
+        throw ConfigError(fmt::format(
+            "gmix run was started as {} MPI processes, but this gmix was built without MPI "
+            "(configure with -DGMIX_MPI=ON for a distributed run), and {} copies would write "
+            "the same output folder; start it without mpirun and give threads with --threads N "
+            "(a study spreads its cases over processes or Slurm jobs)",
+            n, n));
 }
 
 /// What the accuracy map says about the config's settings, next to the time-step report.
@@ -566,10 +570,23 @@ void quote_accuracy_map(std::string& report, const Params& root, const PluginReg
     report.insert(at == std::string::npos ? report.size() : at + 1, quote);
 }
 
+int run_case(const Cli& cli, bool check_only, int nproc);
+
 int cmd_run(const Cli& cli, bool check_only) {
     if (cli.config.empty())
         throw ConfigError(fmt::format("usage: gmix {} CONFIG", check_only ? "check" : "run"));
-    if (!check_only) refuse_several_processes();
+    const int nproc = check_only ? 1 : launched_processes();
+    refuse_several_processes(nproc);
+    if (nproc == 1) return run_case(cli, check_only, 1);
+    // a distributed run: an error on one process takes them all down (none is left waiting)
+    processes::start();
+    const int code = app::with_exit_codes([&] { return run_case(cli, false, nproc); });
+    if (code != 0 && code < 128) processes::abort(code);
+    processes::stop();
+    return code;
+}
+
+int run_case(const Cli& cli, bool check_only, int nproc) {
     Params root = load_scene_config(cli);
     PluginRegistry reg;
     load_plugins(reg);
@@ -579,9 +596,10 @@ int cmd_run(const Cli& cli, bool check_only) {
 #endif
     auto scene = Scene::build(root, reg, opt);
     if (!cli.restart.empty()) scene->load_checkpoint(cli.restart, cli.restart_force);
+    if (nproc > 1) scene->distribute();
     std::string report = scene->composition_report();
     if (check_only) quote_accuracy_map(report, root, reg);
-    std::cout << report;
+    if (scene->process() == 0) std::cout << report;
     std::cout.flush();
     if (check_only) {
         fmt::print("check: {} is valid ({} particles, {} steps of {:.4g} s)\n", cli.config,
@@ -592,6 +610,7 @@ int cmd_run(const Cli& cli, bool check_only) {
         return 0;
     }
     const RunSummary s = scene->run();
+    if (scene->process() != 0) return s.stopped && s.stop_signal ? 128 + s.stop_signal : 0;
     if (s.stopped) {
         const std::string why = s.stop_signal ? fmt::format("by signal {} ({})", s.stop_signal,
                                                             strsignal(s.stop_signal))
@@ -606,7 +625,10 @@ int cmd_run(const Cli& cli, bool check_only) {
     }
     const auto [npp, npw] = scene->active_contacts();
     fmt::print("\nrun '{}' finished\n", scene->name());
-    fmt::print("  particles            {}\n", scene->particles().size());
+    fmt::print("  particles            {}\n",
+               nproc > 1 ? scene->planned_particles() : scene->particles().size());
+    if (nproc > 1)
+        fmt::print("  processes            {} (contacts below: the first one's)\n", nproc);
     fmt::print("  steps                {} (dt = {:.4g} s, t = {:.6g} s)\n", s.steps, scene->dt(),
                s.t_end);
     fmt::print("  wall time            {:.3f} s\n", s.wall_seconds);

@@ -3,11 +3,14 @@
 // each holding its owned particles followed by ghost copies of the particles of other processes
 // within the neighbour search's reach. A serial run has none. Implemented over MPI in
 // dist/domain.cpp (builds with -DGMIX_MPI=ON).
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace gmix {
 
@@ -26,6 +29,26 @@ public:
     /// Every step, after the drift: the ghosts' positions, velocities and spins from their
     /// owners.
     virtual void refresh_ghosts(ParticleStore& P) = 0;
+    virtual int rank() const = 0;
+    virtual int size() const = 0;
+    /// Every process's owned particles into G on the first process, in id order, every column
+    /// (G takes P's columns); G is left empty elsewhere. Collective.
+    virtual void gather(ParticleStore& P, ParticleStore& G) = 0;
+    /// The integer columns named, from G on the first process (as gathered) into every
+    /// process's particles, owned and ghosts, by id. Collective.
+    virtual void scatter_columns(ParticleStore& P, const ParticleStore& G,
+                                 const std::vector<std::string>& names) = 0;
+    /// Reductions whose results do not depend on the process count: integer sums and maxima,
+    /// floating-point maxima, exact sums (in place). Collective.
+    virtual std::int64_t sum(std::int64_t v) = 0;
+    virtual std::int64_t max(std::int64_t v) = 0;
+    virtual Real max(Real v) = 0;
+    virtual void sum(std::vector<ExactSum>& s) = 0;
+    virtual void sum(std::vector<std::int64_t>& v) = 0;
+    /// The lowest process where holds is true (-1: none). Collective.
+    virtual int first(bool holds) = 0;
+    /// The text of process root, on every process. Collective.
+    virtual std::string broadcast(const std::string& s, int root) = 0;
     /// Statistics for the report: ghosts now, particles sent, messages and bytes so far.
     struct Traffic {
         std::int64_t ghosts = 0, migrated = 0, redistributions = 0, refresh_bytes = 0;

@@ -655,11 +655,22 @@ std::size_t ContactEngine::touching_pairs(const ParticleStore& P, ContactStore& 
 struct ContactEngine::DepthTally {
     Real mx = 0; // kept local: no shared cache line written per contact
     std::int64_t at = -1, n1 = 0, n2 = 0, dsum = 0, deep = 0;
+    std::int64_t ghost = 0; // touching pairs whose first particle is a ghost (not counted here)
+    /// One touching pair; a distributed run counts a pair on the process that owns its first
+    /// particle only (mine), so that each is counted once (the largest depth takes every one).
+    void note_pair(const ContactEngine& e, Real ratio, std::size_t w, std::uint8_t& touching,
+                   bool mine) {
+        if (note_overlap(ratio, e.deep_ratio, w, mx, at, touching) && mine) ++deep;
+        if (mine)
+            note_depth(ratio, e.deep_ratio, e.deep_ratio2, n1, n2, dsum);
+        else
+            ++ghost;
+    }
     void into(OverlapStats& st, std::size_t f, std::size_t m) const {
         (f == 0 ? st.max_pp : st.max_pw) = mx;
         (f == 0 ? st.at_pp : st.at_pw) = at;
         if (f == 0) st.deep_pp = deep;
-        st.touching[f] = static_cast<std::int64_t>(m);
+        st.touching[f] = static_cast<std::int64_t>(m) - ghost;
         st.above1[f] = n1;
         st.above2[f] = n2;
         st.depth_sum[f] = dsum;
@@ -716,8 +727,7 @@ void ContactEngine::batch_pairs(const ParticleStore& P, int n_species, ContactSt
             P.mass[a], P.mass[b], lanes::v3(P.v[a]), lanes::v3(P.v[b]), rot ? &wa : nullptr,
             rot ? &wb : nullptr);
         const Real ratio = q.delta / q.rstar;
-        if (note_overlap(ratio, deep_ratio, w, tl.mx, tl.at, pp.touching[c])) ++tl.deep;
-        note_depth(ratio, deep_ratio, deep_ratio2, tl.n1, tl.n2, tl.dsum);
+        tl.note_pair(*this, ratio, w, pp.touching[c], a < owned);
         m_pp_[c] = static_cast<Index>(w);
         B.i[w] = static_cast<Index>(a);
         B.j[w] = static_cast<Index>(b);
@@ -780,8 +790,8 @@ void ContactEngine::fused_pairs(const ParticleStore& P, int n_species, ContactSt
         for (std::size_t t = t0; t < t1; ++t) {
             const auto c = static_cast<std::size_t>(touching[t]);
             const Real ratio = B.overlap[w0 + t] / B.rstar[w0 + t];
-            if (note_overlap(ratio, deep_ratio, w0 + t, tl.mx, tl.at, pp.touching[c])) ++tl.deep;
-            note_depth(ratio, deep_ratio, deep_ratio2, tl.n1, tl.n2, tl.dsum);
+            tl.note_pair(*this, ratio, w0 + t, pp.touching[c],
+                         static_cast<std::size_t>(B.i[w0 + t]) < owned);
             m_pp_[c] = static_cast<Index>(w0 + t);
         }
     }

@@ -91,6 +91,16 @@ public:
     Real deep_ratio = 0.3, deep_ratio2 = 0.5;
     static constexpr Real kDepthUnit = 4294967296.0; // 2^32: depth_sum / kDepthUnit = sum of ratios
     const OverlapStats& overlap_stats() const { return ostats_; }
+    /// A distributed run replaces them by their sums and maxima over the processes.
+    OverlapStats& overlap_stats() { return ostats_; }
+    /// The exact sums behind loads(): per geometry force x, y, z, torque x, y, z (a distributed
+    /// run sums them over the processes).
+    std::vector<ExactSum> load_sums(const ParticleStore& P, const std::vector<Geometry*>& G) {
+        if (!loads_valid_) sum_loads(P, G);
+        std::vector<ExactSum> out;
+        for (const auto& L : load_sums_) out.insert(out.end(), L.begin(), L.end());
+        return out;
+    }
 
     /// Checkpoint: the positions and times of the last builds and the rebuild counters; load()
     /// rebuilds the per-particle views of the restored candidate lists.

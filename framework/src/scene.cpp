@@ -125,6 +125,7 @@ const std::vector<std::string>& Scene::geometry_names() const {
     return impl_->geom_names;
 }
 WallLoads Scene::geometry_loads(std::size_t g) const {
+    if (impl_->domain) return g < impl_->dist_loads.size() ? impl_->dist_loads[g] : WallLoads{};
     const auto& L = impl_->eng.loads(impl_->P, impl_->geoms);
     return g < L.size() ? L[g] : WallLoads{};
 }
@@ -154,24 +155,46 @@ std::unique_ptr<Domain> make_domain(ParticleStore&, std::uint64_t) {
     throw ConfigError("this gmix was built without MPI: a distributed run needs a build "
                       "configured with -DGMIX_MPI=ON");
 }
+namespace processes {
+bool available() {
+    return false;
+}
+void start() {}
+void stop() {}
+void abort(int code) {
+    std::exit(code);
+}
+} // namespace processes
 #endif
 
 void Scene::distribute(std::uint64_t stress_seed) {
     Impl& m = *impl_;
     if (m.domain) throw ConfigError("the run is distributed already");
-    if (m.forces_valid || m.step != 0 || m.pp.size() + m.pw.size() > 0)
+    if (m.step != 0 || !m.restarted_from.empty())
+        throw ConfigError("a distributed run cannot continue from a checkpoint yet: run it "
+                          "on one process");
+    if (m.forces_valid || m.pp.size() + m.pw.size() > 0)
         throw ConfigError("a run is distributed after build and before its first step");
     bool inserts = false;
     for (const Source* src : m.sources) inserts = inserts || src->next_time() < kInf;
     if (inserts)
         throw ConfigError("a distributed run cannot insert particles during the run yet "
                           "(place them at build time, or run on one process)");
-    if (!m.observers.empty())
-        throw ConfigError(fmt::format("a distributed run has no observers yet ('{}' is one): "
-                                      "run on one process",
-                                      m.observers.front().name));
+    for (const auto& o : m.observers)
+        if (o.obs->distribution() == Observer::Distribution::undeclared)
+            throw ConfigError(fmt::format(
+                "observer '{}' (model {}) does not say how it runs over several processes "
+                "(Observer::distribution): remove it from the observers or run on one process",
+                o.name, o.model));
+    if (m.ck.periodic_or_end())
+        std::fprintf(stderr, "gmix: warning: a distributed run writes no checkpoints yet "
+                             "(checkpoint: is ignored)\n");
     m.domain = make_domain(m.P, stress_seed);
     m.eng.owned = m.domain->owned();
+}
+
+int Scene::process() const {
+    return impl_->domain ? impl_->domain->rank() : 0;
 }
 
 std::size_t Scene::owned_particles() const {

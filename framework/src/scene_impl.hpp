@@ -67,6 +67,17 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     Vec3 g{0, -9.81, 0};
     bool forces_valid = false;
     std::unique_ptr<Domain> domain; // a distributed run's processes (null: serial)
+    // a distributed run (scene_dist.cpp)
+    ParticleStore gathered;            // first process: every particle in id order, to observe
+    std::vector<WallLoads> dist_loads; // the loads on the geometries, summed over the processes
+    std::vector<std::array<int, 2>> where_from; // per phase: who described the deepest contacts
+    std::vector<std::array<Real, 2>> seen_max;
+    /// This step's overlap statistics into the record (summed over the processes first).
+    void record_step_overlaps();
+    /// The observers due at this step, on the first process over the gathered particles.
+    void sample_distributed(const SceneView& view, const StepInfo& info, bool start, bool end);
+    /// results.h5 from the first process, with every particle and the record of all processes.
+    void write_results_distributed(RunSummary& s);
     TimeConfig time;
     CheckpointConfig ck;
     NeighbourConfig nb;

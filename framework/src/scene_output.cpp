@@ -66,22 +66,26 @@ void write_overlaps(ResultSink& sink, const Scene::Impl& m) {
     }
 }
 
-/// The final particle state (small; trajectories are the writer plugin's job).
+/// The final particle state in id order (small; trajectories are the writer plugin's job).
 void write_final_state(ResultSink& sink, const ParticleStore& P) {
+    std::vector<std::size_t> order;
+    P.id_order(order);
     std::vector<Real> xs;
     xs.reserve(3 * P.size());
-    for (const auto& x : P.x) xs.insert(xs.end(), {x.x(), x.y(), x.z()});
-    sink.write("/final/position", xs, 3);
-    xs.clear();
-    for (const auto& v : P.v) xs.insert(xs.end(), {v.x(), v.y(), v.z()});
-    sink.write("/final/velocity", xs, 3);
-    if (P.has_rotation()) {
+    auto vec3 = [&](const char* name, const std::vector<Vec3>& c) {
         xs.clear();
-        for (const auto& w : P.omega) xs.insert(xs.end(), {w.x(), w.y(), w.z()});
-        sink.write("/final/angular_velocity", xs, 3);
-    }
-    sink.write("/final/radius", P.radius);
-    sink.write_int("/final/id", P.id);
+        for (std::size_t a : order) xs.insert(xs.end(), {c[a].x(), c[a].y(), c[a].z()});
+        sink.write(name, xs, 3);
+    };
+    vec3("/final/position", P.x);
+    vec3("/final/velocity", P.v);
+    if (P.has_rotation()) vec3("/final/angular_velocity", P.omega);
+    xs.clear();
+    for (std::size_t a : order) xs.push_back(P.radius[a]);
+    sink.write("/final/radius", xs);
+    std::vector<std::int64_t> ids;
+    for (std::size_t a : order) ids.push_back(P.id[a]);
+    sink.write_int("/final/id", ids);
 }
 } // namespace
 
@@ -101,6 +105,7 @@ void Scene::Impl::write_results(const RunSummary& s) {
     sink.attr("/run", "wall_seconds", s.wall_seconds);
     sink.attr("/run", "particle_steps_per_second", s.particle_steps_per_second);
     sink.attr("/run", "neighbor_rebuilds", static_cast<Real>(s.rebuilds));
+    sink.attr("/run", "spatial_sorts", static_cast<Real>(sorts)); // storage order only
     const ContactModel* fm = fused_pair_model();
     sink.attr("/run", "pairs_simd", fm ? fm->pairs_target() : std::string("batch"));
     sink.attr("/run", "max_overlap", max_overlap_seen);

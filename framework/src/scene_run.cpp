@@ -99,7 +99,7 @@ void Scene::Impl::step_once(PhaseTimes* ph) {
     t = t_origin + static_cast<Real>(step - origin_step) * dt;
     lap(Phase::move_geometry);
     compute_forces(true, ph); // times neighbor .. assemble itself
-    if (!models.empty()) record_overlaps(monitor_view());
+    if (!models.empty()) record_step_overlaps();
     if (ph) last = clock::now();
     body_forces();
     lap(Phase::body_forces);
@@ -197,6 +197,7 @@ RunSummary Scene::run() {
         info.step = m.step;
         info.t = m.t;
         info.wall_seconds = secs(t_start, clock::now());
+        if (m.domain) return m.sample_distributed(view, info, start, end);
         for (std::size_t i : m.sample_order)
             if (auto& o = m.observers[i]; o.due(m.step, start, end)) o.obs->sample(view, info);
     };
@@ -222,22 +223,24 @@ RunSummary Scene::run() {
         sample_due(false, last);
         ph[static_cast<std::size_t>(Phase::observe)] += secs(c8, clock::now());
         if (m.step % m.checks.every == 0 || last) m.run_checks(m.monitor_view());
-        const int sig = m.opt.stop_flag ? static_cast<int>(*m.opt.stop_flag) : 0;
+        int sig = m.opt.stop_flag ? static_cast<int>(*m.opt.stop_flag) : 0;
+        if (m.domain) sig = static_cast<int>(m.domain->max(std::int64_t{sig})); // all stop
         const bool stop_here = m.opt.stop_at >= 0 && m.step >= m.opt.stop_at && !last;
         if ((sig != 0 && !last) || stop_here) {
             if (sig == 0 || m.ck.at_signal) {
-                if (m.not_checkpointable().empty() && !m.opt.out_dir.empty())
+                if (m.not_checkpointable().empty() && !m.opt.out_dir.empty() && !m.domain)
                     checkpoint();
                 else
                     std::fprintf(stderr, "gmix: no checkpoint written (%s)\n",
                                  m.opt.out_dir.empty() ? "no output folder"
+                                 : m.domain            ? "a distributed run writes none yet"
                                                        : "a component cannot save its state");
             }
             S.stopped = true;
             S.stop_signal = sig;
             break;
         }
-        if (m.ck.due(m.step, last, secs(last_ck, clock::now()))) checkpoint();
+        if (!m.domain && m.ck.due(m.step, last, secs(last_ck, clock::now()))) checkpoint();
     }
     S.first_step = step0;
     fill_rates(S, m, m.step - step0, secs(t_start, clock::now()), rebuild0);
@@ -247,7 +250,10 @@ RunSummary Scene::run() {
     if (const std::string w = m.depth_warning(); !w.empty())
         std::fprintf(stderr, "gmix: warning: %s\n", w.c_str());
     auto o0 = clock::now();
-    if (!m.opt.out_dir.empty()) m.write_results(S);
+    if (m.domain)
+        m.write_results_distributed(S);
+    else if (!m.opt.out_dir.empty())
+        m.write_results(S);
     ph[static_cast<std::size_t>(Phase::output)] += secs(o0, clock::now());
     m.summary = S;
     return S;
@@ -349,7 +355,10 @@ RunSummary Scene::analyze() {
     S.t_end = m.t;
     S.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     m.restarted_from = tr->path();
-    if (!m.opt.out_dir.empty()) m.write_results(S);
+    if (m.domain)
+        m.write_results_distributed(S);
+    else if (!m.opt.out_dir.empty())
+        m.write_results(S);
     return S;
 }
 

@@ -38,7 +38,7 @@ gmix=$real_gmix
 GMIX_ACCURACY_MAP="$files/none_map.yaml" bad accuracy_map_missing 2 'GMIX_ACCURACY_MAP=' check {base}
 GMIX_ACCURACY_MAP="$files/bad_map.yaml" bad accuracy_map_malformed 2 "entries[0] needs 'block' as text" check {base}
 # started as several MPI processes: refused before anything is read or written
-OMPI_COMM_WORLD_SIZE=2 bad several_mpi_processes 2 'one case runs in one process' run {base} --out {tmp}/mpi2
+OMPI_COMM_WORLD_SIZE=2 bad several_mpi_processes 2 'built without MPI' run {base} --out {tmp}/mpi2
 PMI_SIZE=3 bad several_pmi_processes 2 '3 copies would write the same output folder' run {base} --out {tmp}/mpi3
 bad set_takes_one_value 2 "unexpected argument 'extra' for gmix check" check {base} --set time.end=1 extra
 bad option_of_other_command 2 '--markdown belongs to gmix describe, not gmix run' run {base} --markdown

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Compare two HDF5 files bitwise: every dataset and attribute under the given groups.
 
-usage: compare_h5.py A.h5 B.h5 [--only GROUP]... [--skip PATH]...
+usage: compare_h5.py A.h5 B.h5 [--only GROUP]... [--skip PATH or PATH@ATTRIBUTE]...
 Exits 1 naming the first differences (NaN equals NaN; values must be identical, not close).
 """
 import sys
@@ -50,7 +50,8 @@ def main(argv):
             if isinstance(obj, h5py.Dataset):
                 items.setdefault(path, {})[tag] = obj[()]
             for k, v in obj.attrs.items():
-                items.setdefault(path + "@" + k, {})[tag] = v
+                if path + "@" + k not in skip:
+                    items.setdefault(path + "@" + k, {})[tag] = v
         f.visititems(visit)
 
     collect(fa, "a")

@@ -30,19 +30,20 @@ d = sys.argv[1]
 def load(name):
     f = h5py.File(f"{d}/{name}/results.h5", "r")
     ids = np.asarray(f["final/id"])
+    sorts = f["run"].attrs["spatial_sorts"]
     o = np.argsort(ids)
     fin = {k: np.asarray(f["final"][k])[o] for k in f["final"] if len(f["final"][k]) == len(ids)}
     pw = {}
     for o in ("power", "energy", "packing"):
         f[f"observers/{o}"].visititems(lambda k, v: pw.__setitem__(f"{o}/{k}", np.asarray(v)) if isinstance(v, h5py.Dataset) else None)
-    return ids, fin, pw
+    return sorts, fin, pw
 checks = 0
 for fam in ("fused", "composed"):
-    ids0, ref, pref = load(f"{fam}_s0")
-    assert np.array_equal(ids0, np.arange(len(ids0))), "sort_every 0 sorted the particles"
+    sorts0, ref, pref = load(f"{fam}_s0")
+    assert sorts0 == 0, "sort_every 0 sorted the particles"
     for s in (1, 5):
-        ids, fin, pw = load(f"{fam}_s{s}")
-        assert not np.array_equal(ids, np.arange(len(ids))), f"sort_every {s}: no sort happened"
+        sorts, fin, pw = load(f"{fam}_s{s}")
+        assert sorts > 0, f"sort_every {s}: no sort happened"
         for key in ("position", "velocity", "angular_velocity"):
             a, b = ref[key], fin[key]
             assert np.array_equal(a, b), f"{fam} sort_every {s}: final/{key} differs (max {np.abs(a - b).max():.3g})"

@@ -18,8 +18,7 @@ for k in a["final"]:
     x, y = np.asarray(a["final"][k]), np.asarray(b["final"][k])
     assert x.shape == y.shape and np.array_equal(x, y), f"final/{k} differs: max {np.abs(x - y).max()}"
     n += 1
-ids = np.asarray(a["final/id"])
-assert not np.array_equal(ids, np.arange(len(ids))), "no spatial sort happened"
+assert a["run"].attrs["spatial_sorts"] > 0, "no spatial sort happened"
 assert a["/run"].attrs["neighbor_rebuilds"] >= 20
 print(f"{n} final datasets bitwise equal on 1 and 2 threads; {n} passed, 0 failed")
 PY

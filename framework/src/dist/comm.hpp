@@ -38,11 +38,13 @@ public:
         return r;
     }
     /// The exact sum of every process's share: the same bits for any split of the terms.
-    Real sum(const ExactSum& s) const {
-        auto l = s.limbs();
-        auto r = l;
+    Real sum(const ExactSum& s) const { return ExactSum::from_limbs(sum_limbs(s.limbs())).value(); }
+    /// Every process's exact-sum digits, summed (as integers: exact).
+    template <class L>
+    L sum_limbs(const L& l) const {
+        L r = l;
         MPI_Allreduce(l.data(), r.data(), static_cast<int>(l.size()), MPI_INT64_T, MPI_SUM, comm_);
-        return ExactSum::from_limbs(r).value();
+        return r;
     }
     /// The box around every process's box (min and max are exact).
     Aabb bounds(const Aabb& b) const {

@@ -7,12 +7,15 @@
 // serial run bit for bit.
 #include "../domain.hpp"
 
+#include <gmix/scene/scene.hpp>
+
 #include "comm.hpp"
 #include "exchange.hpp"
 #include "rcb.hpp"
 #include "rows.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -91,6 +94,30 @@ public:
     void redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) override;
     void refresh_ghosts(ParticleStore& P) override;
     Traffic traffic() const override { return tr_; }
+    int rank() const override { return comm_.rank(); }
+    int size() const override { return comm_.size(); }
+    void gather(ParticleStore& P, ParticleStore& G) override;
+    void scatter_columns(ParticleStore& P, const ParticleStore& G,
+                         const std::vector<std::string>& names) override;
+    std::int64_t sum(std::int64_t v) override { return comm_.sum(v); }
+    std::int64_t max(std::int64_t v) override { return comm_.max(v); }
+    Real max(Real v) override { return comm_.max(v); }
+    void sum(std::vector<ExactSum>& s) override {
+        for (ExactSum& e : s) e = ExactSum::from_limbs(comm_.sum_limbs(e.limbs()));
+    }
+    std::string broadcast(const std::string& s, int root) override;
+    void sum(std::vector<std::int64_t>& v) override {
+        std::vector<std::int64_t> r(v.size());
+        MPI_Allreduce(v.data(), r.data(), static_cast<int>(v.size()), MPI_INT64_T, MPI_SUM,
+                      comm_.native());
+        v.swap(r);
+    }
+    int first(bool holds) override {
+        const int mine = holds ? comm_.rank() : comm_.size();
+        int r = 0;
+        MPI_Allreduce(&mine, &r, 1, MPI_INT, MPI_MIN, comm_.native());
+        return r < comm_.size() ? r : -1;
+    }
 
 private:
     struct Kin {
@@ -279,7 +306,97 @@ void MpiDomain::refresh_ghosts(ParticleStore& P) {
     tr_.refresh_bytes += static_cast<std::int64_t>(sbuf_.size() * sizeof(Kin));
 }
 
+void MpiDomain::gather(ParticleStore& P, ParticleStore& G) {
+    std::vector<Index> mine(owned_);
+    for (std::size_t k = 0; k < owned_; ++k) mine[k] = static_cast<Index>(k);
+    const std::vector<unsigned char> rows = dist::pack_rows(P, mine);
+    const auto R = static_cast<std::size_t>(comm_.size());
+    int bytes = static_cast<int>(rows.size());
+    std::vector<int> count(R, 0), disp(R, 0);
+    MPI_Gather(&bytes, 1, MPI_INT, count.data(), 1, MPI_INT, 0, comm_.native());
+    for (std::size_t q = 1; q < R; ++q) disp[q] = disp[q - 1] + count[q - 1];
+    std::vector<unsigned char> all(
+        comm_.rank() == 0 ? static_cast<std::size_t>(disp[R - 1] + count[R - 1]) : 0);
+    MPI_Gatherv(rows.data(), bytes, MPI_BYTE, all.data(), count.data(), disp.data(), MPI_BYTE, 0,
+                comm_.native());
+    G = P; // the same columns
+    G.resize(0);
+    if (comm_.rank() != 0) return;
+    dist::append_rows(G, all);
+    std::vector<Index> order;
+    G.id_order(order);
+    G.permute(order);
+}
+
+void MpiDomain::scatter_columns(ParticleStore& P, const ParticleStore& G,
+                                const std::vector<std::string>& names) {
+    // the ids and the columns in id order, from the first process
+    std::int64_t n = static_cast<std::int64_t>(G.size());
+    MPI_Bcast(&n, 1, MPI_INT64_T, 0, comm_.native());
+    const auto N = static_cast<std::size_t>(n);
+    std::vector<std::int64_t> buf((1 + names.size()) * N);
+    if (comm_.rank() == 0) {
+        std::copy(G.id.begin(), G.id.end(), buf.begin());
+        for (std::size_t c = 0; c < names.size(); ++c) {
+            const ExtraColumn* col = G.column(names[c]);
+            if (!col || col->type != ColumnType::integer)
+                throw std::runtime_error("distributed run: '" + names[c] +
+                                         "' is not an integer particle column");
+            std::copy(col->integer.begin(), col->integer.end(),
+                      buf.begin() + static_cast<std::ptrdiff_t>((1 + c) * N));
+        }
+    }
+    MPI_Bcast(buf.data(), static_cast<int>(buf.size()), MPI_INT64_T, 0, comm_.native());
+    const auto ids = buf.begin(), ids_end = buf.begin() + static_cast<std::ptrdiff_t>(N);
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        ExtraColumn* col = P.column(names[c]);
+        for (std::size_t a = 0; a < P.size(); ++a) {
+            const auto it = std::lower_bound(ids, ids_end, P.id[a]);
+            if (it == ids_end || *it != P.id[a])
+                throw std::runtime_error("distributed run: a particle is missing from the "
+                                         "gathered columns");
+            col->integer[a] = buf[(1 + c) * N + static_cast<std::size_t>(it - ids)];
+        }
+    }
+}
+
+std::string MpiDomain::broadcast(const std::string& s, int root) {
+    std::int64_t n = static_cast<std::int64_t>(s.size());
+    MPI_Bcast(&n, 1, MPI_INT64_T, root, comm_.native());
+    std::string r = comm_.rank() == root ? s : std::string(static_cast<std::size_t>(n), '\0');
+    MPI_Bcast(r.data(), static_cast<int>(n), MPI_CHAR, root, comm_.native());
+    return r;
+}
+
 } // namespace
+
+namespace processes {
+namespace {
+bool started = false;
+}
+bool available() {
+    return true;
+}
+void start() {
+    int on = 0;
+    MPI_Initialized(&on);
+    if (on) return;
+    int provided = 0; // threads inside a process; MPI called from its main thread only
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    started = true;
+}
+void stop() {
+    int done = 0;
+    MPI_Finalized(&done);
+    if (started && !done) MPI_Finalize();
+}
+void abort(int code) {
+    int on = 0;
+    MPI_Initialized(&on);
+    if (on) MPI_Abort(MPI_COMM_WORLD, code);
+    std::exit(code);
+}
+} // namespace processes
 
 std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed) {
     return std::make_unique<MpiDomain>(P, stress_seed);

@@ -280,6 +280,13 @@ public:
     /// run that each exists, is of one of the models given and is listed before this one (the
     /// observers finish in config order), naming the key and the fix otherwise.
     virtual std::vector<ObserverInput> inputs() const { return {}; }
+    /// How it runs when a case is split over processes (Scene::distribute). gathered: on the
+    /// first process only, over every particle gathered there in id order (it reads the scene
+    /// through the SceneView it is given, sets no column but a labeller's label_columns(), and
+    /// its results do not depend on the storage order: then they equal the serial run's);
+    /// finish() runs there too. undeclared (the default): a distributed run refuses it.
+    enum class Distribution { undeclared, gathered };
+    virtual Distribution distribution() const { return Distribution::undeclared; }
 };
 
 /// A post-processing observer: it samples nothing and works at the end of the run on the
@@ -293,6 +300,8 @@ public:
     void sample(const SceneView&, const StepInfo&) final {}
     bool checkpointable() const override { return true; }
     std::vector<ObserverInput> inputs() const override = 0;
+    /// It reads other observers' results only, on the first process.
+    Distribution distribution() const override { return Distribution::gathered; }
     /// Where its config entry is (file:line:column), for messages.
     const std::string& where() const { return where_; }
 

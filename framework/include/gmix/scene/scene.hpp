@@ -126,6 +126,8 @@ public:
     void distribute(std::uint64_t stress_seed = 0);
     /// The particles of particles() this process owns (all of them in a serial run).
     std::size_t owned_particles() const;
+    /// This process's rank in a distributed run (0 in a serial one).
+    int process() const;
     /// Largest overlap / R* seen so far (every step).
     Real max_overlap_ratio() const;
     /// The run's overlap record per phase (checks.phases; one phase 'run' by default) and the
@@ -174,6 +176,19 @@ private:
     explicit Scene(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
+
+/// The processes of a distributed run (gmix under mpirun, a build with -DGMIX_MPI=ON).
+namespace processes {
+/// True in a build with MPI.
+GMIX_API bool available();
+/// Start MPI once (before Scene::distribute; the tests' own main may have started it).
+GMIX_API void start();
+/// End MPI if start() started it.
+GMIX_API void stop();
+/// Take every process down with this exit code (a failure on one must not leave the others
+/// waiting); exits the process in a serial build.
+[[noreturn]] GMIX_API void abort(int code);
+} // namespace processes
 
 /// The read-only face of a Scene given to observers.
 class GMIX_API SceneView {

@@ -38,6 +38,8 @@ struct Series {
 
 class H5mdWriter final : public CheckpointFields<H5mdWriter> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit H5mdWriter(Params& p) : sched_(parse_schedule(p, 1000)) {
         file_ = p.get<std::string>("file", "trajectory.h5", any(),
                                    "trajectory file, relative to the output folder");

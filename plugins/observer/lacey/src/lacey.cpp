@@ -22,6 +22,8 @@ int axis_of(const std::string& a) {
 
 class Lacey final : public CheckpointFields<Lacey> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit Lacey(Params& p) : sched_(parse_schedule(p, 1000)) {
         mode_ =
             p.choice("mode", "axial", {"axial", "cross_section"},

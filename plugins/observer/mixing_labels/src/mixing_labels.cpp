@@ -19,6 +19,8 @@ using namespace gmix;
 
 class MixingLabels final : public CheckpointFields<MixingLabels, Labeller> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit MixingLabels(Params& p) : sched_(parse_schedule(p, 1)) {
         time_ = p.get<Real>("time", ge(0),
                             "labelling time t_L (s): the labels are set at the first sample at "

@@ -17,6 +17,8 @@ using namespace gmix;
 
 class PackingFraction final : public CheckpointFields<PackingFraction> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit PackingFraction(Params& p) : sched_(parse_schedule(p, 1000)) {
         radius_ = p.get<Real>("cylinder_radius", gt(0),
                               "inner radius of the vertical cylinder about the z axis (m)");

@@ -14,6 +14,8 @@ using namespace gmix;
 
 class PowerDraw final : public CheckpointFields<PowerDraw> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit PowerDraw(Params& p) : sched_(parse_schedule(p, 100)) {
         geometry_ = p.get<std::string>("geometry", "", any(),
                                        "geometry name; default: the first rotating geometry");

@@ -14,6 +14,8 @@ using namespace gmix;
 
 class Progress final : public Observer {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit Progress(Params& p) : sched_(parse_schedule(p, 50)) {
         tty_interval_ = p.get<Real>("tty_interval", 0.25, gt(0), "terminal refresh (wall s)");
         log_interval_ = p.get<Real>("log_interval", 5.0, gt(0),

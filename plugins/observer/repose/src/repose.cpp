@@ -49,6 +49,8 @@ Real bin_width_of(Real key, const ParticleStore& P) {
 
 class HeapAngle final : public CheckpointFields<HeapAngle> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit HeapAngle(Params& p) : sched_(parse_schedule(p, 1000)) {
         center_ = p.get<Vec3>("center", Vec3::Zero(), any(),
                               "a point of the floor under the heap's apex (m)");
@@ -129,6 +131,8 @@ private:
 
 class DrumAngle final : public CheckpointFields<DrumAngle> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit DrumAngle(Params& p) : sched_(parse_schedule(p, 1000)) {
         axis_ = p.get<Vec3>("axis", Vec3(0, 0, 1), any(), "the drum's axis (any length)");
         if (!p.describing() && axis_.norm() == 0) p.fail_key("axis", "must not be the zero vector");

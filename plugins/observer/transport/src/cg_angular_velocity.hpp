@@ -17,6 +17,8 @@ namespace gmix::transport {
 
 class CgAngularVelocity final : public CheckpointFields<CgAngularVelocity> {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     explicit CgAngularVelocity(Params& p) {
         sched_.every_time = p.get<Real>("interval", 0.1, gt(0), "snapshot interval snap_dt (s)");
         sched_.at_end = false;

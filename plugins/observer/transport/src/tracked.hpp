@@ -20,6 +20,8 @@ namespace gmix::transport {
 /// Common keys and the tracked set of the trajectory-based observers (sections 3, 5, 6).
 class Tracked : public Observer {
 public:
+    /// Over every particle on the first process of a distributed run.
+    Distribution distribution() const override { return Distribution::gathered; }
     Tracked(Params& p, Real default_interval, const char* what) {
         sched_.every_time = p.get<Real>("interval", default_interval, gt(0),
                                         std::string("sampling interval (s): ") + what);
