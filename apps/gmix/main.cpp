@@ -628,7 +628,8 @@ int run_case(const Cli& cli, bool check_only, int nproc) {
     fmt::print("  particles            {}\n",
                nproc > 1 ? scene->planned_particles() : scene->particles().size());
     if (nproc > 1)
-        fmt::print("  processes            {} (contacts below: the first one's)\n", nproc);
+        fmt::print("  processes            {} (contacts below: the first one's)\n    {}\n", nproc,
+                   s.processes);
     fmt::print("  steps                {} (dt = {:.4g} s, t = {:.6g} s)\n", s.steps, scene->dt(),
                s.t_end);
     fmt::print("  wall time            {:.3f} s\n", s.wall_seconds);

@@ -51,7 +51,8 @@ public:
     virtual std::string broadcast(const std::string& s, int root) = 0;
     /// Statistics for the report: ghosts now, particles sent, messages and bytes so far.
     struct Traffic {
-        std::int64_t ghosts = 0, migrated = 0, redistributions = 0, refresh_bytes = 0;
+        std::int64_t ghosts = 0, migrated = 0, redistributions = 0, partitions = 0,
+                     refresh_bytes = 0;
     };
     virtual Traffic traffic() const = 0;
 };

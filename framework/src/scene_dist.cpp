@@ -109,6 +109,34 @@ void Scene::Impl::sample_distributed(const SceneView& view, const StepInfo& info
     if (!labels.empty()) domain->scatter_columns(P, gathered, labels);
 }
 
+std::string Scene::Impl::traffic_report(std::int64_t steps) {
+    // at the end: ghosts, the pairs computed on two processes (one end a ghost), and what the
+    // exchanges moved over the run
+    const Domain::Traffic tr = domain->traffic();
+    std::int64_t cross = 0;
+    const BatchData& B = eng.pp_batch;
+    for (std::size_t k = 0; k < B.n; ++k)
+        cross += static_cast<std::size_t>(B.i[k]) >= domain->owned() ||
+                 static_cast<std::size_t>(B.j[k]) >= domain->owned();
+    std::vector<std::int64_t> v = {tr.ghosts,   static_cast<std::int64_t>(domain->owned()),
+                                   cross,       static_cast<std::int64_t>(B.n),
+                                   tr.migrated, tr.refresh_bytes};
+    domain->sum(v);
+    const std::int64_t most = domain->max(static_cast<std::int64_t>(domain->owned()));
+    const Real mean = static_cast<Real>(v[1]) / domain->size();
+    return fmt::format(
+        "{} processes: {} ghosts ({:.3g} per owned particle), {} of {} touching pair "
+        "evaluations on two processes ({:.3g} duplicated), {} particles migrated over {} "
+        "redistributions ({} bisections), ghost refresh {:.4g} kB per step, owned particles "
+        "max/mean {:.3f}",
+        domain->size(), v[0],
+        static_cast<Real>(v[0]) / static_cast<Real>(std::max<std::int64_t>(1, v[1])), v[2], v[3],
+        v[3] > 0 ? 0.5 * static_cast<Real>(v[2]) / static_cast<Real>(v[3] - v[2] / 2) : 0.0, v[4],
+        tr.redistributions, tr.partitions,
+        steps > 0 ? static_cast<Real>(v[5]) / static_cast<Real>(steps) / 1e3 : 0.0,
+        mean > 0 ? static_cast<Real>(most) / mean : 0.0);
+}
+
 void Scene::Impl::write_results_distributed(RunSummary& s) {
     for (std::size_t q = 0; q < phases.size() && q < where_from.size(); ++q) {
         if (where_from[q][0] >= 0)
@@ -120,6 +148,7 @@ void Scene::Impl::write_results_distributed(RunSummary& s) {
     const auto n = static_cast<Real>(domain->sum(static_cast<std::int64_t>(domain->owned())));
     s.particle_steps_per_second =
         s.wall_seconds > 0 ? n * static_cast<Real>(s.steps) / s.wall_seconds : 0;
+    s.processes = traffic_report(s.steps);
     domain->gather(P, gathered);
     if (domain->rank() != 0 || opt.out_dir.empty()) return;
     swap_contents(P, gathered);

@@ -78,6 +78,7 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     void sample_distributed(const SceneView& view, const StepInfo& info, bool start, bool end);
     /// results.h5 from the first process, with every particle and the record of all processes.
     void write_results_distributed(RunSummary& s);
+    std::string traffic_report(std::int64_t steps);
     TimeConfig time;
     CheckpointConfig ck;
     NeighbourConfig nb;

@@ -26,21 +26,22 @@ namespace {
 /// The touching contacts of a store as rows: three integers (pairs: id_i, id_j, 0; walls: id_i,
 /// geometry, element), the touching flag, then every history column's values.
 struct ContactRows {
-    std::size_t B = 0; // bytes per row
+    std::size_t B = 0, n = 0; // bytes per row, rows
     std::vector<unsigned char> buf;
     std::vector<std::vector<int>> to;
     static constexpr std::size_t kHead = 4 * sizeof(std::int64_t);
 
-    explicit ContactRows(const ContactStore& s) {
+    /// Empty, for the contacts of s (the memory is kept between redistributions).
+    void reset(const ContactStore& s) {
         B = kHead;
         for (std::size_t h = 0; h < s.specs().size(); ++h)
             B += static_cast<std::size_t>(s.width(static_cast<int>(h))) * sizeof(Real);
+        n = 0;
     }
-    void add(const ContactStore& s, std::size_t c, const std::int64_t head[3],
-             std::vector<int> dest) {
-        const std::size_t k = to.size();
-        buf.resize((k + 1) * B);
-        unsigned char* row = buf.data() + k * B;
+    /// Contact c to processes d0 and d1 (-1: none; the same one once).
+    void add(const ContactStore& s, std::size_t c, const std::int64_t head[3], int d0, int d1) {
+        buf.resize((n + 1) * B);
+        unsigned char* row = buf.data() + n * B;
         const std::int64_t h4[4] = {head[0], head[1], head[2], s.touching[c]};
         std::memcpy(row, h4, kHead);
         std::size_t off = kHead;
@@ -49,9 +50,11 @@ struct ContactRows {
             std::memcpy(row + off, s.history(static_cast<int>(h)) + c * w, w * sizeof(Real));
             off += w * sizeof(Real);
         }
-        std::sort(dest.begin(), dest.end());
-        dest.erase(std::unique(dest.begin(), dest.end()), dest.end());
-        to.push_back(std::move(dest));
+        if (to.size() <= n) to.resize(n + 1);
+        auto& d = to[n++];
+        d.clear();
+        if (d0 >= 0) d.push_back(d0);
+        if (d1 >= 0 && d1 != d0) d.push_back(d1);
     }
 };
 
@@ -127,10 +130,17 @@ private:
     dist::Rcb rcb_;
     std::mt19937_64 rng_;
     bool stress_ = false;
+    static constexpr Real kRebalance = 1.1;
+    dist::Partition kept_; // the cuts of the last bisection
     std::size_t owned_ = 0;
     std::vector<std::vector<Index>> send_; // per process: the owned particles it holds as ghosts
     std::vector<int> scount_, sdisp_, rcount_, rdisp_;
     std::vector<Kin> sbuf_, rbuf_;
+    // scratch of the redistributions (kept: a warm one allocates little and faults no pages in)
+    ContactRows pr_, wr_;
+    std::vector<std::vector<int>> to_;
+    std::vector<Index> idx_;
+    std::vector<unsigned char> pk_, sb_, got_;
     Traffic tr_;
 
     dist::Partition partition(const ParticleStore& P, const ContactStore& pp);
@@ -155,7 +165,22 @@ dist::Partition MpiDomain::partition(const ParticleStore& P, const ContactStore&
         std::uniform_real_distribution<Real> u(1, 20);
         for (Real& v : w) v = u(rng_);
     }
-    return rcb_.partition(ids, x, w);
+    // the kept cuts while the work stays balanced (particles move a little between rebuilds:
+    // only those that crossed a cut migrate); a new bisection when the busiest process has
+    // kRebalance times the mean work, and at every rebuild in the stress test
+    ExactSum mine;
+    for (Real v : w) mine.add(v);
+    const Real total = comm_.sum(mine), busiest = comm_.max(mine.value());
+    const bool balanced = busiest <= kRebalance * total / comm_.size();
+    if (kept_.boxes.empty() || stress_ || !balanced) {
+        kept_ = rcb_.partition(ids, x, w);
+        ++tr_.partitions;
+        return kept_;
+    }
+    dist::Partition p = kept_;
+    p.owner.resize(owned_);
+    for (std::size_t k = 0; k < owned_; ++k) p.owner[k] = kept_.owner_of(P.x[k]);
+    return p;
 }
 
 void MpiDomain::collect(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
@@ -166,17 +191,14 @@ void MpiDomain::collect(const ParticleStore& P, const ContactStore& pp, const Co
     for (std::size_t c = 0; c < pp.size(); ++c) {
         if (!pp.touching[c]) continue;
         const auto i = static_cast<std::size_t>(pp.i[c]), j = static_cast<std::size_t>(pp.j[c]);
-        std::vector<int> d;
-        if (i < owned_) d.push_back(p.owner[i]);
-        if (j < owned_) d.push_back(p.owner[j]);
         const std::int64_t head[3] = {P.id[i], P.id[j], 0};
-        pr.add(pp, c, head, std::move(d));
+        pr.add(pp, c, head, i < owned_ ? p.owner[i] : -1, j < owned_ ? p.owner[j] : -1);
     }
     for (std::size_t c = 0; c < pw.size(); ++c) {
         if (!pw.touching[c]) continue;
         const auto i = static_cast<std::size_t>(pw.i[c]);
         const std::int64_t head[3] = {P.id[i], pw.j[c], pw.element[c]};
-        wr.add(pw, c, head, {p.owner[i]});
+        wr.add(pw, c, head, p.owner[i], -1);
     }
 }
 
@@ -186,15 +208,21 @@ void MpiDomain::ghosts(ParticleStore& P, const dist::Partition& p, Real skin) {
     rmax = comm_.max(rmax);
     const auto R = static_cast<std::size_t>(comm_.size());
     send_.assign(R, {});
-    std::vector<std::vector<int>> to(owned_);
-    std::vector<Index> all(owned_);
+    // the rows of the particles some process needs as ghosts, to those processes
+    idx_.clear();
+    std::size_t m = 0;
     for (std::size_t k = 0; k < owned_; ++k) {
-        all[k] = static_cast<Index>(k);
-        to[k] = dist::halo_ranks(p, P.x[k], P.radius[k] + rmax + skin, comm_.rank());
-        for (int q : to[k]) send_[static_cast<std::size_t>(q)].push_back(static_cast<Index>(k));
+        if (to_.size() <= m) to_.resize(m + 1);
+        to_[m] = dist::halo_ranks(p, P.x[k], P.radius[k] + rmax + skin, comm_.rank());
+        if (to_[m].empty()) continue;
+        for (int q : to_[m]) send_[static_cast<std::size_t>(q)].push_back(static_cast<Index>(k));
+        idx_.push_back(static_cast<Index>(k));
+        ++m;
     }
     const std::size_t B = dist::row_bytes(P);
-    dist::append_rows(P, dist::exchange_bytes(comm_, dist::pack_rows(P, all), B, to));
+    dist::pack_rows(P, idx_, pk_);
+    dist::exchange_bytes(comm_, pk_, B, to_, m, sb_, got_);
+    dist::append_rows(P, got_);
     // the counts of every step's refresh (the same ghosts, in the same order, until the next
     // redistribution)
     scount_.assign(R, 0);
@@ -263,25 +291,28 @@ void MpiDomain::restore(const ParticleStore& P, ContactStore& s,
 
 void MpiDomain::redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) {
     const dist::Partition p = partition(P, pp);
-    ContactRows pr(pp), wr(pw);
-    collect(P, pp, pw, p, pr, wr);
+    pr_.reset(pp);
+    wr_.reset(pw);
+    collect(P, pp, pw, p, pr_, wr_);
     // the owned particles to their new owners; the ghosts are dropped
-    std::vector<std::vector<int>> to(owned_);
-    std::vector<Index> mine(owned_);
+    idx_.resize(owned_);
+    if (to_.size() < owned_) to_.resize(owned_);
     for (std::size_t k = 0; k < owned_; ++k) {
-        to[k] = {p.owner[k]};
-        mine[k] = static_cast<Index>(k);
+        to_[k].assign(1, p.owner[k]);
+        idx_[k] = static_cast<Index>(k);
         tr_.migrated += p.owner[k] != comm_.rank();
     }
     const std::size_t B = dist::row_bytes(P);
-    const std::vector<unsigned char> got =
-        dist::exchange_bytes(comm_, dist::pack_rows(P, mine), B, to);
+    dist::pack_rows(P, idx_, pk_);
+    dist::exchange_bytes(comm_, pk_, B, to_, owned_, sb_, got_);
     P.resize(0);
-    dist::append_rows(P, got);
+    dist::append_rows(P, got_);
     owned_ = P.size();
     ghosts(P, p, skin);
-    restore(P, pp, dist::exchange_bytes(comm_, pr.buf, pr.B, pr.to), pr.B, false);
-    restore(P, pw, dist::exchange_bytes(comm_, wr.buf, wr.B, wr.to), wr.B, true);
+    dist::exchange_bytes(comm_, pr_.buf, pr_.B, pr_.to, pr_.n, sb_, got_);
+    restore(P, pp, got_, pr_.B, false);
+    dist::exchange_bytes(comm_, wr_.buf, wr_.B, wr_.to, wr_.n, sb_, got_);
+    restore(P, pw, got_, wr_.B, true);
     ++tr_.redistributions;
 }
 

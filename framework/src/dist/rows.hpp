@@ -45,10 +45,11 @@ inline std::size_t row_bytes(ParticleStore& P) {
     return b;
 }
 
-/// The rows of the particles idx[0..], one after another.
-inline std::vector<unsigned char> pack_rows(ParticleStore& P, const std::vector<Index>& idx) {
+/// The rows of the particles idx[0..], one after another, into out (its memory reused).
+inline void pack_rows(ParticleStore& P, const std::vector<Index>& idx,
+                      std::vector<unsigned char>& out) {
     const std::size_t B = row_bytes(P);
-    std::vector<unsigned char> out(B * idx.size());
+    out.resize(B * idx.size());
     std::size_t off = 0;
     for_each_column(P, [&](auto& v) {
         using T = typename std::decay_t<decltype(v)>::value_type;
@@ -56,6 +57,10 @@ inline std::vector<unsigned char> pack_rows(ParticleStore& P, const std::vector<
             std::memcpy(out.data() + k * B + off, &v[static_cast<std::size_t>(idx[k])], sizeof(T));
         off += sizeof(T);
     });
+}
+inline std::vector<unsigned char> pack_rows(ParticleStore& P, const std::vector<Index>& idx) {
+    std::vector<unsigned char> out;
+    pack_rows(P, idx, out);
     return out;
 }
 
@@ -72,32 +77,39 @@ inline void append_rows(ParticleStore& P, const std::vector<unsigned char>& buf)
     });
 }
 
-/// Send row k (bytes [k B, (k + 1) B) of rows) to every rank in to[k]; returns the rows this
-/// rank receives, in the order (source rank, send order).
-inline std::vector<unsigned char> exchange_bytes(const Comm& c,
-                                                 const std::vector<unsigned char>& rows,
-                                                 std::size_t B,
-                                                 const std::vector<std::vector<int>>& to) {
+/// Send row k (bytes [k B, (k + 1) B) of rows, k < n) to every rank in to[k]; the rows this
+/// rank receives, in the order (source rank, send order), into got (sbuf: the send buffer;
+/// both keep their memory between calls, so that a warm exchange does not fault pages in).
+inline void exchange_bytes(const Comm& c, const std::vector<unsigned char>& rows, std::size_t B,
+                           const std::vector<std::vector<int>>& to, std::size_t n,
+                           std::vector<unsigned char>& sbuf, std::vector<unsigned char>& got) {
     const auto P = static_cast<std::size_t>(c.size());
     std::vector<int> scount(P, 0), rcount(P, 0), sdisp(P, 0), rdisp(P, 0);
-    for (const auto& d : to)
-        for (int q : d) scount[static_cast<std::size_t>(q)] += static_cast<int>(B);
+    for (std::size_t k = 0; k < n; ++k)
+        for (int q : to[k]) scount[static_cast<std::size_t>(q)] += static_cast<int>(B);
     MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, c.native());
     for (std::size_t q = 1; q < P; ++q) {
         sdisp[q] = sdisp[q - 1] + scount[q - 1];
         rdisp[q] = rdisp[q - 1] + rcount[q - 1];
     }
-    std::vector<unsigned char> sbuf(static_cast<std::size_t>(sdisp[P - 1] + scount[P - 1]));
-    std::vector<unsigned char> rbuf(static_cast<std::size_t>(rdisp[P - 1] + rcount[P - 1]));
+    sbuf.resize(static_cast<std::size_t>(sdisp[P - 1] + scount[P - 1]));
+    got.resize(static_cast<std::size_t>(rdisp[P - 1] + rcount[P - 1]));
     std::vector<int> fill = sdisp;
-    for (std::size_t k = 0; k < to.size(); ++k)
+    for (std::size_t k = 0; k < n; ++k)
         for (int q : to[k]) {
             std::memcpy(sbuf.data() + fill[static_cast<std::size_t>(q)], rows.data() + k * B, B);
             fill[static_cast<std::size_t>(q)] += static_cast<int>(B);
         }
-    MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_BYTE, rbuf.data(), rcount.data(),
+    MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_BYTE, got.data(), rcount.data(),
                   rdisp.data(), MPI_BYTE, c.native());
-    return rbuf;
+}
+inline std::vector<unsigned char> exchange_bytes(const Comm& c,
+                                                 const std::vector<unsigned char>& rows,
+                                                 std::size_t B,
+                                                 const std::vector<std::vector<int>>& to) {
+    std::vector<unsigned char> sbuf, got;
+    exchange_bytes(c, rows, B, to, to.size(), sbuf, got);
+    return got;
 }
 
 } // namespace gmix::dist

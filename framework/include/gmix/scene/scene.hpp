@@ -43,6 +43,7 @@ struct RunSummary {
     bool stopped = false;        // stopped before the end (signal or stop_at): no results
     int stop_signal = 0;         // the signal that stopped it (0: stop_at)
     std::string checkpoint;      // the last checkpoint written ("" = none)
+    std::string processes;       // a distributed run: ghosts, duplicated pairs, traffic ("")
 };
 
 /// Overlaps of one named phase of a run (checks.phases), measured at every step.
