@@ -21,6 +21,7 @@ import operator
 import os
 import re
 import shutil
+import shlex
 import signal
 import subprocess
 import sys
@@ -203,7 +204,7 @@ def load_study(path):
         raise StudyError(f"{path}: not valid YAML: {e}")
     if not isinstance(S, dict):
         raise StudyError(f"{path}: expected a mapping with study:, base:, axes:")
-    known = {"study", "description", "base", "out", "axes", "matrix", "set", "threads",
+    known = {"study", "description", "base", "out", "axes", "matrix", "set", "threads", "tasks",
              "throughput", "slurm", "figures", "reports", "protocol", "keep"}
     for k in S:
         if k not in known:
@@ -242,8 +243,12 @@ def load_study(path):
     if not isinstance(sets, dict):
         raise StudyError(f"{path}: 'set' must map config keys (a.b.0.c) to values")
     threads = S.get("threads", 1)
-    if not isinstance(threads, int) or threads < 1:
+    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
         raise StudyError(f"{path}: 'threads' must be a whole number >= 1 (threads per case)")
+    tasks = S.get("tasks", 1)
+    if not isinstance(tasks, int) or isinstance(tasks, bool) or tasks < 1:
+        raise StudyError(f"{path}: 'tasks' must be a whole number >= 1 (MPI processes per case; "
+                         f"more than 1 needs a gmix built with -DGMIX_MPI=ON)")
     tp = S.get("throughput") or {}
     if not isinstance(tp, dict):
         raise StudyError(f"{path}: 'throughput' must be a mapping (particle_steps_per_second, "
@@ -267,6 +272,7 @@ def load_study(path):
     return {
         "study": name, "description": S.get("description", ""), "base": S["base"],
         "out": S.get("out"), "axes": axes, "matrix": matrix, "set": sets, "threads": threads,
+        "tasks": tasks,
         "throughput": {"particle_steps_per_second": float(pss),
                        "source": str(tp.get("source", "gmix's default planning value"))},
         "slurm": slurm, "figures": check_figures(S.get("figures"), axes, path),
@@ -537,7 +543,7 @@ def cmd_study(argv):
     state = {
         "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
         "gmix": gmix, "python": sys.executable or "python3",
-        "tool": os.path.abspath(__file__), "threads": S["threads"],
+        "tool": os.path.abspath(__file__), "threads": S["threads"], "tasks": S["tasks"],
         "retries": max(c["allocations"] for c in cases) + 2,
         "slurm_extra": " ".join(extra), "axes": list(S["axes"]),
         "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
@@ -666,8 +672,14 @@ def cmd_run_case(argv):
     ap.add_argument("--gmix", required=True)
     ap.add_argument("--case", required=True)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--tasks", type=int, default=1)
     a = ap.parse_args(argv)
     d = a.case
+    # a case over several MPI processes: mpirun (in a Slurm job it takes the job's tasks), or
+    # the launcher named by GMIX_MPIEXEC (e.g. "srun", "mpirun --oversubscribe")
+    launch = []
+    if a.tasks > 1:
+        launch = shlex.split(os.environ.get("GMIX_MPIEXEC", "mpirun")) + ["-np", str(a.tasks)]
     cfg = os.path.join(d, "config.yaml")
     ckpt = os.path.join(d, "checkpoint.h5")
     seglog = os.path.join(d, "segments.json")
@@ -683,7 +695,7 @@ def cmd_run_case(argv):
     signal.signal(signal.SIGINT, forward)
 
     def run(restart):
-        cmd = [a.gmix, "run", cfg, "--out", d, "--threads", str(a.threads)]
+        cmd = launch + [a.gmix, "run", cfg, "--out", d, "--threads", str(a.threads)]
         if restart:
             cmd += ["--restart", ckpt]
         print(f"[{time.strftime('%Y-%m-%d %H:%M:%S')}] {' '.join(cmd)}", flush=True)

@@ -35,3 +35,9 @@ endforeach()
 add_custom_target(mpi_tests)
 add_dependencies(mpi_tests test_rcb test_halo test_forces test_run gmix_cli gmix_mixing_labels
   gmix_lacey gmix_transport gmix_power_draw gmix_h5md gmix_progress gmix_mesh)
+# a study whose cases run on 2 processes each (study key tasks:)
+add_test(NAME mpi_study_tasks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_tasks.sh
+  $<TARGET_FILE:gmix_cli> ${CMAKE_CURRENT_SOURCE_DIR}/bed_observed.yaml
+  ${PROJECT_SOURCE_DIR}/tests/integration/compare_h5.py)
+set_tests_properties(mpi_study_tasks PROPERTIES PASS_REGULAR_EXPRESSION " 0 failed"
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
