@@ -40,7 +40,8 @@ void Scene::Impl::record_step_overlaps() {
     // every process's counts summed, the largest depths over all; the deepest contact is
     // described by the first process that holds it
     ContactEngine::OverlapStats& o = eng.overlap_stats();
-    std::vector<std::int64_t> v = {o.deep_pp};
+    std::vector<std::int64_t>& v = stats_buf; // kept: no allocation per step
+    v.assign(1, o.deep_pp);
     for (std::size_t f = 0; f < 2; ++f)
         v.insert(v.end(), {o.touching[f], o.above1[f], o.above2[f], o.depth_sum[f]});
     v.insert(v.end(), o.deep_pw.begin(), o.deep_pw.end());

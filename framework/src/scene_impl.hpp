@@ -72,6 +72,7 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     std::vector<WallLoads> dist_loads; // the loads on the geometries, summed over the processes
     std::vector<std::array<int, 2>> where_from; // per phase: who described the deepest contacts
     std::vector<std::array<Real, 2>> seen_max;
+    std::vector<std::int64_t> stats_buf; // the per-step counts summed over the processes
     /// This step's overlap statistics into the record (summed over the processes first).
     void record_step_overlaps();
     /// The observers due at this step, on the first process over the gathered particles.

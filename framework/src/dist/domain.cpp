@@ -110,10 +110,8 @@ public:
     }
     std::string broadcast(const std::string& s, int root) override;
     void sum(std::vector<std::int64_t>& v) override {
-        std::vector<std::int64_t> r(v.size());
-        MPI_Allreduce(v.data(), r.data(), static_cast<int>(v.size()), MPI_INT64_T, MPI_SUM,
+        MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_INT64_T, MPI_SUM,
                       comm_.native());
-        v.swap(r);
     }
     int first(bool holds) override {
         const int mine = holds ? comm_.rank() : comm_.size();
