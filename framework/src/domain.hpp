@@ -25,6 +25,7 @@ public:
     /// At a full rebuild, before the neighbour search: new owners by recursive coordinate
     /// bisection, the particles that change owner sent with every column, new ghosts, and the
     /// touching contacts' history rows sent to the new owners of their particles (by id).
+    /// Rows appended to the store after its ghosts (inserted particles) are owned from here on.
     virtual void redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) = 0;
     /// Every step, after the drift: the ghosts' positions, velocities and spins from their
     /// owners.
@@ -34,6 +35,20 @@ public:
     /// Every process's owned particles into G on the first process, in id order, every column
     /// (G takes P's columns); G is left empty elsewhere. Collective.
     virtual void gather(ParticleStore& P, ParticleStore& G) = 0;
+    /// Every process's owned particles into A on every process, in id order, with their ids,
+    /// positions and radii (A takes P's columns; the others are left zero): what an insertion
+    /// tests its candidates against. Collective.
+    virtual void gather_positions(ParticleStore& P, ParticleStore& A) = 0;
+    /// The rows [from, A.size()) of A (particles an insertion appended to the store of
+    /// gather_positions) appended to P on the first process, after its ghosts; they are owned
+    /// from the next redistribution on (the insertion forces one: the store's size changed).
+    virtual void take_inserted(ParticleStore& P, ParticleStore& A, std::size_t from) = 0;
+    /// Every process's touching contacts, in the indices of G (every particle, as gather()
+    /// leaves it on the first process), into gpp and gpw on the first process, sorted as a
+    /// serial store (they take the history columns of pp and pw). Collective.
+    virtual void gather_contacts(const ParticleStore& P, const ContactStore& pp,
+                                 const ContactStore& pw, const ParticleStore& G, ContactStore& gpp,
+                                 ContactStore& gpw) = 0;
     /// The integer columns named, from G on the first process (as gathered) into every
     /// process's particles, owned and ghosts, by id. Collective.
     virtual void scatter_columns(ParticleStore& P, const ParticleStore& G,
@@ -57,11 +72,17 @@ public:
     virtual Traffic traffic() const = 0;
 };
 
-/// The domain of MPI_COMM_WORLD for a scene whose every process holds all particles and no
-/// contacts yet: keeps every size-th particle (the first redistribution gives them their
-/// owners). stress_seed > 0 weights the bisection at random at every redistribution, so that
-/// the cuts move and particles and contact history migrate at every rebuild (tests).
-/// MPI builds only (else a ConfigError).
-std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed);
+/// This process's rank in MPI_COMM_WORLD once MPI is started (0 before, and in a serial build):
+/// a continued distributed run restores the observers' state (their files) on the first
+/// process only, the one that samples them.
+int launched_rank();
+
+/// The domain of MPI_COMM_WORLD for a scene whose every process holds all particles: keeps
+/// every size-th particle (the first redistribution gives them their owners), or, with
+/// on_first (a run continued from a checkpoint, whose contacts the first process keeps), all of
+/// them on the first process and none elsewhere. stress_seed > 0 weights the bisection at random
+/// at every redistribution, so that the cuts move and particles and contact history migrate at
+/// every rebuild (tests). MPI builds only (else a ConfigError).
+std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed, bool on_first);
 
 } // namespace gmix

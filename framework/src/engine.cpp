@@ -525,9 +525,9 @@ void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {
     csr_by(pw.i, np, wstart_, wlist_, csr_fill_);
 }
 
-void ContactEngine::save(StateWriter& w) const {
-    w.put("x_build", x_build_);
-    w.put("x_walls", x_walls_);
+void ContactEngine::save(StateWriter& w, bool force_rebuild) const {
+    w.put("x_build", force_rebuild ? std::vector<Vec3>{} : x_build_);
+    w.put("x_walls", force_rebuild ? std::vector<Vec3>{} : x_walls_);
     w.put_real("t_build", t_build_);
     w.put_real("t_walls", t_walls_);
     w.put_int("rebuilds", rebuilds);

@@ -104,7 +104,9 @@ public:
 
     /// Checkpoint: the positions and times of the last builds and the rebuild counters; load()
     /// rebuilds the per-particle views of the restored candidate lists.
-    void save(StateWriter& w) const;
+    /// force_rebuild: no build positions, so that a continuation rebuilds at its first step
+    /// (a checkpoint of a distributed run, whose contact lists hold the touching contacts only).
+    void save(StateWriter& w, bool force_rebuild = false) const;
     void load(const StateReader& r, const ParticleStore& P, std::size_t n_geometries,
               const ContactStore& pp, const ContactStore& pw);
 

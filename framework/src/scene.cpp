@@ -151,7 +151,10 @@ Real Scene::contact_potential_energy() const {
 }
 
 #ifndef GMIX_MPI
-std::unique_ptr<Domain> make_domain(ParticleStore&, std::uint64_t) {
+int launched_rank() {
+    return 0;
+}
+std::unique_ptr<Domain> make_domain(ParticleStore&, std::uint64_t, bool) {
     throw ConfigError("this gmix was built without MPI: a distributed run needs a build "
                       "configured with -DGMIX_MPI=ON");
 }
@@ -170,26 +173,23 @@ void abort(int code) {
 void Scene::distribute(std::uint64_t stress_seed) {
     Impl& m = *impl_;
     if (m.domain) throw ConfigError("the run is distributed already");
-    if (m.step != 0 || !m.restarted_from.empty())
-        throw ConfigError("a distributed run cannot continue from a checkpoint yet: run it "
-                          "on one process");
-    if (m.forces_valid || m.pp.size() + m.pw.size() > 0)
-        throw ConfigError("a run is distributed after build and before its first step");
-    bool inserts = false;
-    for (const Source* src : m.sources) inserts = inserts || src->next_time() < kInf;
-    if (inserts)
-        throw ConfigError("a distributed run cannot insert particles during the run yet "
-                          "(place them at build time, or run on one process)");
+    const bool restarted = !m.restarted_from.empty();
+    if (!restarted && (m.step != 0 || m.forces_valid || m.pp.size() + m.pw.size() > 0))
+        throw ConfigError("a run is distributed after build (or a restart) and before its "
+                          "first step");
     for (const auto& o : m.observers)
         if (o.obs->distribution() == Observer::Distribution::undeclared)
             throw ConfigError(fmt::format(
                 "observer '{}' (model {}) does not say how it runs over several processes "
                 "(Observer::distribution): remove it from the observers or run on one process",
                 o.name, o.model));
-    if (m.ck.periodic_or_end())
-        std::fprintf(stderr, "gmix: warning: a distributed run writes no checkpoints yet "
-                             "(checkpoint: is ignored)\n");
-    m.domain = make_domain(m.P, stress_seed);
+    // a continued run: the first process keeps every particle and the checkpoint's contacts;
+    // the first step's full rebuild (the store sizes differ) gives them their owners
+    m.domain = make_domain(m.P, stress_seed, restarted);
+    if (restarted && m.domain->rank() != 0) {
+        m.pp.reset(0, false);
+        m.pw.reset(0, true);
+    }
     m.eng.owned = m.domain->owned();
 }
 

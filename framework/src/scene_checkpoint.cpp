@@ -85,7 +85,8 @@ std::vector<std::string> Scene::Impl::not_checkpointable() const {
     return bad;
 }
 
-StateMap Scene::Impl::state_map() const {
+StateMap Scene::Impl::state_map(const ParticleStore& ps, const ContactStore& cpp,
+                                const ContactStore& cpw, bool force_rebuild) const {
     StateMap M;
     StateWriter w(M, "");
     w.put("meta/format", std::string(kCheckpointFormat));
@@ -98,7 +99,7 @@ StateMap Scene::Impl::state_map() const {
     w.put("meta/name", name);
     w.put("meta/created", utc_now_text());
     save_counters(w);
-    save_components(w);
+    save_components(w, ps, cpp, cpw, force_rebuild);
     return M;
 }
 
@@ -142,23 +143,24 @@ void Scene::Impl::save_counters(StateWriter& w) const {
     }
 }
 
-void Scene::Impl::save_components(StateWriter& w) const {
+void Scene::Impl::save_components(StateWriter& w, const ParticleStore& ps, const ContactStore& cpp,
+                                  const ContactStore& cpw, bool force_rebuild) const {
     w.put_int("scene/sorts", sorts);
     {
         StateWriter s = w.sub("particles");
-        P.save(s);
+        ps.save(s);
     }
     {
         StateWriter s = w.sub("contacts/pp");
-        pp.save(s);
+        cpp.save(s);
     }
     {
         StateWriter s = w.sub("contacts/pw");
-        pw.save(s);
+        cpw.save(s);
     }
     {
         StateWriter s = w.sub("engine");
-        eng.save(s);
+        eng.save(s, force_rebuild);
     }
     {
         StateWriter s = w.sub("inserter");
@@ -187,11 +189,15 @@ void Scene::Impl::save_components(StateWriter& w) const {
 }
 
 void Scene::save_checkpoint(const std::string& path) const {
-    const Impl& m = *impl_;
+    Impl& m = *impl_;
     const auto bad = m.not_checkpointable();
     if (!bad.empty())
         throw Error(fmt::format("cannot checkpoint '{}': {} cannot save its state", m.name,
                                 fmt::join(bad, ", ")));
+    if (m.domain) {
+        m.save_checkpoint_distributed(path);
+        return;
+    }
     std::error_code ec;
     const auto dir = fs::path(path).parent_path();
     if (!dir.empty()) fs::create_directories(dir, ec);
@@ -322,6 +328,8 @@ void load_components(Scene::Impl& m, const StateReader& r, const std::string& pa
         comp(m.models[k].first, fmt::format("contact/{}_{}", k, m.models[k].second),
              fmt::format("contact model '{}'", m.models[k].second));
     comp(m.integ, "integrator/" + m.integ_name, fmt::format("integrator '{}'", m.integ_name));
+    // in a distributed run the first process samples the observers (and writes their files)
+    if (launched_rank() != 0) return;
     for (std::size_t k = 0; k < m.observers.size(); ++k)
         comp(m.observers[k].obs, fmt::format("observers/{}_{}", k, m.observers[k].name),
              fmt::format("observer '{}'", m.observers[k].name));

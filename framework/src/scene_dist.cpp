@@ -138,7 +138,7 @@ std::string Scene::Impl::traffic_report(std::int64_t steps) {
         mean > 0 ? static_cast<Real>(most) / mean : 0.0);
 }
 
-void Scene::Impl::write_results_distributed(RunSummary& s) {
+void Scene::Impl::resolve_where() {
     for (std::size_t q = 0; q < phases.size() && q < where_from.size(); ++q) {
         if (where_from[q][0] >= 0)
             phases[q].where_pp = domain->broadcast(phases[q].where_pp, where_from[q][0]);
@@ -146,6 +146,37 @@ void Scene::Impl::write_results_distributed(RunSummary& s) {
             phases[q].where_pw = domain->broadcast(phases[q].where_pw, where_from[q][1]);
     }
     max_overlap_seen = domain->max(max_overlap_seen);
+}
+
+void Scene::Impl::save_checkpoint_distributed(const std::string& path) {
+    // the serial format: every particle in id order, the touching contacts in those indices,
+    // no build positions (the continuation rebuilds at its first step; results do not depend
+    // on when the lists are rebuilt), the rest as every process holds it
+    resolve_where();
+    domain->gather(P, gathered);
+    ContactStore gpp, gpw;
+    if (domain->rank() == 0) {
+        gpp = pp;
+        gpw = pw;
+    }
+    domain->gather_contacts(P, pp, pw, gathered, gpp, gpw);
+    if (domain->rank() != 0) return;
+    std::error_code ec;
+    const auto dir = fs::path(path).parent_path();
+    if (!dir.empty()) fs::create_directories(dir, ec);
+    // components that hold column pointers see every particle, as when they sample
+    swap_contents(P, gathered);
+    try {
+        write_state_file(path, state_map(P, gpp, gpw, true));
+    } catch (...) {
+        swap_contents(P, gathered);
+        throw;
+    }
+    swap_contents(P, gathered);
+}
+
+void Scene::Impl::write_results_distributed(RunSummary& s) {
+    resolve_where();
     const auto n = static_cast<Real>(domain->sum(static_cast<std::int64_t>(domain->owned())));
     s.particle_steps_per_second =
         s.wall_seconds > 0 ? n * static_cast<Real>(s.steps) / s.wall_seconds : 0;

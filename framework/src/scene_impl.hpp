@@ -103,15 +103,25 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     std::vector<Real> planned_r, species_rmin;
     std::vector<int> planned_s;
     std::size_t inserted_total = 0;
+    ParticleStore insert_view_; // distributed insertion: every particle's id, position, radius
     void maybe_insert();
     // checkpoints
     std::int64_t first_step = 0; // step the run continued from (0: fresh)
     std::string restarted_from;
     /// Names of the composed components that do not save their state (empty: checkpointable).
     std::vector<std::string> not_checkpointable() const;
-    StateMap state_map() const;
-    void save_counters(StateWriter& w) const;   // step, time, random engine, overlap record
-    void save_components(StateWriter& w) const; // stores, engine, sources, every component
+    StateMap state_map() const { return state_map(P, pp, pw, false); }
+    /// With the particles and contacts given (a distributed run's, gathered in id order).
+    StateMap state_map(const ParticleStore& ps, const ContactStore& cpp, const ContactStore& cpw,
+                       bool force_rebuild) const;
+    void save_counters(StateWriter& w) const; // step, time, random engine, overlap record
+    /// stores, engine, sources, every component
+    void save_components(StateWriter& w, const ParticleStore& ps, const ContactStore& cpp,
+                         const ContactStore& cpw, bool force_rebuild) const;
+    /// Distributed: every particle and touching contact gathered, written by the first process.
+    void save_checkpoint_distributed(const std::string& path);
+    /// Distributed: each phase's deepest-contact texts from the process that described them.
+    void resolve_where();
     /// What a restart must match: the resolved config without the keys a continuation may change.
     std::string restart_digest() const {
         return root.resolved_yaml_without({"time.end", "time.steps", "checkpoint"});

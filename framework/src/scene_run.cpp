@@ -4,9 +4,25 @@
 namespace gmix {
 
 void Scene::Impl::maybe_insert() {
+    bool due = false;
+    for (const Source* src : sources) due = due || t + 1e-12 >= src->next_time();
+    if (!due) return;
+    if (!domain) {
+        for (std::size_t k = 0; k < sources.size(); ++k)
+            if (t + 1e-12 >= sources[k]->next_time())
+                inserted_total += sources[k]->insert(t, P, source_ctx[k]);
+        return;
+    }
+    // distributed: every process inserts into the same copy of all particles (ids, positions,
+    // radii) with the same random engine, so every process draws what the serial run draws;
+    // the first process keeps the new particles and the forced rebuild sends them to their
+    // owners
+    domain->gather_positions(P, insert_view_);
+    const std::size_t n0 = insert_view_.size();
     for (std::size_t k = 0; k < sources.size(); ++k)
         if (t + 1e-12 >= sources[k]->next_time())
-            inserted_total += sources[k]->insert(t, P, source_ctx[k]);
+            inserted_total += sources[k]->insert(t, insert_view_, source_ctx[k]);
+    domain->take_inserted(P, insert_view_, n0);
 }
 
 void Scene::Impl::body_forces() {
@@ -224,23 +240,28 @@ RunSummary Scene::run() {
         ph[static_cast<std::size_t>(Phase::observe)] += secs(c8, clock::now());
         if (m.step % m.checks.every == 0 || last) m.run_checks(m.monitor_view());
         int sig = m.opt.stop_flag ? static_cast<int>(*m.opt.stop_flag) : 0;
-        if (m.domain) sig = static_cast<int>(m.domain->max(std::int64_t{sig})); // all stop
+        bool ck_due = m.ck.due(m.step, last, secs(last_ck, clock::now()));
+        if (m.domain) { // all stop; all checkpoint when the first process's clock says so
+            const std::int64_t v =
+                m.domain->max(std::int64_t{2 * sig + (m.domain->rank() == 0 && ck_due)});
+            sig = static_cast<int>(v / 2);
+            ck_due = v % 2 != 0;
+        }
         const bool stop_here = m.opt.stop_at >= 0 && m.step >= m.opt.stop_at && !last;
         if ((sig != 0 && !last) || stop_here) {
             if (sig == 0 || m.ck.at_signal) {
-                if (m.not_checkpointable().empty() && !m.opt.out_dir.empty() && !m.domain)
+                if (m.not_checkpointable().empty() && !m.opt.out_dir.empty())
                     checkpoint();
                 else
                     std::fprintf(stderr, "gmix: no checkpoint written (%s)\n",
                                  m.opt.out_dir.empty() ? "no output folder"
-                                 : m.domain            ? "a distributed run writes none yet"
                                                        : "a component cannot save its state");
             }
             S.stopped = true;
             S.stop_signal = sig;
             break;
         }
-        if (!m.domain && m.ck.due(m.step, last, secs(last_ck, clock::now()))) checkpoint();
+        if (ck_due) checkpoint();
     }
     S.first_step = step0;
     fill_rates(S, m, m.step - step0, secs(t_start, clock::now()), rebuild0);

@@ -84,13 +84,23 @@ std::vector<const unsigned char*> unique_rows(const std::vector<unsigned char>& 
 
 class MpiDomain final : public Domain {
 public:
-    MpiDomain(ParticleStore& P, std::uint64_t seed) : rcb_(comm_), rng_(seed), stress_(seed > 0) {
+    MpiDomain(ParticleStore& P, std::uint64_t seed, bool on_first)
+        : rcb_(comm_), rng_(seed), stress_(seed > 0) {
         std::vector<Index> keep;
         for (std::size_t k = 0; k < P.size(); ++k)
-            if (static_cast<int>(k % static_cast<std::size_t>(comm_.size())) == comm_.rank())
+            if (on_first
+                    ? comm_.rank() == 0
+                    : static_cast<int>(k % static_cast<std::size_t>(comm_.size())) == comm_.rank())
                 keep.push_back(static_cast<Index>(k));
         P.permute(keep);
         owned_ = P.size();
+        // no ghosts until the first redistribution (a scene that starts empty and inserts)
+        const auto R = static_cast<std::size_t>(comm_.size());
+        send_.assign(R, {});
+        scount_.assign(R, 0);
+        rcount_.assign(R, 0);
+        sdisp_.assign(R, 0);
+        rdisp_.assign(R, 0);
     }
     std::size_t owned() const override { return owned_; }
     int agree(int rebuild) override { return static_cast<int>(comm_.max(std::int64_t{rebuild})); }
@@ -100,6 +110,10 @@ public:
     int rank() const override { return comm_.rank(); }
     int size() const override { return comm_.size(); }
     void gather(ParticleStore& P, ParticleStore& G) override;
+    void gather_positions(ParticleStore& P, ParticleStore& A) override;
+    void take_inserted(ParticleStore& P, ParticleStore& A, std::size_t from) override;
+    void gather_contacts(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
+                         const ParticleStore& G, ContactStore& gpp, ContactStore& gpw) override;
     void scatter_columns(ParticleStore& P, const ParticleStore& G,
                          const std::vector<std::string>& names) override;
     std::int64_t sum(std::int64_t v) override { return comm_.sum(v); }
@@ -131,6 +145,7 @@ private:
     static constexpr Real kRebalance = 1.1;
     dist::Partition kept_; // the cuts of the last bisection
     std::size_t owned_ = 0;
+    std::size_t ghosts_ = 0; // the ghost rows after the owned ones (inserted rows follow them)
     std::vector<std::vector<Index>> send_; // per process: the owned particles it holds as ghosts
     std::vector<int> scount_, sdisp_, rcount_, rdisp_;
     std::vector<Kin> sbuf_, rbuf_;
@@ -145,6 +160,7 @@ private:
     void collect(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
                  const dist::Partition& p, ContactRows& pr, ContactRows& wr) const;
     void ghosts(ParticleStore& P, const dist::Partition& p, Real skin);
+    void adopt_inserted(ParticleStore& P, ContactStore& pp, ContactStore& pw);
     void restore(const ParticleStore& P, ContactStore& s, const std::vector<unsigned char>& got,
                  std::size_t B, bool walls) const;
 };
@@ -234,7 +250,26 @@ void MpiDomain::ghosts(ParticleStore& P, const dist::Partition& p, Real skin) {
         sdisp_[q] = sdisp_[q - 1] + scount_[q - 1];
         rdisp_[q] = rdisp_[q - 1] + rcount_[q - 1];
     }
-    tr_.ghosts = static_cast<std::int64_t>(P.size() - owned_);
+    ghosts_ = P.size() - owned_;
+    tr_.ghosts = static_cast<std::int64_t>(ghosts_);
+}
+
+void MpiDomain::adopt_inserted(ParticleStore& P, ContactStore& pp, ContactStore& pw) {
+    // rows appended after the ghosts move to the end of the owned ones (no contact refers to
+    // them yet; the contacts of the ghosts are renumbered)
+    const std::size_t n = P.size(), end = owned_ + ghosts_;
+    if (n == end) return;
+    std::vector<Index> order, new_of_old(n);
+    order.reserve(n);
+    for (std::size_t k = 0; k < owned_; ++k) order.push_back(static_cast<Index>(k));
+    for (std::size_t k = end; k < n; ++k) order.push_back(static_cast<Index>(k));
+    for (std::size_t k = owned_; k < end; ++k) order.push_back(static_cast<Index>(k));
+    for (std::size_t k = 0; k < n; ++k)
+        new_of_old[static_cast<std::size_t>(order[k])] = static_cast<Index>(k);
+    P.permute(order);
+    pp.renumber(new_of_old, false);
+    pw.renumber(new_of_old, true);
+    owned_ += n - end;
 }
 
 void MpiDomain::restore(const ParticleStore& P, ContactStore& s,
@@ -288,6 +323,7 @@ void MpiDomain::restore(const ParticleStore& P, ContactStore& s,
 }
 
 void MpiDomain::redistribute(ParticleStore& P, ContactStore& pp, ContactStore& pw, Real skin) {
+    adopt_inserted(P, pp, pw);
     const dist::Partition p = partition(P, pp);
     pr_.reset(pp);
     wr_.reset(pw);
@@ -323,7 +359,7 @@ void MpiDomain::refresh_ghosts(ParticleStore& P) {
             const auto a = static_cast<std::size_t>(k);
             sbuf_.push_back({P.x[a], P.v[a], rot ? P.omega[a] : Vec3::Zero()});
         }
-    rbuf_.resize(P.size() - owned_);
+    rbuf_.resize(ghosts_);
     MPI_Alltoallv(sbuf_.data(), scount_.data(), sdisp_.data(), MPI_BYTE, rbuf_.data(),
                   rcount_.data(), rdisp_.data(), MPI_BYTE, comm_.native());
     for (std::size_t g = 0; g < rbuf_.size(); ++g) {
@@ -355,6 +391,57 @@ void MpiDomain::gather(ParticleStore& P, ParticleStore& G) {
     std::vector<Index> order;
     G.id_order(order);
     G.permute(order);
+}
+
+namespace {
+/// Whether A holds the columns of P (then pack_rows of one fits append_rows of the other).
+bool same_columns(const ParticleStore& A, const ParticleStore& P) {
+    if (A.has_rotation() != P.has_rotation() || A.columns().size() != P.columns().size())
+        return false;
+    auto a = A.columns().begin();
+    for (const auto& [name, col] : P.columns()) {
+        if (a->first != name || a->second.type != col.type) return false;
+        ++a;
+    }
+    return true;
+}
+} // namespace
+
+void MpiDomain::gather_positions(ParticleStore& P, ParticleStore& A) {
+    struct Row {
+        std::int64_t id;
+        Real x[3], r;
+    };
+    std::vector<Row> mine(owned_);
+    for (std::size_t k = 0; k < owned_; ++k)
+        mine[k] = {P.id[k], {P.x[k].x(), P.x[k].y(), P.x[k].z()}, P.radius[k]};
+    const auto R = static_cast<std::size_t>(comm_.size());
+    int bytes = static_cast<int>(mine.size() * sizeof(Row));
+    std::vector<int> count(R, 0), disp(R, 0);
+    MPI_Allgather(&bytes, 1, MPI_INT, count.data(), 1, MPI_INT, comm_.native());
+    for (std::size_t q = 1; q < R; ++q) disp[q] = disp[q - 1] + count[q - 1];
+    std::vector<Row> all(static_cast<std::size_t>(disp[R - 1] + count[R - 1]) / sizeof(Row));
+    MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, all.data(), count.data(), disp.data(), MPI_BYTE,
+                   comm_.native());
+    std::sort(all.begin(), all.end(), [](const Row& a, const Row& b) { return a.id < b.id; });
+    if (!same_columns(A, P)) {
+        A = P; // the same columns
+    }
+    A.resize(0);
+    A.resize(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        A.id[k] = all[k].id;
+        A.x[k] = Vec3(all[k].x[0], all[k].x[1], all[k].x[2]);
+        A.radius[k] = all[k].r;
+    }
+}
+
+void MpiDomain::take_inserted(ParticleStore& P, ParticleStore& A, std::size_t from) {
+    if (comm_.rank() != 0 || A.size() <= from) return;
+    idx_.resize(A.size() - from);
+    for (std::size_t k = from; k < A.size(); ++k) idx_[k - from] = static_cast<Index>(k);
+    dist::pack_rows(A, idx_, pk_);
+    dist::append_rows(P, pk_);
 }
 
 void MpiDomain::scatter_columns(ParticleStore& P, const ParticleStore& G,
@@ -399,6 +486,15 @@ std::string MpiDomain::broadcast(const std::string& s, int root) {
 
 } // namespace
 
+int launched_rank() {
+    int on = 0;
+    MPI_Initialized(&on);
+    if (!on) return 0;
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+
 namespace processes {
 namespace {
 bool started = false;
@@ -427,8 +523,33 @@ void abort(int code) {
 }
 } // namespace processes
 
-std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed) {
-    return std::make_unique<MpiDomain>(P, stress_seed);
+void MpiDomain::gather_contacts(const ParticleStore& P, const ContactStore& pp,
+                                const ContactStore& pw, const ParticleStore& G, ContactStore& gpp,
+                                ContactStore& gpw) {
+    // every touching contact to the first process (a pair across a cut is held by both of its
+    // processes, with the same bits: restore keeps one)
+    pr_.reset(pp);
+    wr_.reset(pw);
+    for (std::size_t c = 0; c < pp.size(); ++c) {
+        if (!pp.touching[c]) continue;
+        const std::int64_t head[3] = {P.id[static_cast<std::size_t>(pp.i[c])],
+                                      P.id[static_cast<std::size_t>(pp.j[c])], 0};
+        pr_.add(pp, c, head, 0, -1);
+    }
+    for (std::size_t c = 0; c < pw.size(); ++c) {
+        if (!pw.touching[c]) continue;
+        const std::int64_t head[3] = {P.id[static_cast<std::size_t>(pw.i[c])], pw.j[c],
+                                      pw.element[c]};
+        wr_.add(pw, c, head, 0, -1);
+    }
+    dist::exchange_bytes(comm_, pr_.buf, pr_.B, pr_.to, pr_.n, sb_, got_);
+    if (comm_.rank() == 0) restore(G, gpp, got_, pr_.B, false);
+    dist::exchange_bytes(comm_, wr_.buf, wr_.B, wr_.to, wr_.n, sb_, got_);
+    if (comm_.rank() == 0) restore(G, gpw, got_, wr_.B, true);
+}
+
+std::unique_ptr<Domain> make_domain(ParticleStore& P, std::uint64_t stress_seed, bool on_first) {
+    return std::make_unique<MpiDomain>(P, stress_seed, on_first);
 }
 
 } // namespace gmix

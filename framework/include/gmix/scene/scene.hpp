@@ -120,10 +120,11 @@ public:
     /// differ) unless force is set.
     void load_checkpoint(const std::string& path, bool force = false);
     /// Split the case over the processes of MPI_COMM_WORLD (a build with -DGMIX_MPI=ON; after
-    /// build, before the first step; every process built the same scene). Each process then
-    /// holds its owned particles, [0, owned_particles()) of particles(), followed by ghost copies;
-    /// the owned particles follow the serial run bit for bit. Not yet with particle sources or
-    /// observers (ConfigError). stress_seed > 0 moves the cuts at every rebuild (tests).
+    /// build or load_checkpoint, before the first step; every process built the same scene).
+    /// Each process then holds its owned particles, [0, owned_particles()) of particles(),
+    /// followed by ghost copies; the owned particles follow the serial run bit for bit.
+    /// Observers that do not declare their distribution are refused (ConfigError).
+    /// stress_seed > 0 moves the cuts at every rebuild (tests).
     void distribute(std::uint64_t stress_seed = 0);
     /// The particles of particles() this process owns (all of them in a serial run).
     std::size_t owned_particles() const;
