@@ -10,7 +10,7 @@ study: hsbr_tipgap_s3
 description: the calibrated tip gap at 40 %/40 rpm, size scale 3 (full PSD), 8 s of production
 base: tipgap/f40_n40_scale3.yaml
 axes:
-  geometry.agitator.tip_clearance: [0.010, 0.006, 0.005]   # m, blade tip to shell: scale 5 gives t99_xy 5.89 s at 10 mm; at scale 3 10 mm gives 12.5 s, so 6 mm (the same gap in particle diameters as 10 mm at scale 5) and 5 mm (a bracket from below)
+  geometry.agitator.tip_clearance: [0.010]         # m, blade tip to shell: scale 5 gives t99_xy 5.89 s at 10 mm; at scale 3 it gives 12.5 s (kept). The 6 and 5 mm cases that followed were stopped unfinished and lost; the confirmation is tipgap_scale3_confirm.yaml (7 mm)
 set:
   time.end: 11.0                                   # s = t_L (3 s) + 8 s of production
   observers.einstein.einstein_dt: 2.0              # s: Einstein window for an 8 s run

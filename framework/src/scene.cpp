@@ -141,13 +141,20 @@ std::pair<std::size_t, std::size_t> Scene::active_contacts() const {
 
 Real Scene::contact_potential_energy() const {
     Impl& m = *impl_;
-    Real e = 0;
-    const bool rot = m.P.has_rotation();
-    ContactBatch bpp = m.eng.pp_batch.view(false, m.dt, m.pp, rot);
-    ContactBatch bpw = m.eng.pw_batch.view(true, m.dt, m.pw, rot);
-    for (const auto& [cm, nm] : m.models)
-        e += cm->potential_energy(bpp) + cm->potential_energy(bpw);
-    return e;
+    if (m.domain) return m.dist_energy; // summed over the processes before the observers sample
+    return m.contact_energy_sum(nullptr).value();
+}
+
+ExactSum Scene::Impl::contact_energy_sum(const std::uint8_t* count_pp) {
+    ExactSum acc;
+    const bool rot = P.has_rotation();
+    ContactBatch bpp = eng.pp_batch.view(false, dt, pp, rot);
+    ContactBatch bpw = eng.pw_batch.view(true, dt, pw, rot);
+    for (const auto& [cm, nm] : models) {
+        cm->add_potential_energy(bpp, count_pp, acc);
+        cm->add_potential_energy(bpw, nullptr, acc);
+    }
+    return acc;
 }
 
 #ifndef GMIX_MPI
@@ -177,12 +184,25 @@ void Scene::distribute(std::uint64_t stress_seed) {
     if (!restarted && (m.step != 0 || m.forces_valid || m.pp.size() + m.pw.size() > 0))
         throw ConfigError("a run is distributed after build (or a restart) and before its "
                           "first step");
-    for (const auto& o : m.observers)
+    m.energy_observers.clear();
+    for (const auto& o : m.observers) {
         if (o.obs->distribution() == Observer::Distribution::undeclared)
             throw ConfigError(fmt::format(
                 "observer '{}' (model {}) does not say how it runs over several processes "
                 "(Observer::distribution): remove it from the observers or run on one process",
                 o.name, o.model));
+        Requirements req;
+        o.obs->declare(req);
+        m.energy_observers.push_back(req.contact_energy);
+        if (!req.contact_energy) continue;
+        for (const auto& [cm, nm] : m.models)
+            if (!cm->exact_energy())
+                throw ConfigError(fmt::format(
+                    "observer '{}' asks for the contact energy, which contact model '{}' cannot "
+                    "sum exactly over several processes (ContactModel::add_potential_energy): "
+                    "remove the observer or run on one process",
+                    o.name, nm));
+    }
     // a continued run: the first process keeps every particle and the checkpoint's contacts;
     // the first step's full rebuild (the store sizes differ) gives them their owners
     m.domain = make_domain(m.P, stress_seed, restarted);

@@ -86,6 +86,23 @@ void Scene::Impl::sample_distributed(const SceneView& view, const StepInfo& info
             dist_loads[g].force[d] = sums[6 * g + static_cast<std::size_t>(d)].value();
             dist_loads[g].torque[d] = sums[6 * g + 3 + static_cast<std::size_t>(d)].value();
         }
+    bool energy = false;
+    for (std::size_t i : sample_order)
+        energy = energy || (observers[i].due(step, start, end) && energy_observers[i]);
+    if (energy) {
+        // each pair counted on the process of its smaller-id particle (a pair across a cut is
+        // in both batches), every wall contact where it is (walls of owned particles only)
+        const BatchData& B = eng.pp_batch;
+        const std::size_t own = domain->owned();
+        energy_count_.assign(B.n, 0);
+        for (std::size_t k = 0; k < B.n; ++k) {
+            const auto i = static_cast<std::size_t>(B.i[k]), j = static_cast<std::size_t>(B.j[k]);
+            energy_count_[k] = (P.id[i] < P.id[j] ? i : j) < own;
+        }
+        std::vector<ExactSum> e = {contact_energy_sum(energy_count_.data())};
+        domain->sum(e);
+        dist_energy = e[0].value();
+    }
     domain->gather(P, gathered);
     std::vector<std::string> labels;
     for (std::size_t i : sample_order)

@@ -68,8 +68,14 @@ struct __attribute__((visibility("hidden"))) Scene::Impl : RunMonitor {
     bool forces_valid = false;
     std::unique_ptr<Domain> domain; // a distributed run's processes (null: serial)
     // a distributed run (scene_dist.cpp)
-    ParticleStore gathered;            // first process: every particle in id order, to observe
-    std::vector<WallLoads> dist_loads; // the loads on the geometries, summed over the processes
+    ParticleStore gathered;             // first process: every particle in id order, to observe
+    std::vector<WallLoads> dist_loads;  // the loads on the geometries, summed over the processes
+    Real dist_energy = 0;               // the contact energy, summed over the processes
+    std::vector<bool> energy_observers; // per observer: it reads the contact energy
+    std::vector<std::uint8_t> energy_count_; // per pair in the batch: counted here
+    /// The contact models' stored energy, exactly, over the pairs with count_pp[k] != 0 (null:
+    /// all) and every wall contact.
+    ExactSum contact_energy_sum(const std::uint8_t* count_pp);
     std::vector<std::array<int, 2>> where_from; // per phase: who described the deepest contacts
     std::vector<std::array<Real, 2>> seen_max;
     std::vector<std::int64_t> stats_buf; // the per-step counts summed over the processes

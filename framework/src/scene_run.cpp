@@ -23,6 +23,11 @@ void Scene::Impl::maybe_insert() {
         if (t + 1e-12 >= sources[k]->next_time())
             inserted_total += sources[k]->insert(t, insert_view_, source_ctx[k]);
     domain->take_inserted(P, insert_view_, n0);
+    // without a contact model no step rebuilds: the new particles get their owners here
+    if (models.empty()) {
+        domain->redistribute(P, pp, pw, eng.skin);
+        eng.owned = domain->owned();
+    }
 }
 
 void Scene::Impl::body_forces() {

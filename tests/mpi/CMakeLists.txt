@@ -37,6 +37,9 @@ gmix_mpi_run_test(mpi_run_drum ${PROJECT_SOURCE_DIR}/configs/examples/rotating_d
 # the stirred bed with the agitator as an STL mesh (the mesh geometry's element contacts)
 gmix_mpi_run_test(mpi_run_mesh ${PROJECT_SOURCE_DIR}/configs/examples/agitator_mesh.yaml "2;3"
   --set time.end=0.04)
+# a process that fails takes every process down (exit code, its line, no hang)
+gmix_mpi_script_test(mpi_failure ${CMAKE_CURRENT_SOURCE_DIR}/failure.sh $<TARGET_FILE:gmix_cli>
+  ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fill_inserted.yaml)
 # checkpoints independent of the process count (stopped during the insertion)
 gmix_mpi_script_test(mpi_checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint.sh
   $<TARGET_FILE:gmix_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fill_inserted.yaml
@@ -44,7 +47,7 @@ gmix_mpi_script_test(mpi_checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint.sh
 # what the MPI stage of CI builds: the tests above, gmix and the plugins of their scenes
 add_custom_target(mpi_tests)
 add_dependencies(mpi_tests test_rcb test_halo test_forces test_run gmix_cli gmix_mixing_labels
-  gmix_lacey gmix_transport gmix_power_draw gmix_h5md gmix_progress gmix_mesh)
+  gmix_lacey gmix_transport gmix_power_draw gmix_h5md gmix_progress gmix_mesh gmix_energy)
 # a study whose cases run on 2 processes each (study key tasks:)
 gmix_mpi_script_test(mpi_study_tasks ${CMAKE_CURRENT_SOURCE_DIR}/study_tasks.sh
   $<TARGET_FILE:gmix_cli> ${CMAKE_CURRENT_SOURCE_DIR}/bed_observed.yaml ${compare_h5})

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Checkpoints of a distributed run are independent of the process count: a run stopped on 3
+# Checkpoints of a distributed run are independent of the process count: a run stopped on 4
 # processes (--stop-at, during the insertion) continues on 2 processes and on one, and a serial
 # checkpoint continues on 3; each continuation writes results.h5 and trajectory.h5 equal to the
 # uninterrupted serial run's (every dataset and attribute but the timings and the count of
@@ -27,18 +27,18 @@ same() { # the results and the trajectory of DIR equal the reference's
 }
 on 1 "$work/ref" > "$work/ref.log" 2>&1 || { cat "$work/ref.log"; echo "reference run failed"; exit 1; }
 
-# stopped on 3 processes, continued on 2 and on 1
-on 3 "$work/A" --stop-at "$stop" > "$work/A1.log" 2>&1
+# stopped on 4 processes, continued on 2 and on 1
+on 4 "$work/A" --stop-at "$stop" > "$work/A1.log" 2>&1
 if [ -f "$work/A/checkpoint.h5" ] && [ ! -f "$work/A/results.h5" ]; then
-    ok "3 processes: --stop-at $stop wrote a checkpoint and stopped"
-else bad "3 processes: no checkpoint at --stop-at $stop"; tail -5 "$work/A1.log"; fi
+    ok "4 processes: --stop-at $stop wrote a checkpoint and stopped"
+else bad "4 processes: no checkpoint at --stop-at $stop"; tail -5 "$work/A1.log"; fi
 cp -r "$work/A" "$work/B"
 on 2 "$work/A" --restart "$work/A/checkpoint.h5" > "$work/A2.log" 2>&1 || { tail -5 "$work/A2.log"; }
-if same "$work/A"; then ok "checkpoint of 3 processes, continued on 2 == the uninterrupted serial run"
-else bad "3 -> 2 processes differs from the serial run"; tail -8 "$work/A.cmp"; fi
+if same "$work/A"; then ok "checkpoint of 4 processes, continued on 2 == the uninterrupted serial run"
+else bad "4 -> 2 processes differs from the serial run"; tail -8 "$work/A.cmp"; fi
 on 1 "$work/B" --restart "$work/B/checkpoint.h5" > "$work/B2.log" 2>&1 || { tail -5 "$work/B2.log"; }
-if same "$work/B"; then ok "checkpoint of 3 processes, continued serially == the uninterrupted serial run"
-else bad "3 processes -> serial differs from the serial run"; tail -5 "$work/B.cmp"; fi
+if same "$work/B"; then ok "checkpoint of 4 processes, continued serially == the uninterrupted serial run"
+else bad "4 processes -> serial differs from the serial run"; tail -5 "$work/B.cmp"; fi
 
 # a serial checkpoint continued on 3 processes
 on 1 "$work/C" --stop-at "$stop" > "$work/C1.log" 2>&1

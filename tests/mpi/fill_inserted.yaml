@@ -1,8 +1,9 @@
 # The distributed run's insertion scene (ctest mpi_run_insert_npN): a polydisperse bed poured in
 # batches into a cylinder (random candidates tested against every particle already there and
 # the walls) while the analytic two-blade agitator turns, then settling, with the labels, the
-# Lacey index and the trajectory. `mpirun -np N gmix run` must insert the same particles as the
-# serial run, with the same ids, and write results.h5 and trajectory.h5 equal to its, whatever N.
+# Lacey index, the power draw, the energy and the trajectory. `mpirun -np N gmix run` must
+# insert the same particles as the serial run, with the same ids, and write results.h5 and
+# trajectory.h5 equal to its, whatever N (ctest mpi_checkpoint continues it on other counts).
 name: mpi_fill_inserted
 seed: 7
 time: {dt: 2.0e-5, steps: 2500}
@@ -33,6 +34,7 @@ observers:
   - {model: mixing_labels, name: labels, time: 0.03, interval: 0.002}
   - {model: lacey, name: lacey_axial, mode: axial, label_source: column, label_column: label_axial, interval: 0.002}
   - {model: power_draw, interval: 0.001, average_from: 0.03}
+  - {model: energy, interval: 0.005}   # the contact energy: an exact sum over the processes
   - {model: h5md_writer, interval: 0.01, fields: [position, velocity, radius, species, id, labels]}
 checks:
   abort_overlap: 3.0

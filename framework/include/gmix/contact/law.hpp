@@ -338,11 +338,19 @@ public:
 
     Real potential_energy(const ContactBatch& b) const override {
         ExactSum e; // exact: independent of the order of the contacts
+        add_potential_energy(b, nullptr, e);
+        return e.value();
+    }
+    bool exact_energy() const override { return true; }
+
+    void add_potential_energy(const ContactBatch& b, const std::uint8_t* count,
+                              ExactSum& e) const override {
         std::apply(
             [&](const Laws&... l) {
                 auto one = [&](const auto& law) {
                     if constexpr (detail::law_energy<std::decay_t<decltype(law)>>)
                         for (std::size_t k = 0; k < b.n && detail::law_active(law); ++k) {
+                            if (count && !count[k]) continue;
                             Contact c;
                             c.k = k;
                             c.pair = static_cast<std::size_t>(b.pair[k]);
@@ -353,7 +361,6 @@ public:
                 (one(l), ...);
             },
             laws_);
-        return e.value();
     }
 
     TimeScales time_scales(Real v) const override {

@@ -3,7 +3,7 @@
 #define GMIX_PLUGIN_ABI_H
 #include <stdint.h>
 
-#define GMIX_ABI_VERSION 13u
+#define GMIX_ABI_VERSION 14u
 #define GMIX_PLUGIN_ENTRY_SYMBOL "gmix_plugin_entry"
 
 #ifdef __cplusplus

@@ -2,6 +2,7 @@
 // The five plugin kinds and what they declare. One virtual call per batch, never per contact.
 #include <gmix/config/params.hpp>
 #include <gmix/contact/batch.hpp>
+#include <gmix/core/exact_sum.hpp>
 #include <gmix/core/mesh.hpp>
 #include <gmix/data/contact_store.hpp>
 #include <gmix/data/particle_store.hpp>
@@ -146,6 +147,16 @@ public:
     virtual void compute(ContactBatch&) const = 0;
     /// Elastic energy stored in the batch's contacts (J). Only called when an observer asks.
     virtual Real potential_energy(const ContactBatch&) const { return 0; }
+    /// The same energy added exactly to acc, over the contacts k with count[k] != 0 (count
+    /// null: every contact): what a distributed run sums over its processes, each pair once.
+    /// Models built on the law template (gmix/contact/law.hpp) have it; others add
+    /// potential_energy() of the whole batch and are refused in distributed runs that observe
+    /// the energy (exact_energy() false).
+    virtual void add_potential_energy(const ContactBatch& b, const std::uint8_t* count,
+                                      ExactSum& acc) const {
+        if (!count) acc.add(potential_energy(b));
+    }
+    virtual bool exact_energy() const { return false; }
     /// Time scales of the bound particles for the time-step advisor (after bind); a model
     /// without any returns TimeScales::none("why").
     virtual TimeScales time_scales(Real v_ref) const = 0;

@@ -13,6 +13,9 @@ class Energy final : public CheckpointFields<Energy> {
 public:
     explicit Energy(Params& p) : sched_(parse_schedule(p, 100)) {}
     void declare(Requirements& r) const override { r.contact_energy = true; }
+    // over processes: sampled on the first one over every particle; the contact energy is the
+    // exact sum the scene takes over the processes before
+    Distribution distribution() const override { return Distribution::gathered; }
     Schedule schedule() const override { return sched_; }
     void sample(const SceneView& s, const StepInfo& info) override {
         const ParticleStore& P = s.particles();
