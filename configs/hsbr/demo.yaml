@@ -6,7 +6,7 @@ seed: 1
 time:
   dt: {rayleigh_fraction: 0.2}   # 0.2 x the Rayleigh time of the smallest particle
   end: 2.8                    # s = t_L (1.3 s) + t_run (1.5 s)
-  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.239 m/s)
+  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.251 m/s)
 species:
   - {name: pp, density: 642.9}   # rho_p = rho_b / phi = 368.0 / 0.5724 kg/m^3 (phi of the full scale-5 PSD; the clipped PSD was not calibrated separately)
 particles:
@@ -29,7 +29,7 @@ contact:
 geometry:
   - {model: cylinder_shell, name: vessel, radius: 0.067, z_min: 0.0, z_max: 0.15}
   - {model: hsbr_agitator, name: agitator, rpm: 40, start_time: 1.0, spin_up: 0.3, shaft_diameter: 0.02, vessel_radius: 0.067,
-     tip_clearance: 0.01, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
+     tip_clearance: 0.007, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
      blade_pair_spacing_deg: 90, blade_position_offset_deg: 180}   # at rest while filling, then ramped up while settling
 observers:
   - {model: mixing_labels, name: labels, time: 1.3, interval: 0.1}   # the labels at t_L, the one labelling time of every observer (on the Lacey grid)

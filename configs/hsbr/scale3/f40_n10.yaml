@@ -6,7 +6,7 @@ seed: 1
 time:
   dt: {rayleigh_fraction: 0.2}   # 0.2 x the Rayleigh time of the smallest particle
   end: 203.0                    # s = t_L (3.0 s) + t_run (200.0 s)
-  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.060 m/s)
+  v_check: 0.5                    # m/s: impacts are driven by the blade tip (0.063 m/s)
 species:
   - {name: pp, density: 649.3}   # rho_p = rho_b / phi = 368.0 / 0.5668 kg/m^3 (phi measured by configs/hsbr/calibrate_scale3.yaml)
 particles:
@@ -29,7 +29,7 @@ contact:
 geometry:
   - {model: cylinder_shell, name: vessel, radius: 0.067, z_min: 0.0, z_max: 0.15}
   - {model: hsbr_agitator, name: agitator, rpm: 10, start_time: 2.0, spin_up: 1.0, shaft_diameter: 0.02, vessel_radius: 0.067,
-     tip_clearance: 0.01, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
+     tip_clearance: 0.007, end_gap: 0.0008, blade_thickness: 0.003, blade_edge_radius: 0.0015,
      blade_pair_spacing_deg: 90, blade_position_offset_deg: 180}   # at rest while filling, then ramped up while settling
 observers:
   - {model: mixing_labels, name: labels, time: 3.0, interval: 0.1}   # the labels at t_L, the one labelling time of every observer (on the Lacey grid)
