@@ -126,3 +126,9 @@ add_test(NAME function_lengths COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/sc
 add_test(NAME order_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/order_bitwise.sh
   $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/order_bitwise)
 set_tests_properties(order_bitwise PROPERTIES RUN_SERIAL TRUE COST 150)
+# when the neighbour lists are rebuilt does not change a single bit (two skins, the insertion
+# scene of the distributed tests: pouring, the agitator, labels, Lacey, power, energy)
+add_test(NAME skin_bitwise COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/skin_bitwise.sh
+  $<TARGET_FILE:gmix_cli> ${PROJECT_SOURCE_DIR}/tests/mpi/fill_inserted.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/compare_h5.py)
+set_tests_properties(skin_bitwise PROPERTIES PASS_REGULAR_EXPRESSION " 0 failed")
