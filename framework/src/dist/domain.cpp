@@ -82,6 +82,25 @@ std::vector<const unsigned char*> unique_rows(const std::vector<unsigned char>& 
     return r;
 }
 
+/// The touching contacts of pp and pw as rows (pairs: id_i, id_j; walls: id, geometry,
+/// element), each pair to dest(i) and dest(j), each wall contact to dest(i) (-1: nowhere).
+template <class Dest>
+void touching_rows(const ParticleStore& P, const ContactStore& pp, const ContactStore& pw,
+                   ContactRows& pr, ContactRows& wr, Dest dest) {
+    for (std::size_t c = 0; c < pp.size(); ++c) {
+        if (!pp.touching[c]) continue;
+        const auto i = static_cast<std::size_t>(pp.i[c]), j = static_cast<std::size_t>(pp.j[c]);
+        const std::int64_t head[3] = {P.id[i], P.id[j], 0};
+        pr.add(pp, c, head, dest(i), dest(j));
+    }
+    for (std::size_t c = 0; c < pw.size(); ++c) {
+        if (!pw.touching[c]) continue;
+        const auto i = static_cast<std::size_t>(pw.i[c]);
+        const std::int64_t head[3] = {P.id[i], pw.j[c], pw.element[c]};
+        wr.add(pw, c, head, dest(i), -1);
+    }
+}
+
 class MpiDomain final : public Domain {
 public:
     MpiDomain(ParticleStore& P, std::uint64_t seed, bool on_first)
@@ -202,18 +221,8 @@ void MpiDomain::collect(const ParticleStore& P, const ContactStore& pp, const Co
     // each touching pair to the new owners of its particles that this process owns (the old
     // owner of the other particle sends it to that one's new owner); each wall contact to the
     // new owner of its particle
-    for (std::size_t c = 0; c < pp.size(); ++c) {
-        if (!pp.touching[c]) continue;
-        const auto i = static_cast<std::size_t>(pp.i[c]), j = static_cast<std::size_t>(pp.j[c]);
-        const std::int64_t head[3] = {P.id[i], P.id[j], 0};
-        pr.add(pp, c, head, i < owned_ ? p.owner[i] : -1, j < owned_ ? p.owner[j] : -1);
-    }
-    for (std::size_t c = 0; c < pw.size(); ++c) {
-        if (!pw.touching[c]) continue;
-        const auto i = static_cast<std::size_t>(pw.i[c]);
-        const std::int64_t head[3] = {P.id[i], pw.j[c], pw.element[c]};
-        wr.add(pw, c, head, p.owner[i], -1);
-    }
+    auto owner = [&](std::size_t a) { return a < owned_ ? p.owner[a] : -1; };
+    touching_rows(P, pp, pw, pr, wr, owner);
 }
 
 void MpiDomain::ghosts(ParticleStore& P, const dist::Partition& p, Real skin) {
@@ -530,18 +539,7 @@ void MpiDomain::gather_contacts(const ParticleStore& P, const ContactStore& pp,
     // processes, with the same bits: restore keeps one)
     pr_.reset(pp);
     wr_.reset(pw);
-    for (std::size_t c = 0; c < pp.size(); ++c) {
-        if (!pp.touching[c]) continue;
-        const std::int64_t head[3] = {P.id[static_cast<std::size_t>(pp.i[c])],
-                                      P.id[static_cast<std::size_t>(pp.j[c])], 0};
-        pr_.add(pp, c, head, 0, -1);
-    }
-    for (std::size_t c = 0; c < pw.size(); ++c) {
-        if (!pw.touching[c]) continue;
-        const std::int64_t head[3] = {P.id[static_cast<std::size_t>(pw.i[c])], pw.j[c],
-                                      pw.element[c]};
-        wr_.add(pw, c, head, 0, -1);
-    }
+    touching_rows(P, pp, pw, pr_, wr_, [](std::size_t) { return 0; });
     dist::exchange_bytes(comm_, pr_.buf, pr_.B, pr_.to, pr_.n, sb_, got_);
     if (comm_.rank() == 0) restore(G, gpp, got_, pr_.B, false);
     dist::exchange_bytes(comm_, wr_.buf, wr_.B, wr_.to, wr_.n, sb_, got_);
