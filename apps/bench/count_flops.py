@@ -25,11 +25,16 @@ import sys
 
 PHASES = {
     "gmix": [
+        ("fused pair pass", r"ContactEngine::fused_pairs|compute_pairs|hm::N_|one_vector|"
+                            r"scatter3"),
+        ("pass 1 (touching test)", r"touching_pairs"),
         ("contact law (slots)", r"LawModel|HertzMindlin|::compute\(gmix::ContactBatch"),
-        ("kinematics + wall queries", r"ContactEngine::kinematics|split_velocity|::query\(|"
-                                      r"note_overlap|TriMesh|Cylinder|Agitator"),
+        ("kinematics + wall queries", r"ContactEngine::kinematics|wall_kinematics|batch_pairs|"
+                                      r"split_velocity|::query\(|note_overlap|TriMesh|Cylinder|"
+                                      r"Agitator"),
         ("neighbour", r"ContactEngine::rebuild|needs_rebuild|rebuild_walls|ContactStore::|"
-                      r"sort|Neighbo"),
+                      r"sort|Neighbo|partners|make_grid|bin_cells|grid_bounds|index_pairs|"
+                      r"id_order"),
         ("assembly", r"ContactEngine::assemble|accept_loads"),
         ("integration, gravity", r"VelocityVerlet|Gravity|gravity|integrat"),
     ],

@@ -117,80 +117,114 @@ int ContactEngine::needs_rebuild(const ParticleStore& P, const std::vector<Geome
     return walls ? 1 : 0;
 }
 
+namespace {
+/// The box of the particle centres, the radius range and the id range: per thread over
+/// contiguous chunks, then combined (minima and maxima: the same for every thread count).
+struct GridBounds {
+    Aabb box;
+    Real rmax = 0, rmin = kInf;
+    std::int64_t id_lo = 0, id_hi = 0;
+    void add(const GridBounds& o) {
+        box.lo = box.lo.cwiseMin(o.box.lo);
+        box.hi = box.hi.cwiseMax(o.box.hi);
+        rmax = std::max(rmax, o.rmax);
+        rmin = std::min(rmin, o.rmin);
+        id_lo = std::min(id_lo, o.id_lo);
+        id_hi = std::max(id_hi, o.id_hi);
+    }
+};
+
+GridBounds grid_bounds(const ParticleStore& P) {
+    const std::size_t n = P.size();
+    const int T = par::max_threads();
+    std::vector<GridBounds> part(static_cast<std::size_t>(T));
+#pragma omp parallel num_threads(T) if (n > par::kMinWork)
+    {
+        const auto [a0, a1] = par::chunk(n, par::thread_id(), par::team_size());
+        GridBounds& q = part[static_cast<std::size_t>(par::thread_id())];
+        for (std::size_t a = a0; a < a1; ++a) {
+            q.box.expand(P.x[a]);
+            q.rmax = std::max(q.rmax, P.radius[a]);
+            q.rmin = std::min(q.rmin, P.radius[a]);
+            q.id_lo = std::min(q.id_lo, P.id[a]);
+            q.id_hi = std::max(q.id_hi, P.id[a]);
+        }
+    }
+    GridBounds all;
+    for (const GridBounds& q : part) all.add(q);
+    return all;
+}
+} // namespace
+
 void ContactEngine::make_grid(const ParticleStore& P) {
     const std::size_t n = P.size();
-    {
-        Aabb box;
-        Real rmax = 0, rmin = kInf;
-        std::int64_t id_lo = 0, id_hi = 0;
-        for (std::size_t a = 0; a < n; ++a) {
-            box.expand(P.x[a]);
-            rmax = std::max(rmax, P.radius[a]);
-            rmin = std::min(rmin, P.radius[a]);
-            id_lo = std::min(id_lo, P.id[a]);
-            id_hi = std::max(id_hi, P.id[a]);
-        }
-        // the contact keys hold a partner's id in 32 bits (one value marks the end of a run)
-        if (id_lo < 0 || id_hi >= static_cast<std::int64_t>(kRunEnd))
-            throw RuntimeError(fmt::format("particle ids must lie in [0, {}) for the neighbour "
-                                           "search; found {}",
-                                           kRunEnd, id_lo < 0 ? id_lo : id_hi));
-        // plain: one cell reaches any partner (2 R_max + skin); fine: cells of the smallest pair's
-        // cutoff (2 R_min + skin), each particle scans as many as its own reach R + R_max + skin
-        // needs
-        Real h = fine_grid ? 2 * rmin + skin : 2 * rmax + skin;
-        rmax_ = rmax;
-        const Vec3 ext = box.hi - box.lo;
-        auto dims_for = [&](Real hh) {
-            std::array<std::int64_t, 3> d{};
-            for (int k = 0; k < 3; ++k)
-                d[k] = std::max<std::int64_t>(
-                    1, static_cast<std::int64_t>(std::min<Real>(ext[k] / hh, 1e15)) + 1);
-            return d;
-        };
-        auto d = dims_for(h);
-        const std::int64_t cap = std::max<std::int64_t>(64, 8 * static_cast<std::int64_t>(n));
-        // the product in double: a few particles in a huge box overflow it in integers
-        auto cells = [](const std::array<std::int64_t, 3>& e) {
-            return static_cast<double>(e[0]) * static_cast<double>(e[1]) *
-                   static_cast<double>(e[2]);
-        };
-        while (cells(d) > static_cast<double>(cap)) {
-            h *= 1.26;
-            d = dims_for(h);
-        }
-        const std::int64_t ncell = d[0] * d[1] * d[2];
-        cell_of_.resize(n);
-        cell_start_.assign(static_cast<std::size_t>(ncell + 1), 0);
-        auto coord = [&](const Vec3& x, int k) {
-            std::int64_t c = static_cast<std::int64_t>((x[k] - box.lo[k]) / h);
+    const GridBounds gb = grid_bounds(P);
+    const Aabb& box = gb.box;
+    // the contact keys hold a partner's id in 32 bits (one value marks the end of a run)
+    if (gb.id_lo < 0 || gb.id_hi >= static_cast<std::int64_t>(kRunEnd))
+        throw RuntimeError(fmt::format("particle ids must lie in [0, {}) for the neighbour "
+                                       "search; found {}",
+                                       kRunEnd, gb.id_lo < 0 ? gb.id_lo : gb.id_hi));
+    // plain: one cell reaches any partner (2 R_max + skin); fine: cells of the smallest pair's
+    // cutoff (2 R_min + skin), each particle scans as many as its own reach R + R_max + skin needs
+    Real h = fine_grid ? 2 * gb.rmin + skin : 2 * gb.rmax + skin;
+    rmax_ = gb.rmax;
+    const Vec3 ext = box.hi - box.lo;
+    auto dims_for = [&](Real hh) {
+        std::array<std::int64_t, 3> d{};
+        for (int k = 0; k < 3; ++k)
+            d[k] = std::max<std::int64_t>(
+                1, static_cast<std::int64_t>(std::min<Real>(ext[k] / hh, 1e15)) + 1);
+        return d;
+    };
+    auto d = dims_for(h);
+    const std::int64_t cap = std::max<std::int64_t>(64, 8 * static_cast<std::int64_t>(n));
+    // the product in double: a few particles in a huge box overflow it in integers
+    auto cells = [](const std::array<std::int64_t, 3>& e) {
+        return static_cast<double>(e[0]) * static_cast<double>(e[1]) * static_cast<double>(e[2]);
+    };
+    while (cells(d) > static_cast<double>(cap)) {
+        h *= 1.26;
+        d = dims_for(h);
+    }
+    lo_ = box.lo;
+    h_ = h;
+    dims_ = d;
+    bin_cells(P);
+}
+
+void ContactEngine::bin_cells(const ParticleStore& P) {
+    // each particle's cell (in parallel), a stable counting sort by cell (serial: n increments
+    // and the prefix over the cells), and the binned copies in cell order (in parallel)
+    const std::size_t n = P.size();
+    const auto& d = dims_;
+    const std::int64_t ncell = d[0] * d[1] * d[2];
+    cell_of_.resize(n);
+    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (n > par::kMinWork)
+    for (std::ptrdiff_t s = 0; s < sn; ++s) {
+        const auto a = static_cast<std::size_t>(s);
+        auto coord = [&](int k) {
+            const auto c = static_cast<std::int64_t>((P.x[a][k] - lo_[k]) / h_);
             return std::clamp<std::int64_t>(c, 0, d[k] - 1);
         };
-        for (std::size_t a = 0; a < n; ++a) {
-            const std::int64_t c =
-                (coord(P.x[a], 2) * d[1] + coord(P.x[a], 1)) * d[0] + coord(P.x[a], 0);
-            cell_of_[a] = c;
-            ++cell_start_[static_cast<std::size_t>(c + 1)];
-        }
-        for (std::int64_t c = 0; c < ncell; ++c)
-            cell_start_[static_cast<std::size_t>(c + 1)] +=
-                cell_start_[static_cast<std::size_t>(c)];
-        cell_items_.resize(n);
-        {
-            fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-            auto& fill = fill_;
-            for (std::size_t a = 0; a < n; ++a)
-                cell_items_[static_cast<std::size_t>(
-                    fill[static_cast<std::size_t>(cell_of_[a])]++)] = static_cast<Index>(a);
-        }
-        binned_.resize(n);
-        for (std::size_t q = 0; q < n; ++q) {
-            const auto a = static_cast<std::size_t>(cell_items_[q]);
-            binned_[q] = {P.x[a].x(), P.x[a].y(), P.x[a].z(), P.radius[a], P.id[a]};
-        }
-        lo_ = box.lo;
-        h_ = h;
-        dims_ = d;
+        cell_of_[a] = (coord(2) * d[1] + coord(1)) * d[0] + coord(0);
+    }
+    cell_start_.assign(static_cast<std::size_t>(ncell + 1), 0);
+    for (std::size_t a = 0; a < n; ++a) ++cell_start_[static_cast<std::size_t>(cell_of_[a] + 1)];
+    for (std::int64_t c = 0; c < ncell; ++c)
+        cell_start_[static_cast<std::size_t>(c + 1)] += cell_start_[static_cast<std::size_t>(c)];
+    cell_items_.resize(n);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t a = 0; a < n; ++a)
+        cell_items_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_of_[a])]++)] =
+            static_cast<Index>(a);
+    binned_.resize(n);
+#pragma omp parallel for schedule(static) if (n > par::kMinWork)
+    for (std::ptrdiff_t s = 0; s < sn; ++s) {
+        const auto q = static_cast<std::size_t>(s);
+        const auto a = static_cast<std::size_t>(cell_items_[q]);
+        binned_[q] = {P.x[a].x(), P.x[a].y(), P.x[a].z(), P.radius[a], P.id[a]};
     }
 }
 
@@ -206,22 +240,35 @@ void ContactEngine::spatial_order(const ParticleStore& P, std::vector<Index>& or
 std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a,
                                     std::vector<std::uint64_t>& out, std::size_t used) const {
     // the partners of a with a larger id within its reach, appended to out from used as
-    // (id << 32 | index): sorted as integers, they are in id order
+    // (id << 32 | index): sorted as integers, they are in id order. Only the cells that the box
+    // of a's reach (R_a + R_max + skin, padded far beyond round-off) overlaps are scanned, and of
+    // their rows only those whose slab lies within the reach: a partner within the cutoff lies
+    // in one of them (the cell of a position is monotone in it), so the list is the full scan's
     const auto& d = dims_;
-    auto coord = [&](const Vec3& x, int k) {
-        std::int64_t c = static_cast<std::int64_t>((x[k] - lo_[k]) / h_);
-        return std::clamp<std::int64_t>(c, 0, d[k] - 1);
-    };
-    const std::int64_t cx = coord(P.x[a], 0), cy = coord(P.x[a], 1), cz = coord(P.x[a], 2);
-    const std::int64_t k = std::max<std::int64_t>(
-        1, static_cast<std::int64_t>(std::ceil((P.radius[a] + rmax_ + skin) / h_ - 1e-12)));
-    const std::int64_t x0 = std::max<std::int64_t>(0, cx - k), x1 = std::min(d[0] - 1, cx + k);
-    const std::int64_t ida = P.id[a];
     const Vec3 xa = P.x[a];
     const Real ra = P.radius[a];
-    for (std::int64_t z = std::max<std::int64_t>(0, cz - k); z <= std::min(d[2] - 1, cz + k); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - k); y <= std::min(d[1] - 1, cy + k);
-             ++y) {
+    const Real reach = (ra + rmax_ + skin) * (1 + 1e-12) + 1e-9 * h_;
+    auto cell = [&](Real x, int k) {
+        const auto c = static_cast<std::int64_t>(std::floor((x - lo_[k]) / h_));
+        return std::clamp<std::int64_t>(c, 0, d[k] - 1);
+    };
+    // the distance from a to the slab of cells c along axis k (0 inside it)
+    auto gap = [&](std::int64_t c, int k) {
+        const Real s0 = lo_[k] + static_cast<Real>(c) * h_, s1 = s0 + h_;
+        return std::max<Real>({Real(0), s0 - xa[k], xa[k] - s1});
+    };
+    const std::int64_t x0 = cell(xa.x() - reach, 0), x1 = cell(xa.x() + reach, 0);
+    const std::int64_t y0 = cell(xa.y() - reach, 1), y1 = cell(xa.y() + reach, 1);
+    const std::int64_t z0 = cell(xa.z() - reach, 2), z1 = cell(xa.z() + reach, 2);
+    const std::int64_t ida = P.id[a];
+    const Real reach2 = reach * reach;
+    for (std::int64_t z = z0; z <= z1; ++z) {
+        const Real gz = gap(z, 2);
+        for (std::int64_t y = y0; y <= y1; ++y) {
+            const Real gy = gap(y, 1);
+            // the edge rows clamp everything beyond the box into them: never skipped
+            if (gy * gy + gz * gz > reach2 && y > 0 && y < d[1] - 1 && z > 0 && z < d[2] - 1)
+                continue;
             // the cells x0..x1 of one row are contiguous in cell order: one
             // streaming pass over their particles' binned copies, without branches
             const std::int64_t row = (z * d[1] + y) * d[0];
@@ -241,6 +288,7 @@ std::size_t ContactEngine::partners(const ParticleStore& P, std::size_t a,
                         static_cast<std::size_t>(dx * dx + dy * dy + dz * dz < cut * cut);
             }
         }
+    }
     return used;
 }
 
@@ -507,18 +555,63 @@ void csr_by(const std::vector<Index>& idx, std::size_t np, std::vector<Index>& s
 void ContactEngine::index_pairs(const ParticleStore& P, const ContactStore& pp) {
     // candidates are sorted by i: a range per particle; by j through a list, filled walking the
     // particles in id order, so that each particle's list holds its partners in id order (as its
-    // range by i does): the sums over a particle's contacts follow the ids, not the storage order
-    const std::size_t np = P.size();
-    csr_starts(pp.i, np, istart_);
-    csr_starts(pp.j, np, jstart_);
-    jlist_.resize(pp.j.size());
-    csr_fill_.assign(jstart_.begin(), jstart_.end() - 1);
+    // range by i does): the sums over a particle's contacts follow the ids, not the storage order.
+    // In parallel: the ranges by i from the sorted i; the list by j as a stable counting sort,
+    // each thread counting and then filling the contacts of its chunk of the id order at offsets
+    // after those of the threads before it (the serial fill's positions exactly)
+    const std::size_t np = P.size(), nc = pp.j.size();
     P.id_order(by_id_, bucket_);
-    for (Index a : by_id_)
-        for (Index c = istart_[static_cast<std::size_t>(a)];
-             c < istart_[static_cast<std::size_t>(a) + 1]; ++c)
-            jlist_[static_cast<std::size_t>(
-                csr_fill_[static_cast<std::size_t>(pp.j[static_cast<std::size_t>(c)])]++)] = c;
+    istart_.resize(np + 1);
+    jstart_.resize(np + 1);
+    jlist_.resize(nc);
+    int T = par::max_threads();
+    if (static_cast<int>(jcount_.size()) < T) jcount_.resize(static_cast<std::size_t>(T));
+    const Index* ci = pp.i.data();
+    const Index* cj = pp.j.data();
+#pragma omp parallel num_threads(T) if (nc > par::kMinWork)
+    {
+        const int tid = par::thread_id(), tn = par::team_size();
+#pragma omp single
+        T = tn;
+        const auto [c0, c1] = par::chunk(nc, tid, tn);
+        for (std::size_t c = c0; c < c1; ++c) // the particles whose range starts at c
+            for (std::size_t p = c == 0 ? 0 : static_cast<std::size_t>(ci[c - 1]) + 1;
+                 p <= static_cast<std::size_t>(ci[c]); ++p)
+                istart_[p] = static_cast<Index>(c);
+        if (tid == tn - 1)
+            for (std::size_t p = nc == 0 ? 0 : static_cast<std::size_t>(ci[nc - 1]) + 1; p <= np;
+                 ++p)
+                istart_[p] = static_cast<Index>(nc);
+#pragma omp barrier
+        const auto [q0, q1] = par::chunk(np, tid, tn);
+        auto& cnt = jcount_[static_cast<std::size_t>(tid)];
+        cnt.assign(np, 0);
+        for (std::size_t q = q0; q < q1; ++q) {
+            const auto a = static_cast<std::size_t>(by_id_[q]);
+            for (Index c = istart_[a]; c < istart_[a + 1]; ++c)
+                ++cnt[static_cast<std::size_t>(cj[c])];
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            jstart_[0] = 0;
+            for (std::size_t p = 0; p < np; ++p) {
+                Index run = jstart_[p];
+                for (int t = 0; t < T; ++t) {
+                    auto& ct = jcount_[static_cast<std::size_t>(t)];
+                    const Index k = ct[p];
+                    ct[p] = run; // thread t's first position in p's list
+                    run += k;
+                }
+                jstart_[p + 1] = run;
+            }
+        }
+        for (std::size_t q = q0; q < q1; ++q) {
+            const auto a = static_cast<std::size_t>(by_id_[q]);
+            for (Index c = istart_[a]; c < istart_[a + 1]; ++c)
+                jlist_[static_cast<std::size_t>(cnt[static_cast<std::size_t>(cj[c])]++)] = c;
+        }
+    }
 }
 
 void ContactEngine::index_walls(std::size_t np, const ContactStore& pw) {

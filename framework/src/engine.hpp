@@ -139,6 +139,7 @@ private:
     Real h_ = 0, rmax_ = 0;
     std::array<std::int64_t, 3> dims_{};
     void make_grid(const ParticleStore& P);
+    void bin_cells(const ParticleStore& P); // cell_of_, cell_start_, cell_items_, binned_
     std::vector<Index> cell_start_, cell_items_;
     /// Position, radius and id of the particles in cell order (cell_items_), so that the
     /// candidate search streams through memory instead of gathering by index.
@@ -167,6 +168,7 @@ private:
     void index_walls(std::size_t np, const ContactStore& pw);
     std::vector<Index> istart_, jstart_, jlist_, wstart_, wlist_, m_pp_, m_pw_;
     std::vector<Index> csr_fill_; // scratch of the CSR indexes (no allocation per rebuild)
+    std::vector<std::vector<Index>> jcount_; // per thread: its contacts per j, then its offsets
     std::vector<std::uint8_t> flag_;
     std::vector<Index> touch_idx_; // kinematics: the touching candidates of each chunk
     std::vector<Vec3> fi_, ti_;    // assembly: force and torque of each particle's contacts as i

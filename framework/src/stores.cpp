@@ -3,6 +3,8 @@
 #include <gmix/data/particle_store.hpp>
 #include <gmix/io/state_fields.hpp>
 
+#include "parallel.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -314,25 +316,34 @@ void ContactStore::replace(std::vector<std::uint64_t>& new_key, std::vector<Inde
     j.swap(new_j);
     element.swap(new_element);
     const std::size_t n = key.size();
-    touching.assign(n, 0);
-    for (std::size_t h = 0; h < specs_.size(); ++h) {
-        const std::size_t w = static_cast<std::size_t>(specs_[h].width);
-        scratch_[h].assign(n * w, 0.0);
-        std::size_t a = 0;
-        for (std::size_t b = 0; b < n; ++b) {
+    touching.resize(n);
+    // each thread merges its chunk of the new keys from the first old key not below the chunk's
+    // first; a contact that persists through a rebuild keeps its touching flag (and, if
+    // touching, its history)
+    for (std::size_t h = 0; h < specs_.size(); ++h)
+        scratch_[h].resize(n * static_cast<std::size_t>(specs_[h].width));
+#pragma omp parallel if (n > par::kMinWork)
+    {
+        const auto [b0, b1] = par::chunk(n, par::thread_id(), par::team_size());
+        std::size_t a = b0 < b1 ? static_cast<std::size_t>(
+                                      std::lower_bound(old_key_.begin(), old_key_.end(), key[b0]) -
+                                      old_key_.begin())
+                                : 0;
+        for (std::size_t b = b0; b < b1; ++b) {
             while (a < old_key_.size() && old_key_[a] < key[b]) ++a;
-            if (a < old_key_.size() && old_key_[a] == key[b] && old_touch_[a])
-                std::copy_n(hist_[h].begin() + static_cast<std::ptrdiff_t>(a * w), w,
-                            scratch_[h].begin() + static_cast<std::ptrdiff_t>(b * w));
+            const bool same = a < old_key_.size() && old_key_[a] == key[b];
+            touching[b] = same ? old_touch_[a] : 0;
+            for (std::size_t h = 0; h < specs_.size(); ++h) {
+                const std::size_t w = static_cast<std::size_t>(specs_[h].width);
+                Real* dst = scratch_[h].data() + b * w;
+                if (same && old_touch_[a])
+                    std::copy_n(hist_[h].data() + a * w, w, dst);
+                else
+                    std::fill_n(dst, w, 0.0);
+            }
         }
-        hist_[h].swap(scratch_[h]);
     }
-    // touching carries over too (a contact that persists through a rebuild keeps its state)
-    std::size_t a = 0;
-    for (std::size_t b = 0; b < n; ++b) {
-        while (a < old_key_.size() && old_key_[a] < key[b]) ++a;
-        if (a < old_key_.size() && old_key_[a] == key[b]) touching[b] = old_touch_[a];
-    }
+    for (std::size_t h = 0; h < specs_.size(); ++h) hist_[h].swap(scratch_[h]);
 }
 
 } // namespace gmix

@@ -40,12 +40,14 @@ struct Slab final : Geometry { // half-space y >= 0 plus one at x <= 1
 } // namespace
 
 TEST_CASE("cell grid equals brute force, radius ratio 5, with motion and rebuilds") {
-    for (const bool fine : {false, true}) {
-        INFO("grid " << (fine ? "fine" : "plain"));
+    // 1500 particles: the serial paths; 6000 (above the kernel's parallel threshold): the grid,
+    // the candidate lists, the history carry-over and the per-particle indexes in parallel
+    for (const auto& [fine, n] : {std::pair{false, std::size_t{1500}}, std::pair{true, std::size_t{1500}},
+                                  std::pair{false, std::size_t{6000}}}) {
+        INFO("grid " << (fine ? "fine" : "plain") << ", " << n << " particles");
         std::mt19937_64 rng(42);
         std::uniform_real_distribution<Real> ux(0.0, 1.0), ur(0.004, 0.02), dv(-1.0, 1.0);
         ParticleStore P;
-        const std::size_t n = 1500;
         P.resize(n);
         for (std::size_t a = 0; a < n; ++a) {
             // ids deliberately not equal to indices
