@@ -27,7 +27,7 @@ PHASES = [
     ("assembly", [r"assemble"]),
     ("integration, gravity", [r"VelocityVerlet", r"body_forces"]),
 ]
-EVENTS = ["Ir", "Dr", "Dw", "D1mr", "D1mw", "DLmr", "DLmw"]
+EVENTS = ["Ir", "Dr", "Dw", "D1mr", "D1mw", "DLmr", "DLmw", "Bc", "Bcm", "Bi", "Bim"]
 
 
 def read(path):
@@ -72,15 +72,17 @@ def main():
             phases[phase_of(fn)][e] += c[e]
             phases["total"][e] += c[e]
     order = [p for p, _ in PHASES] + ["other", "total"]
+    branches = phases["total"]["Bc"] > 0  # a run with --branch-sim=yes
     print("| phase | instructions | loads | stores | L1 misses (load + store) |"
-          " last-level misses (load + store) |")
-    print("|---|---|---|---|---|---|")
+          " last-level misses (load + store) |" + (" branches | mispredicted |" if branches else ""))
+    print("|---|---|---|---|---|---|" + ("---|---|" if branches else ""))
     for p in order:
         c = phases.get(p)
         if not c:
             continue
         print(f"| {p} | {c['Ir']:.0f} | {c['Dr']:.0f} | {c['Dw']:.0f} | "
-              f"{c['D1mr']:.1f} + {c['D1mw']:.1f} | {c['DLmr']:.2f} + {c['DLmw']:.2f} |")
+              f"{c['D1mr']:.1f} + {c['D1mw']:.1f} | {c['DLmr']:.2f} + {c['DLmw']:.2f} |"
+              + (f" {c['Bc'] + c['Bi']:.0f} | {c['Bcm'] + c['Bim']:.2f} |" if branches else ""))
     print()
     print(f"| instructions | phase | function (the {top} costliest) |")
     print("|---|---|---|")

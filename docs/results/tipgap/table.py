@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""The tip-gap sensitivity table (docs/hsbr.md, "The tip gap") from the kept case summaries.
+"""The tip-gap sensitivity table (docs/hsbr.md, "The tip gap") from the kept case summaries: the
+gaps (docs/results/tipgap) and the blade thicknesses at the calibrated 7 mm gap
+(docs/results/tipgap_blade, whose gap is set, not an axis).
 Usage: python3 docs/results/tipgap/table.py   (prints a Markdown table, one row per case)"""
 import json
 import pathlib
 
 here = pathlib.Path(__file__).resolve().parent
 rows = []
-for f in sorted(here.glob("cases/*/summary.json")):
+for f in sorted(here.glob("cases/*/summary.json")) + sorted(here.parent.glob("tipgap_blade/cases/*/summary.json")):
     s = json.loads(f.read_text())
+    s.setdefault("axis:geometry.agitator.tip_clearance", 0.007)  # the blade study's set gap
     rows.append(s)
 rows.sort(key=lambda s: (s["axis:geometry.agitator.blade_thickness"], s["axis:geometry.agitator.tip_clearance"]))
 
