@@ -42,8 +42,13 @@ struct Slab final : Geometry { // half-space y >= 0 plus one at x <= 1
 TEST_CASE("cell grid equals brute force, radius ratio 5, with motion and rebuilds") {
     // 1500 particles: the serial paths; 6000 (above the kernel's parallel threshold): the grid,
     // the candidate lists, the history carry-over and the per-particle indexes in parallel
-    for (const auto& [fine, n] : {std::pair{false, std::size_t{1500}}, std::pair{true, std::size_t{1500}},
-                                  std::pair{false, std::size_t{6000}}}) {
+    struct Case {
+        bool fine;
+        std::size_t n;
+    };
+    for (const Case& k : {Case{false, 1500}, Case{true, 1500}, Case{false, 6000}}) {
+        const bool fine = k.fine; // plain variables: clang captures no structured binding
+        const std::size_t n = k.n;
         INFO("grid " << (fine ? "fine" : "plain") << ", " << n << " particles");
         std::mt19937_64 rng(42);
         std::uniform_real_distribution<Real> ux(0.0, 1.0), ur(0.004, 0.02), dv(-1.0, 1.0);
