@@ -293,7 +293,10 @@ def check_distinct(values, where):
         seen.add(key)
 
 
-FIGURE_KEYS = ("x", "group", "froude", "where", "name")
+FIGURE_KEYS = ("x", "group", "froude", "where", "name", "errors")
+# error bars: 'seeds' the s.e. over a group's own seeds, else its mean fit sigma; 'pooled' the
+# s.e. from the relative seed spread pooled over all replicated groups, for every group
+ERROR_BARS = ("seeds", "pooled")
 
 
 def check_figures(F, axes, path):
@@ -341,7 +344,13 @@ def check_figures(F, axes, path):
             raise StudyError(f"{path}: {at}.name {name!r} is used twice: give each set of "
                              f"figures its own name")
         names.add(name)
-        out.append({"x": x, "group": grp, "froude": fr, "where": where, "name": name})
+        err = f.get("errors", "seeds")
+        if err not in ERROR_BARS:
+            raise StudyError(f"{path}: {at}.errors = {err!r}: use seeds (each group's own seed "
+                             f"s.e., else its fit sigma) or pooled (the seed spread pooled over "
+                             f"the replicated groups)")
+        out.append({"x": x, "group": grp, "froude": fr, "where": where, "name": name,
+                    "errors": err})
     return out
 
 
@@ -796,6 +805,8 @@ def summarize(results, case=None):
                 row[f"R2_{tag}"] = _num(fit, "R2")
                 row[f"t99_{tag}"] = _num(fit, "t99_fit")
                 row[f"status_{tag}"] = str(_attr(fit, "status", ""))
+                # the production the fit saw (its last point, s since t_label)
+                row[f"window_{tag}"] = _num(fit, "t_end")
                 M = g.get("M")
                 row[f"M_last_{tag}"] = float(M[-1]) if M is not None and len(M) else float("nan")
             elif model == "cycle_time":
@@ -825,6 +836,7 @@ def summarize(results, case=None):
                     row["D_model"] = _num(fit, "D")
                     row["sigma_D_model"] = _num(fit, "sigma_D")
                     row["tm_z_pred_model"] = _num(fit, "tm_pred")
+                    row["sigma_tm_z_pred_model"] = _num(fit, "sigma_tm_pred")
                 # the axial mixing time the diffusion model predicts from each measured D
                 pred = g.get("predictions", {})
                 for d in pred:
@@ -876,13 +888,14 @@ def cmd_summarize(argv):
 
 # ---- the table -------------------------------------------------------------------------------
 
-ANSWERS = ["tm_z", "tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model", "tm_xy",
-           "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
+ANSWERS = ["tm_z_reported", "tm_z", "tm_z_pred_einstein", "tm_z_pred_cycle", "tm_z_pred_model",
+           "tm_xy", "t99_z", "t99_xy", "cycle_mean", "cycle_median", "cycle_sd",
            "cycle_n", "cg_t_c", "D_einstein", "D_einstein_fixed_dt", "D_cycle", "D_model",
            "D_confinement_bound", "power", "particles", "max_overlap", "wall_seconds",
            "cpu_seconds", "particle_steps_per_second", "heap_angle", "drum_angle"]
 SIGMA = {"heap_angle": "sigma_heap_angle", "drum_angle": "sigma_drum_angle",
-         "tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy",
+         "tm_z": "sigma_tm_z", "tm_xy": "sigma_tm_xy", "tm_z_reported": "sigma_tm_z_reported",
+         "tm_z_pred_model": "sigma_tm_z_pred_model",
          "tm_z_pred_einstein": "sigma_tm_z_pred_einstein",
          "tm_z_pred_cycle": "sigma_tm_z_pred_cycle", "cycle_mean": "sigma_cycle_mean",
          "D_einstein": "sigma_D_einstein", "D_einstein_fixed_dt": "sigma_D_einstein_fixed_dt",
@@ -900,12 +913,78 @@ def fnum(v):
         return float("nan")
 
 
+# A direct Lacey fit of the axial curve is reported once the production it saw covers two
+# mixing times; on a shorter curve the fit is biased low by more than its sigma says (the
+# short-run protocol in docs/study.md: -7.5 % at 1.2 tm, -24 % at 0.4 tm) and the axial mixing
+# time the diffusion model predicts from the D fitted to the same curve is reported instead
+# (+3 to +5 % from 0.8 tm on, +13 % at 0.4 tm).
+FIT_WINDOW_TMS = 2.0
+
+
+def fit_window(row, summary_path):
+    """The production the axial fit saw (s): recorded by the summary, or for a summary written
+    before it was, t_end minus the labelling time of the case's config beside it."""
+    w = fnum(row.get("window_z"))
+    if not math.isnan(w):
+        return w
+    import yaml
+    try:
+        with open(os.path.join(os.path.dirname(summary_path), "config.yaml")) as f:
+            cfg = yaml.safe_load(f) or {}
+    except (OSError, yaml.YAMLError):
+        return float("nan")
+    obs = [o for o in cfg.get("observers") or [] if isinstance(o, dict)]
+    # the axial Lacey observer's own t_label, else the one labelling time of mixing_labels
+    t_l = [o.get("t_label") for o in obs if o.get("model") == "lacey" and
+           o.get("mode") == "axial" and "t_label" in o]
+    t_l += [o.get("time") for o in obs if o.get("model") == "mixing_labels"]
+    return fnum(row.get("t_end")) - fnum(as_number(t_l[0])) if t_l else float("nan")
+
+
+def reported_tm_z(row, summary_path):
+    """tm_z_reported with its sigma and tm_z_source: 'fitted' (the Lacey fit, its window at
+    least FIT_WINDOW_TMS mixing times), 'predicted' (the diffusion model from the D fitted to the
+    curve) or 'none'; window_z and window_over_tm_z say where the case stands."""
+    tm, sig = fnum(row.get("tm_z")), fnum(row.get("sigma_tm_z"))
+    pm, ps = fnum(row.get("tm_z_pred_model")), fnum(row.get("sigma_tm_z_pred_model"))
+    if math.isnan(ps):  # sigma_tm_pred = tm_pred sigma_D / D (the model scales as L^2/D)
+        D, sD = fnum(row.get("D_model")), fnum(row.get("sigma_D_model"))
+        ps = pm * sD / D if D > 0 else float("nan")
+    T = fit_window(row, summary_path)
+    if str(row.get("status_z")) == "converged" and tm > 0 and T >= FIT_WINDOW_TMS * tm:
+        src, val, err = "fitted", tm, sig
+    elif pm > 0:
+        src, val, err = "predicted", pm, ps
+    else:
+        src, val, err = "none", float("nan"), float("nan")
+    row.update({"tm_z_reported": val, "sigma_tm_z_reported": err, "tm_z_source": src,
+                "sigma_tm_z_pred_model": ps, "window_z": T,
+                "window_over_tm_z": T / val if val > 0 else float("nan")})
+
+
+def seed_spread(groups):
+    """The relative seed-to-seed standard deviation of one answer pooled over every group with
+    two or more values, and its degrees of freedom: s^2 = sum_g sum_i (v_i/m_g - 1)^2 /
+    sum_g (n_g - 1)."""
+    ss, dof = 0.0, 0
+    for vals in groups:
+        m = sum(vals) / len(vals) if vals else 0.0
+        if len(vals) < 2 or m == 0:
+            continue
+        ss += sum((v / m - 1) ** 2 for v in vals)
+        dof += len(vals) - 1
+    return (math.sqrt(ss / dof), dof) if dof else (float("nan"), 0)
+
+
 def group_rows(rows, axes):
     keys = [k for k in axes if not is_seed_axis(k)]
     groups = {}
     for r in rows:
         g = tuple(r[f"axis:{k}"] for k in keys)
         groups.setdefault(g, []).append(r)
+    values = {a: [[v for v in (fnum(r.get(a)) for r in rs) if not math.isnan(v)]
+                  for rs in groups.values()] for a in ANSWERS}
+    spread = {a: seed_spread(values[a]) for a in ANSWERS}
     out = []
     for g, rs in groups.items():
         row = {f"axis:{k}": v for k, v in zip(keys, g)}
@@ -922,15 +1001,20 @@ def group_rows(rows, axes):
                 row[f"se_{a}"] = sd / math.sqrt(n)
             else:
                 row[f"se_{a}"] = float("nan")
+            # the s.e. of the mean from the seed spread pooled over all replicated groups
+            if spread[a][1] and n:
+                row[f"pooled_se_{a}"] = spread[a][0] * abs(row[a]) / math.sqrt(n)
             if a in SIGMA:
                 sig = [fnum(r.get(SIGMA[a])) for r in rs]
                 sig = [s for s in sig if not math.isnan(s)]
                 row[f"mean_fit_sigma_{a}"] = sum(sig) / len(sig) if sig else float("nan")
-        for tag in ("z", "xy"):
-            st = sorted({str(r.get(f"status_{tag}", "")) for r in rs})
-            row[f"status_{tag}"] = "/".join(s for s in st if s)
+        for col in ("status_z", "status_xy", "tm_z_source"):
+            st = sorted({str(r.get(col, "")) for r in rs})
+            row[col] = "/".join(s for s in st if s)
         out.append(row)
-    return out
+    return out, [{"answer": a, "relative_sd": spread[a][0], "dof": spread[a][1],
+                  "groups": sum(len(v) >= 2 for v in values[a])}
+                 for a in ANSWERS if spread[a][1]]
 
 
 def ordered_columns(rows):
@@ -943,7 +1027,8 @@ def ordered_columns(rows):
     first = [k for k in ("case", "replicates") if k in seen]
     first += [k for k in seen if k.startswith("axis:")]
     for a in ANSWERS:
-        for k in (a, f"se_{a}", f"mean_fit_sigma_{a}", SIGMA.get(a), f"n_{a}"):
+        for k in (a, f"se_{a}", f"pooled_se_{a}", f"mean_fit_sigma_{a}", SIGMA.get(a),
+                  f"n_{a}"):
             if k and k in seen and k not in first:
                 first.append(k)
     return first + [k for k in seen if k not in first]
@@ -988,7 +1073,10 @@ def cmd_table(argv):
     ap.add_argument("summaries", nargs="+")
     a = ap.parse_args(argv)
     st = json.load(open(a.study))
-    rows = [json.load(open(s)) for s in a.summaries]
+    rows = []
+    for s in a.summaries:
+        rows.append(json.load(open(s)))
+        reported_tm_z(rows[-1], s)
     order = {c["id"]: i for i, c in enumerate(st["cases"])}
     rows.sort(key=lambda r: order.get(r["case"], 1 << 30))
     # the axis values come from the study, not the summary: a case kept before an axis was
@@ -996,17 +1084,21 @@ def cmd_table(argv):
     axes = {c["id"]: c["axes"] for c in st["cases"]}
     for r in rows:
         r.update({f"axis:{k}": v for k, v in axes.get(r["case"], {}).items()})
-    groups = group_rows(rows, st["axes"])
+    groups, spread = group_rows(rows, st["axes"])
     write_csv(os.path.join(a.out, "table.csv"), rows)
     write_csv(os.path.join(a.out, "groups.csv"), groups)
+    write_csv(os.path.join(a.out, "seed_spread.csv"), spread)
     write_h5(os.path.join(a.out, "table.h5"), {"cases": rows, "groups": groups})
     return 0
 
 
 # ---- figures ---------------------------------------------------------------------------------
 
-FIGS = [("tm_z", "axial mixing time tm_z (s)"), ("tm_xy", "cross-section mixing time tm_xy (s)"),
-        ("cycle_mean", "cycle time, trajectories (s)"), ("cg_t_c", "cycle time, coarse-grained (s)"),
+FIGS = [("tm_z_reported", "axial mixing time tm_z, fitted or predicted (s)"),
+        ("tm_z", "axial mixing time tm_z, Lacey fit (s)"),
+        ("tm_xy", "cross-section mixing time tm_xy (s)"),
+        ("cycle_mean", "cycle time, trajectories (s)"),
+        ("cg_t_c", "cycle time, coarse-grained (s)"),
         ("D_einstein", "axial dispersion D_z, Einstein (m^2/s)"),
         ("D_cycle", "axial dispersion D_z, per cycle (m^2/s)"),
         ("D_model", "axial dispersion D_z, diffusion model (m^2/s)"), ("power", "power draw (W)")]
@@ -1056,6 +1148,141 @@ def steps(xs, ys, errs):
     return " ".join(out)
 
 
+def error_bar(r, key, mode):
+    """The error bar of one group's answer and what it is: 'pooled' (the seed spread pooled over
+    the replicated groups), 'seeds' (the group's own seeds), 'fit' (the mean fit sigma) or
+    'none'."""
+    order = (("pooled", "pooled_se_"), ("seeds", "se_"), ("fit", "mean_fit_sigma_"))
+    if mode != "pooled":
+        order = order[1:]
+    for what, prefix in order:
+        v = fnum(r.get(f"{prefix}{key}"))
+        if not math.isnan(v):
+            return v, what
+    return 0.0, "none"
+
+
+def figure_axes(fs):
+    """(PNG suffix, x label, transform) for the set's x: the axis itself, and for a speed in rpm
+    with froude: the Froude numbers Omega^2 R/g and Omega^2 D/g."""
+    x, fr = fs["x"], fs["froude"]
+    xs = [("", x, lambda v: v)]
+    if fr:
+        R = float(as_number(fr.get("radius", 0.067)))
+        g = float(as_number(fr.get("g", 9.81)))
+        om = lambda n: (2 * math.pi * n / 60) ** 2  # noqa: E731
+        xs += [("_Fr", "Fr = Omega^2 R/g", lambda n: om(n) * R / g),
+               ("_Frpaper", "Fr_paper = Omega^2 D/g", lambda n: om(n) * 2 * R / g)]
+    return xs
+
+
+def draw_line(ax, rs, fs, key, xf, gv):
+    """One group's line of one answer; predicted axial mixing times as open markers. Returns
+    X, Y, E and the kinds of error bar drawn."""
+    x, grp = fs["x"], fs["group"]
+    rs = sorted(rs, key=lambda r: fnum(r[f"axis:{x}"]))
+    X = [xf(fnum(r[f"axis:{x}"])) for r in rs]
+    Y = [fnum(r.get(key)) for r in rs]
+    EB = [error_bar(r, key, fs["errors"]) for r in rs]
+    E = [e for e, _ in EB]
+    line = ax.errorbar(X, Y, yerr=E, marker="o", capsize=3,
+                       label=f"{grp} = {gv}" if grp else None)
+    if key == "tm_z_reported":
+        P = [(xv, yv) for xv, yv, r in zip(X, Y, rs) if "predicted" in str(r.get("tm_z_source"))]
+        if P:
+            ax.plot([p[0] for p in P], [p[1] for p in P], "o", mfc="white",
+                    mec=line[0].get_color(), zorder=3)
+    return X, Y, E, {w for _, w in EB}
+
+
+def draw_set(fs, all_rows, out, plt):
+    """The figures of one set; returns the PNG names and the trend rows."""
+    x, grp, where = fs["x"], fs["group"], fs["where"]
+    rows = [r for r in all_rows if all(fnum(r.get(f"axis:{k}")) == fnum(v) or
+                                       r.get(f"axis:{k}") == str(v) for k, v in where.items())]
+    groups = sorted({r.get(f"axis:{grp}") for r in rows}, key=fnum) if grp else [None]
+    stem = f"_{fs['name']}" if fs["name"] else ""
+    pngs, trends = [], []
+    for key, label in FIGS:
+        if all(math.isnan(fnum(r.get(key))) for r in rows):
+            continue
+        for suffix, xlabel, xf in figure_axes(fs):
+            fig, ax = plt.subplots(figsize=(5.2, 3.8))
+            kinds = set()
+            for gv in groups:
+                rs = [r for r in rows if grp is None or r.get(f"axis:{grp}") == gv]
+                X, Y, E, k = draw_line(ax, rs, fs, key, xf, gv)
+                kinds |= k
+                t = trend(X, Y, E) if suffix == "" else None
+                if t:
+                    trends.append((x, grp, label, gv, t[0], t[1], t[2], steps(X, Y, E),
+                                   len([y for y in Y if not math.isnan(y)]), "/".join(sorted(k))))
+            ax.set_xlabel(xlabel if suffix else x)
+            ax.set_ylabel(label)
+            if grp:
+                ax.legend(fontsize=8)
+            note = {"pooled": "pooled seed spread", "seeds": "s.e. over seeds",
+                    "fit": "mean fit sigma", "none": "none"}
+            title = "error bars: " + ", ".join(note[k] for k in sorted(kinds))
+            if key == "tm_z_reported":
+                title += "; open: predicted"
+            ax.set_title(title, fontsize=8)
+            fig.tight_layout()
+            name = f"{key}{stem}{suffix}.png"
+            fig.savefig(os.path.join(out, name), dpi=110)
+            plt.close(fig)
+            pngs.append(name)
+    return pngs, trends
+
+
+def index_html(st, cases, all_rows, pngs, trends, out):
+    import html
+    h = [f"<html><head><meta charset='utf-8'><title>study {html.escape(st['study'])}</title>"
+         "<style>body{font-family:sans-serif}td,th{padding:2px 6px;border-bottom:1px solid #ddd}"
+         "</style></head><body>", f"<h1>Study {html.escape(st['study'])}</h1>",
+         f"<p>{html.escape(st.get('description', ''))}</p>",
+         f"<p>{len(cases)} cases, {len(all_rows)} groups over the axes "
+         f"{html.escape(', '.join(st['axes']))}; error bars (per figure set): the standard "
+         "error over a group's seeds where it has two or more, else the mean fit sigma, or "
+         "(errors: pooled) the standard error from the relative seed spread pooled over all "
+         "replicated groups. The axial mixing time tm_z_reported is the Lacey fit where the "
+         f"production covers {FIT_WINDOW_TMS:g} mixing times, else the diffusion model's "
+         "prediction (open markers).</p>",
+         "<h2>Trends</h2><table><tr><th>answer</th><th>against</th><th>group</th>"
+         "<th>slope per unit of x</th><th>s.e.</th><th>chi&sup2;/dof</th><th>points</th>"
+         "<th>sign</th><th>steps</th><th>errors</th></tr>"]
+    for x, grp, label, gv, b, se, chi2, st_, n, kind in trends:
+        sig = "significant" if se > 0 and abs(b) > 2 * se else "not significant (|slope| < 2 s.e.)"
+        sign = "+" if b > 0 else "-"
+        g = f"{grp} = {gv}" if grp else "all"
+        h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(x))}</td>"
+                 f"<td>{html.escape(g)}</td><td>{b:.4g}</td><td>{se:.2g}</td><td>{chi2:.3g}</td>"
+                 f"<td>{n}</td><td>{sign}, {sig}</td><td>{html.escape(st_)}</td>"
+                 f"<td>{html.escape(kind)}</td></tr>")
+    h.append("</table><p>The slope is a weighted line through the points (the error bars as "
+             "weights), its s.e. widened by sqrt(chi&sup2;/dof) where the points scatter about "
+             "the line more than their error bars allow; steps: the sign of each step along x, "
+             "in brackets where it is within twice its error, with ? where a point has no error "
+             "bar.</p><h2>Figures</h2>")
+    for p in pngs:
+        h.append(f"<img src='{p}' style='max-width:48%'>")
+    cols = ["tm_z_reported", "tm_z_source", "tm_xy", "cycle_mean", "cg_t_c", "D_einstein",
+            "power", "max_overlap", "wall_seconds"]
+    h.append("<h2>Cases</h2><table><tr><th>case</th>" +
+             "".join(f"<th>{html.escape(k)}</th>" for k in cols) + "<th>report</th></tr>")
+    for c in cases:
+        rep = os.path.join("..", "cases", c["case"], "plots", "report.html")
+        link = f"<a href='{rep}'>report</a>" if os.path.exists(os.path.join(out, rep)) else ""
+        cells = [html.escape(str(c.get(k, ""))) if k == "tm_z_source" else f"{fnum(c.get(k)):.4g}"
+                 for k in cols]
+        h.append(f"<tr><td>{html.escape(c['case'])}</td>" +
+                 "".join(f"<td>{v}</td>" for v in cells) + f"<td>{link}</td></tr>")
+    h.append("</table></body></html>")
+    with open(os.path.join(out, "index.html.tmp"), "w") as f:
+        f.write("\n".join(h))
+    os.replace(os.path.join(out, "index.html.tmp"), os.path.join(out, "index.html"))
+
+
 def cmd_figures(argv):
     ap = argparse.ArgumentParser(prog="gmix_study.py figures")
     ap.add_argument("--study", required=True)
@@ -1070,105 +1297,22 @@ def cmd_figures(argv):
     all_rows = list(csv.DictReader(open(os.path.join(a.table, "groups.csv"))))
     cases = list(csv.DictReader(open(os.path.join(a.table, "table.csv"))))
     os.makedirs(a.out, exist_ok=True)
-    pngs, trends = [], []  # trends: (x, group axis, answer, group, slope, se, points)
+    pngs, trends = [], []
     for fs in sets:
-        x, grp, where = fs["x"], fs["group"], fs["where"]
-        rows = [r for r in all_rows if all(fnum(r.get(f"axis:{k}")) == fnum(v) or
-                                           r.get(f"axis:{k}") == str(v)
-                                           for k, v in where.items())]
-        fr = fs["froude"]  # {radius: R_v (m), g: 9.81}: x is a speed in rpm
-        xs_all = [("", x, lambda v: v)]
-        if fr:
-            R = float(as_number(fr.get("radius", 0.067)))
-            g = float(as_number(fr.get("g", 9.81)))
-            om = lambda n: (2 * math.pi * n / 60) ** 2
-            xs_all += [("_Fr", "Fr = Omega^2 R/g", lambda n: om(n) * R / g),
-                       ("_Frpaper", "Fr_paper = Omega^2 D/g", lambda n: om(n) * 2 * R / g)]
-        groups = sorted({r.get(f"axis:{grp}") for r in rows}, key=fnum) if grp else [None]
-        stem = f"_{fs['name']}" if fs["name"] else ""
-        for key, label in FIGS:
-            if all(math.isnan(fnum(r.get(key))) for r in rows):
-                continue
-            for suffix, xlabel, xf in xs_all:
-                fig, ax = plt.subplots(figsize=(5.2, 3.8))
-                for gv in groups:
-                    rs = [r for r in rows if grp is None or r.get(f"axis:{grp}") == gv]
-                    rs.sort(key=lambda r: fnum(r[f"axis:{x}"]))
-                    X = [xf(fnum(r[f"axis:{x}"])) for r in rs]
-                    Y = [fnum(r.get(key)) for r in rs]
-                    se = [fnum(r.get(f"se_{key}")) for r in rs]
-                    fsig = [fnum(r.get(f"mean_fit_sigma_{key}")) for r in rs]
-                    E = [s if not math.isnan(s) else (f if not math.isnan(f) else 0.0)
-                         for s, f in zip(se, fsig)]
-                    lab = f"{grp} = {gv}" if grp else None
-                    ax.errorbar(X, Y, yerr=E, marker="o", capsize=3, label=lab)
-                    if suffix == "":
-                        t = trend(X, Y, E)
-                        if t:
-                            trends.append((x, grp, label, gv, t[0], t[1], t[2], steps(X, Y, E),
-                                           len([y for y in Y if not math.isnan(y)])))
-                ax.set_xlabel(xlabel if suffix else x)
-                ax.set_ylabel(label)
-                if grp:
-                    ax.legend(fontsize=8)
-                ax.set_title("error bars: s.e. over seeds (else the mean fit sigma)", fontsize=8)
-                fig.tight_layout()
-                name = f"{key}{stem}{suffix}.png"
-                fig.savefig(os.path.join(a.out, name), dpi=110)
-                plt.close(fig)
-                pngs.append(name)
+        p, t = draw_set(fs, all_rows, a.out, plt)
+        pngs += p
+        trends += t
     for f in os.listdir(a.out):  # PNGs of sets or answers no longer drawn
         if f.endswith(".png") and f not in pngs:
             os.remove(os.path.join(a.out, f))
-    # the HTML page
-    import html
-    h = [f"<html><head><meta charset='utf-8'><title>study {html.escape(st['study'])}</title>"
-         "<style>body{font-family:sans-serif}td,th{padding:2px 6px;border-bottom:1px solid #ddd}"
-         "</style></head><body>", f"<h1>Study {html.escape(st['study'])}</h1>",
-         f"<p>{html.escape(st.get('description', ''))}</p>",
-         f"<p>{len(cases)} cases, {len(all_rows)} groups over the axes "
-         f"{html.escape(', '.join(st['axes']))}; error bars are standard errors over seeds where "
-         "a group has two or more, else the mean fit sigma.</p>",
-         "<h2>Trends</h2><table><tr><th>answer</th><th>against</th><th>group</th>"
-         "<th>slope per unit of x</th><th>s.e.</th><th>chi&sup2;/dof</th><th>points</th>"
-         "<th>sign</th><th>steps</th></tr>"]
-    for x, grp, label, gv, b, se, chi2, st_, n in trends:
-        sig = "significant" if se > 0 and abs(b) > 2 * se else "not significant (|slope| < 2 s.e.)"
-        sign = "+" if b > 0 else "-"
-        g = f"{grp} = {gv}" if grp else "all"
-        h.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(str(x))}</td>"
-                 f"<td>{html.escape(g)}</td><td>{b:.4g}</td><td>{se:.2g}</td><td>{chi2:.3g}</td>"
-                 f"<td>{n}</td><td>{sign}, {sig}</td><td>{html.escape(st_)}</td></tr>")
-    h.append("</table><p>The slope is a weighted line through the points (the error bars as "
-             "weights), its s.e. widened by sqrt(chi&sup2;/dof) where the points scatter about "
-             "the line more than their error bars allow; steps: the sign of each step along x, "
-             "in brackets where it is within twice its error, with ? where a point has no error "
-             "bar.</p><h2>Figures</h2>")
-    for p in pngs:
-        h.append(f"<img src='{p}' style='max-width:48%'>")
-    h.append("<h2>Cases</h2><table><tr><th>case</th>" +
-             "".join(f"<th>{html.escape(k)}</th>" for k in
-                     ["tm_z", "tm_xy", "cycle_mean", "cg_t_c", "D_einstein", "power",
-                      "max_overlap", "wall_seconds"]) + "<th>report</th></tr>")
-    for c in cases:
-        rep = os.path.join("..", "cases", c["case"], "plots", "report.html")
-        link = f"<a href='{rep}'>report</a>" if os.path.exists(
-            os.path.join(a.out, rep)) else ""
-        h.append(f"<tr><td>{html.escape(c['case'])}</td>" + "".join(
-            f"<td>{fnum(c.get(k)):.4g}</td>" for k in
-            ["tm_z", "tm_xy", "cycle_mean", "cg_t_c", "D_einstein", "power", "max_overlap",
-             "wall_seconds"]) + f"<td>{link}</td></tr>")
-    h.append("</table></body></html>")
-    with open(os.path.join(a.out, "index.html.tmp"), "w") as f:
-        f.write("\n".join(h))
-    os.replace(os.path.join(a.out, "index.html.tmp"), os.path.join(a.out, "index.html"))
+    index_html(st, cases, all_rows, pngs, trends, a.out)
     with open(os.path.join(a.out, "trends.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["answer", "x", "group axis", "group", "slope per unit of x", "se", "points",
-                    "significant (|slope| > 2 se)", "chi2/dof", "steps"])
-        for x, grp, label, gv, b, se, chi2, st_, n in trends:
+                    "significant (|slope| > 2 se)", "chi2/dof", "steps", "errors"])
+        for x, grp, label, gv, b, se, chi2, st_, n, kind in trends:
             w.writerow([label, x, grp or "", "" if gv is None else gv, repr(b), repr(se), n,
-                        "yes" if abs(b) > 2 * se else "no", repr(chi2), st_])
+                        "yes" if abs(b) > 2 * se else "no", repr(chi2), st_, kind])
     return 0
 
 

@@ -15,6 +15,6 @@ throughput: {particle_steps_per_second: 3.0e6, source: "study_tiny_scene on one 
 slurm: {time_factor: 3, min_minutes: 2}
 figures:                  # two sets: against speed per fill, and against fill per speed
   - {x: rpm, group: fill, froude: {radius: 0.03}}
-  - {x: fill, group: rpm, name: vs_fill}
+  - {x: fill, group: rpm, name: vs_fill, errors: pooled}   # error bars from the pooled seed spread
 reports: true
 protocol: {windows: [0.3, 0.6], where: {rpm: 60}}   # the short-run protocol on the 60 rpm cases

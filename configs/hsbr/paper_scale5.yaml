@@ -24,6 +24,6 @@ keep: ../../docs/results/paper/scale5
 threads: 1
 throughput: {particle_steps_per_second: 4.9e6, source: "scale5/f40_n40 to t_L + 2 s, one core beside two other runs, 2026-12-21 (24515 particles, 243360 steps in 38 min of wall time)"}
 figures:
-  - {x: rpm, group: fill, froude: {radius: 0.067}}
-  - {x: fill, group: rpm, name: vs_fill}
+  - {x: rpm, group: fill, froude: {radius: 0.067}, errors: pooled}   # error bars: the seed spread pooled over the replicated groups
+  - {x: fill, group: rpm, name: vs_fill, errors: pooled}
 reports: false

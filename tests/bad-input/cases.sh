@@ -401,6 +401,7 @@ bad study_keep_file 2 "is a file: name a folder" study {src}/configs/examples/st
 bad study_protocol_windows 2 'protocol.windows must list production windows' study {files}/study_protocol_windows.yaml --table-only --out {tmp}/s
 bad study_protocol_where 2 'protocol.where.fill is not an axis' study {files}/study_protocol_where.yaml --table-only --out {tmp}/s
 bad study_matrix_axis 2 'matrix[0].fill is not an axis' study {files}/study_matrix_axis.yaml --table-only --out {tmp}/s
+bad study_figure_errors 2 "figures.errors = 'seed': use seeds" study {files}/study_figure_errors.yaml --table-only --out {tmp}/s
 bad study_throughput_zero 2 'throughput.particle_steps_per_second must be > 0' study {files}/study_throughput_zero.yaml --table-only --out {tmp}/s
 bad study_no_axes 2 "'axes' must map each axis name" study {files}/study_no_axes.yaml --table-only --out {tmp}/s
 bad study_figures_x 2 "figures[1].x = 'speed' is not an axis" study {files}/study_figures_x.yaml --table-only --out {tmp}/s

@@ -83,7 +83,10 @@ for r in t:
         want = (m[(0.5, v)] - m[(0.3, v)]) / 0.2
     assert abs(float(r["slope per unit of x"]) - want) <= 1e-9 * abs(want), (r, want)
     # one step: its sign is the slope's, in brackets when within twice the combined s.e.
-    e = {(float(q["axis:fill"]), float(q["axis:rpm"])): float(q["se_tm_xy"]) for q in g}
+    # (the seeds' own s.e. against rpm, the pooled seed spread against fill: errors: pooled)
+    col = "se_tm_xy" if r["x"] == "rpm" else "pooled_se_tm_xy"
+    assert r["errors"] == ("seeds" if r["x"] == "rpm" else "pooled"), r
+    e = {(float(q["axis:fill"]), float(q["axis:rpm"])): float(q[col]) for q in g}
     pair = [(v, 30.0), (v, 60.0)] if r["x"] == "rpm" else [(0.3, v), (0.5, v)]
     sgn = "+" if want > 0 else "-"
     d = abs(m[pair[1]] - m[pair[0]])
@@ -109,6 +112,45 @@ for y in ([30.1, 21.0, 15.1, 8.8], [30.0, 18.0, 17.0, 20.0]):
     assert abs(se - want) < 1e-9 * want, (y, se, want, chi2)
 assert g.steps(x, [30.0, 18.0, 17.9, 20.0], e) == "- (-) +"
 assert g.steps(x, [30.0, 18.0, 17.9, 20.0], [0.3, 0.2, 0.0, 0.3]) == "- -? +?"
+EOF
+  # the seed spread pooled over the groups (seed_spread.csv, pooled_se_* in groups.csv) against
+  # numpy from the cases of table.csv, and the reported axial mixing time: the Lacey fit where
+  # the production covers two mixing times, else the diffusion model's prediction
+  if $py - "$A/table.csv" "$A/groups.csv" "$A/seed_spread.csv" <<'EOF'; then ok "seed_spread.csv and pooled_se_tm_xy equal numpy's pooled relative sd; tm_z_reported follows the 2 tm rule"; else bad "pooled seed spread or tm_z_reported"; fi
+import csv, math, sys
+import numpy as np
+cases = list(csv.DictReader(open(sys.argv[1])))
+groups = list(csv.DictReader(open(sys.argv[2])))
+spread = {r["answer"]: r for r in csv.DictReader(open(sys.argv[3]))}
+by = {}
+for c in cases:
+    by.setdefault((c["axis:fill"], c["axis:rpm"]), []).append(float(c["tm_xy"]))
+rel = np.concatenate([np.array(v) / np.mean(v) - 1 for v in by.values()])
+want = math.sqrt(float(np.sum(rel ** 2)) / sum(len(v) - 1 for v in by.values()))
+got = float(spread["tm_xy"]["relative_sd"])
+assert abs(got - want) < 1e-12 * want and spread["tm_xy"]["dof"] == "4", (got, want)
+for r in groups:
+    v = by[(r["axis:fill"], r["axis:rpm"])]
+    pse = want * abs(np.mean(v)) / math.sqrt(len(v))
+    assert abs(float(r["pooled_se_tm_xy"]) - pse) < 1e-9 * pse, (r["pooled_se_tm_xy"], pse)
+for c in cases:
+    tm, T = float(c["tm_z"]), float(c["window_z"])
+    fitted = c["status_z"] == "converged" and T >= 2 * tm
+    assert c["tm_z_source"] == ("fitted" if fitted else "predicted"), c["case"]
+    want = tm if fitted else float(c["tm_z_pred_model"])
+    assert float(c["tm_z_reported"]) == want and float(c["sigma_tm_z_reported"]) > 0, c["case"]
+    assert abs(float(c["window_over_tm_z"]) - T / want) < 1e-12 * T / want
+EOF
+  # pooled error bars: every point of a figure set with errors: pooled carries the pooled s.e.
+  if PYTHONDONTWRITEBYTECODE=1 $py - "$src/apps/study" "$A/groups.csv" <<'EOF'; then ok "error_bar: pooled s.e. for errors: pooled, the group's own seeds otherwise, fit sigma last"; else bad "error_bar"; fi
+import csv, sys
+sys.path.insert(0, sys.argv[1])
+import gmix_study as g
+r = next(csv.DictReader(open(sys.argv[2])))
+assert g.error_bar(r, "tm_xy", "pooled") == (float(r["pooled_se_tm_xy"]), "pooled")
+assert g.error_bar(r, "tm_xy", "seeds") == (float(r["se_tm_xy"]), "seeds")
+assert g.error_bar({"mean_fit_sigma_tm_xy": "0.5"}, "tm_xy", "pooled") == (0.5, "fit")
+assert g.error_bar({}, "tm_xy", "seeds") == (0.0, "none")
 EOF
   # the short-run protocol: the observers again on the first 0.3 and 0.6 s of the 60 rpm cases;
   # over the whole trajectory the offline Lacey fit equals the in-situ one exactly
