@@ -35,9 +35,9 @@ public:
         source_ = p.choice(
             "label_source", "species", {"species", "column", "axial_split", "radial_split"},
             "which particles are 'red': a species, a positive integer column (mixing_labels' "
-            "label_axial or label_radial: 1 red, 0 blue, -1 not labelled), or labels set "
-            "at t_label: axial_split (red below the split along the axis), radial_split "
-            "(red outside the mass-median distance from the axis)");
+            "label_axial or label_radial: 1 red, 0 blue, -1 not labelled and not sampled), or "
+            "labels set at t_label: axial_split (red below the split along the axis), "
+            "radial_split (red outside the mass-median distance from the axis)");
         const std::string split_word = p.word_or_real(
             "split", "midplane", {"midplane", "mass_median"}, split_value_, any(),
             "axial_split: 'midplane' (of split_range), 'mass_median', or a coordinate (m)");
@@ -115,10 +115,14 @@ public:
     void sample(const SceneView& s, const StepInfo& info) override {
         if (info.t + 1e-12 < t_label_) return;
         const ParticleStore& P = s.particles();
-        const std::size_t n = P.size();
         // particles in order of id: the result does not depend on the storage order (spatial
         // sorting) and an offline analysis of the trajectory gives the same bits
         labels::id_order(P, order_);
+        if (source_ == "column") { // not labelled (-1: created after the labelling): not sampled
+            const ExtraColumn* c = P.column(column_);
+            std::erase_if(order_, [c](std::size_t k) { return c->integer[k] < 0; });
+        }
+        const std::size_t n = order_.size();
         mass_.resize(n);
         for (std::size_t k = 0; k < n; ++k) mass_[k] = P.mass[order_[k]];
         red_.resize(n);

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <random>
 
 using namespace gmix;
@@ -322,4 +323,50 @@ observers:
     const auto M = read_dataset(a, "/observers/ax/M");
     CHECK(M.front() < 0); // labelled segregated, then mixing
     CHECK(M.back() > M.front() + 0.1);
+}
+
+TEST_CASE("particles created after the labelling (label -1) are left out of the Lacey sample") {
+    // 400 particles labelled at t = 0.1 s, 100 more inserted at 0.15 s: the last sample (the
+    // final state) must equal the index of the labelled particles alone, in id order, bitwise
+    const std::string out = (std::filesystem::temp_directory_path() / "gmix_lacey_late").string();
+    std::filesystem::remove_all(out);
+    testing::Harness h(R"(
+time: {dt: 1.0e-5, end: 0.25}
+gravity: [0, 0, 0]
+species: [{name: pp, density: 2500}]
+particles:
+  - {species: pp, count: 400, radius: {uniform: [0.5e-3, 0.7e-3]}, velocity_spread: 0.5, region: {min: [0, 0, 0], max: [0.02, 0.02, 0.02]}}
+  - {species: pp, count: 100, radius: 0.5e-3, velocity_spread: 0.5, region: {min: [0, 0, 0], max: [0.02, 0.02, 0.02]}, insert: {start: 0.15}}
+contact: {model: linear_spring_dashpot, kn: 1000, restitution: 1.0, mu_s: 0}
+geometry: [{model: box, min: [0, 0, 0], max: [0.02, 0.02, 0.02]}]
+observers:
+  - {model: mixing_labels, name: labels, time: 0.1, axis: x, split_range: [0, 0.02], interval: 0.005}
+  - {model: lacey, name: ax, mode: axial, axis: x, label_source: column, label_column: label_axial, interval: 0.005}
+)",
+                       {}, {}, true, out);
+    h.scene->run();
+    const ParticleStore& P = h.particles();
+    REQUIRE(P.size() == 500);
+    const ExtraColumn* c = P.column("label_axial");
+    REQUIRE(c != nullptr);
+    std::vector<std::size_t> order(P.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return P.id[a] < P.id[b]; });
+    std::vector<Real> x, m;
+    std::vector<int> red;
+    std::size_t late = 0;
+    for (const auto k : order) {
+        if (c->integer[k] < 0) {
+            ++late;
+            continue;
+        }
+        x.push_back(P.x[k][0]);
+        m.push_back(P.mass[k]);
+        red.push_back(c->integer[k] > 0);
+    }
+    CHECK(late == 100);
+    const auto M = read_dataset(out + "/results.h5", "/observers/ax/M");
+    REQUIRE(M.size() == 31); // t' = 0, 0.005, ..., 0.15
+    CHECK(M.back() == axial(x, m, red, 10, Denominator::s_minus_1).M);
+    std::filesystem::remove_all(out);
 }
