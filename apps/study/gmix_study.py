@@ -601,6 +601,10 @@ def cmd_study(argv):
     kept = sum(bool(c["kept"]) for c in cases)
     print(f"  finished {done}" + (f" (and {kept} kept in {keep})" if kept else "") +
           f", with a checkpoint {part}, to run {len(cases) - done - part - kept}")
+    for c in cases:
+        why = stale_kept(keep, out, c)
+        if why:
+            print(f"  {c['id']}: kept in {keep} for another config ({why}): it runs again")
     if a.table_only:
         return 0
     snake = shutil.which("snakemake")
@@ -647,6 +651,22 @@ def kept_case(keep, out, c, protocol):
         if f1.read() != f2.read():
             return None
     return d
+
+
+def stale_kept(keep, out, c):
+    """Why a case that has a kept config does not take its answers from it: the first line
+    where the kept config and this call's differ (None when it is taken, or nothing is kept)."""
+    if not keep or c.get("kept"):
+        return None
+    d = os.path.join(keep, "cases", c["id"], "config.yaml")
+    if not os.path.isfile(d) or os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")):
+        return None
+    with open(d) as f1, open(os.path.join(out, c["config"])) as f2:
+        a, b = f1.read().splitlines(), f2.read().splitlines()
+    for i, (x, y) in enumerate(zip(a, b)):
+        if x != y:
+            return f"line {i + 1} differs: {x.strip()[:60]!r} kept, {y.strip()[:60]!r} now"
+    return "the kept files are incomplete" if a == b else f"{len(a)} lines kept, {len(b)} now"
 
 
 def keep_files(st, case_dir, names):

@@ -193,9 +193,11 @@ json.dump({k: v for k, v in s.items() if not k.startswith("axis:")}, open(sys.ar
   rc=$?
   if [ $rc -eq 0 ] && [ "$(grep -c "^rule run:" "$d/B2.log")" = 1 ] &&
     grep -q "case=fill0.3_rpm30_seed1" "$d/B2.log" &&
+    [ "$(grep -c "for another config" "$d/B2.log")" = 1 ] &&
+    grep -q "^  fill0.3_rpm30_seed1: kept in .* for another config (.* lines kept, .* now): it runs again" "$d/B2.log" &&
     cmp -s "$B/cases/fill0.3_rpm30_seed1/config.yaml" "$K/cases/fill0.3_rpm30_seed1/config.yaml" &&
     $py "$src/tests/integration/compare_tables.py" "$A" "$B" >"$d/cmpB2.log" 2>&1; then
-    ok "a kept case with another config ran again (only it), and was kept anew; same table"
+    ok "a kept case with another config ran again (only it, the study said why), and was kept anew; same table"
   else bad "kept case with another config (rc $rc)"; grep "rule run\|case=" "$d/B2.log" | head; cat "$d/cmpB2.log"; fi
 
   # 2. nothing reruns; a changed override reruns only the cases it changes
