@@ -3,7 +3,7 @@
 Snakemake, locally or on a Slurm cluster, ending in one results table and figures.
 
 usage: gmix study STUDY.yaml [--cores N] [--slurm | --profile DIR] [--dry-run] [--table-only]
-                  [--out DIR] [-- SNAKEMAKE ARGS...]
+                  [--interim] [--out DIR] [-- SNAKEMAKE ARGS...]
 
 The study file (see docs/study.md) names a base scene, the axes and the overrides of each case.
 This tool writes one runnable config per case (OUT/cases/<id>/config.yaml, via gmix check, so
@@ -488,6 +488,9 @@ def cmd_study(argv):
     ap.add_argument("--dry-run", "-n", action="store_true")
     ap.add_argument("--table-only", action="store_true",
                     help="print the case table and stop")
+    ap.add_argument("--interim", action="store_true",
+                    help="build the tables and figures of the cases finished so far (in the "
+                         "study folder or kept) into OUT/interim, run nothing, and stop")
     ap.add_argument("--out", default=None)
     ap.add_argument("--max-cases", type=int, default=MAX_CASES,
                     help=f"refuse a study of more cases than this (default {MAX_CASES})")
@@ -607,6 +610,8 @@ def cmd_study(argv):
             print(f"  {c['id']}: kept in {keep} for another config ({why}): it runs again")
     if a.table_only:
         return 0
+    if a.interim:
+        return interim(cases, keep, out, sj)
     snake = shutil.which("snakemake")
     if not snake:
         raise StudyError("snakemake is not installed (Debian: apt-get install snakemake)")
@@ -626,6 +631,29 @@ def cmd_study(argv):
     cmd += rest
     print("  " + " ".join(cmd), flush=True)
     os.execv(snake, cmd)
+
+
+def interim(cases, keep, out, sj):
+    """The table, groups, seed spread and figures of the cases finished so far, in OUT/interim,
+    while the rest are still to run; nothing runs."""
+    done = []
+    for c in cases:
+        here = os.path.join(out, "cases", c["id"], "summary.json")
+        if c["kept"]:
+            done.append(os.path.join(c["kept"], "summary.json"))
+        elif os.path.isfile(here) and os.path.exists(os.path.join(out, "cases", c["id"],
+                                                                  "results.h5")):
+            done.append(here)
+    if not done:
+        raise StudyError(f"--interim: no case of the study has finished yet (in {out} or its "
+                         f"keep folder); start it without --interim")
+    d = os.path.join(out, "interim")
+    os.makedirs(d, exist_ok=True)
+    cmd_table(["--study", sj, "--out", d] + done)
+    cmd_figures(["--study", sj, "--table", d, "--out", os.path.join(d, "figures")])
+    print(f"  interim: {len(done)} of {len(cases)} cases in {d} (table.csv, groups.csv, "
+          f"seed_spread.csv, figures/)")
+    return 0
 
 
 # ---- kept results: what survives the study folder -------------------------------------------
@@ -1205,6 +1233,8 @@ def draw_line(ax, rs, fs, key, xf, gv):
     Y = [fnum(r.get(key)) for r in rs]
     EB = [error_bar(r, key, fs["errors"]) for r in rs]
     E = [e for e, _ in EB]
+    if all(math.isnan(y) for y in Y):  # a group without this answer (yet): no line
+        return X, Y, E, set()
     line = ax.errorbar(X, Y, yerr=E, marker="o", capsize=3,
                        label=f"{grp} = {gv}" if grp else None)
     if key == "tm_z_reported":

@@ -199,6 +199,15 @@ json.dump({k: v for k, v in s.items() if not k.startswith("axis:")}, open(sys.ar
     $py "$src/tests/integration/compare_tables.py" "$A" "$B" >"$d/cmpB2.log" 2>&1; then
     ok "a kept case with another config ran again (only it, the study said why), and was kept anew; same table"
   else bad "kept case with another config (rc $rc)"; grep "rule run\|case=" "$d/B2.log" | head; cat "$d/cmpB2.log"; fi
+  # --interim: the tables and figures of the cases finished so far, nothing run
+  rm -rf "$d/K5" && cp -r "$K" "$d/K5" && rm -rf "$d/K5/cases/fill0.5_rpm60_seed1" "$d/K5/cases/fill0.5_rpm60_seed2" "$d/K5/cases/fill0.3_rpm30_seed2"
+  "$gmix" study "$study" --out "$d/I" --keep "$d/K5" --interim >"$d/I.log" 2>&1
+  rc=$?
+  if [ $rc -eq 0 ] && [ "$(rows "$d/I/interim/table.csv")" = 5 ] && [ "$(rows "$d/I/interim/groups.csv")" = 3 ] &&
+    [ -f "$d/I/interim/seed_spread.csv" ] && [ -f "$d/I/interim/figures/index.html" ] &&
+    ! ls "$d/I/cases/"*/results.h5 >/dev/null 2>&1 && grep -q "interim: 5 of 8 cases" "$d/I.log"; then
+    ok "--interim: 5 of 8 cases kept give table, groups, seed spread and figures; nothing ran"
+  else bad "--interim (rc $rc)"; tail -5 "$d/I.log"; fi
 
   # 2. nothing reruns; a changed override reruns only the cases it changes
   stamp() { stat -c %Y "$A"/cases/*/results.h5 | md5sum; }
