@@ -523,6 +523,39 @@ def cmd_study(argv):
     if keep and os.path.exists(keep) and not os.path.isdir(keep):
         raise StudyError(f"keep folder '{keep}' is a file: name a folder")
     os.makedirs(out, exist_ok=True)
+    sample = sample_cases(cases) if a.table_only else cases
+    for c in sample:
+        check_case(gmix, study_dir, out, c, S)
+    if len(sample) < len(cases):
+        estimate_unchecked(cases, sample)
+    plan_resources(cases, S)
+    proto_ids = [c["id"] for c in cases if S["protocol"] and all(
+        c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())]
+    for c in cases:
+        c["kept"] = kept_case(keep, out, c, c["id"] in proto_ids)
+    state = {
+        "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
+        "gmix": gmix, "python": sys.executable or "python3",
+        "tool": os.path.abspath(__file__), "threads": S["threads"], "tasks": S["tasks"],
+        "retries": max(c["allocations"] for c in cases) + 2,
+        "slurm_extra": slurm_extra(S["slurm"]), "axes": list(S["axes"]),
+        "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
+        "cases": cases, "protocol": S["protocol"],
+        "protocol_cases": proto_ids, "keep": keep,
+    }
+    if len(sample) == len(cases):  # a sampled --table-only writes nothing the workflow reads
+        write_state(out, state, S["figures"])
+    sj = os.path.join(out, "study.json")
+    print_cases(S, cases, sample, out, keep)
+    if a.table_only:
+        return 0
+    if a.interim:
+        return interim(cases, keep, out, sj)
+    os.execv(*snakemake_cmd(a, out, sj, rest))
+
+
+def plan_resources(cases, S):
+    """Each case's predicted wall time and its Slurm time, allocations and memory."""
     pss = S["throughput"]["particle_steps_per_second"]
     sl = S["slurm"]
     tf = float(as_number(sl.get("time_factor", 1.5)))
@@ -530,21 +563,15 @@ def cmd_study(argv):
     tmax = int(as_number(sl.get("max_minutes", 1440)))
     mf = float(as_number(sl.get("mem_factor", 4)))
     mmin = int(as_number(sl.get("min_mem_mb", 1000)))
-    sample = sample_cases(cases) if a.table_only else cases
-    for c in sample:
-        check_case(gmix, study_dir, out, c, S)
-    if len(sample) < len(cases):
-        estimate_unchecked(cases, sample)
     for c in cases:
         c["predicted_s"] = c["particle_steps"] / pss
         need = math.ceil(c["predicted_s"] * tf / 60)
         c["runtime_min"] = max(tmin, min(tmax, need))
         c["allocations"] = max(1, math.ceil(need / c["runtime_min"]))
         c["mem_mb"] = max(mmin, int(math.ceil(c["memory_mb"] * mf)))
-    proto_ids = [c["id"] for c in cases if S["protocol"] and all(
-        c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())]
-    for c in cases:
-        c["kept"] = kept_case(keep, out, c, c["id"] in proto_ids)
+
+
+def slurm_extra(sl):
     extra = []
     if sl.get("partition"):
         extra.append(f"--partition={sl['partition']}")
@@ -552,21 +579,13 @@ def cmd_study(argv):
         extra.append(f"--account={sl['account']}")
     if sl.get("extra"):
         extra.append(str(sl["extra"]))
-    state = {
-        "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
-        "gmix": gmix, "python": sys.executable or "python3",
-        "tool": os.path.abspath(__file__), "threads": S["threads"], "tasks": S["tasks"],
-        "retries": max(c["allocations"] for c in cases) + 2,
-        "slurm_extra": " ".join(extra), "axes": list(S["axes"]),
-        "figures": S["figures"], "reports": S["reports"], "throughput": S["throughput"],
-        "cases": cases, "protocol": S["protocol"],
-        "protocol_cases": proto_ids, "keep": keep,
-    }
-    # study.json for the rules; figures.json, the figure sets alone, so that a changed set
-    # redraws the figures (and nothing else); each written only when its text changes
-    for name, obj in (("study.json", state), ("figures.json", S["figures"])):
-        if len(sample) < len(cases):
-            break  # a sampled --table-only writes nothing the workflow would read
+    return " ".join(extra)
+
+
+def write_state(out, state, figures):
+    """study.json for the rules; figures.json, the figure sets alone, so that a changed set
+    redraws the figures (and nothing else); each written only when its text changes."""
+    for name, obj in (("study.json", state), ("figures.json", figures)):
         text = json.dumps(obj, indent=1, sort_keys=True) + "\n"
         fp = os.path.join(out, name)
         old = open(fp).read() if os.path.exists(fp) else None
@@ -574,8 +593,11 @@ def cmd_study(argv):
             with open(fp + ".tmp", "w") as f:
                 f.write(text)
             os.replace(fp + ".tmp", fp)
-    # the case table
-    sj = os.path.join(out, "study.json")
+
+
+def print_cases(S, cases, sample, out, keep):
+    """The case table: axes, particles, steps, predicted time; what is finished, kept, to run."""
+    pss = S["throughput"]["particle_steps_per_second"]
     names = list(S["axes"])
     print(f"study '{S['study']}': {len(cases)} cases, {S['threads']} thread(s) per case, "
           f"out {out}")
@@ -608,10 +630,10 @@ def cmd_study(argv):
         why = stale_kept(keep, out, c)
         if why:
             print(f"  {c['id']}: kept in {keep} for another config ({why}): it runs again")
-    if a.table_only:
-        return 0
-    if a.interim:
-        return interim(cases, keep, out, sj)
+
+
+def snakemake_cmd(a, out, sj, rest):
+    """The Snakemake command line (program, argv) that runs the study folder."""
     snake = shutil.which("snakemake")
     if not snake:
         raise StudyError("snakemake is not installed (Debian: apt-get install snakemake)")
@@ -630,7 +652,7 @@ def cmd_study(argv):
         cmd += ["--dry-run"]
     cmd += rest
     print("  " + " ".join(cmd), flush=True)
-    os.execv(snake, cmd)
+    return snake, cmd
 
 
 def interim(cases, keep, out, sj):
