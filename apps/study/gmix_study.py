@@ -1219,16 +1219,21 @@ def steps(xs, ys, errs):
 
 
 def error_bar(r, key, mode):
-    """The error bar of one group's answer and what it is: 'pooled' (the seed spread pooled over
-    the replicated groups), 'seeds' (the group's own seeds), 'fit' (the mean fit sigma) or
-    'none'."""
-    order = (("pooled", "pooled_se_"), ("seeds", "se_"), ("fit", "mean_fit_sigma_"))
-    if mode != "pooled":
-        order = order[1:]
-    for what, prefix in order:
-        v = fnum(r.get(f"{prefix}{key}"))
-        if not math.isnan(v):
-            return v, what
+    """The error bar of one group's answer and what it is. 'seeds': the group's own seed s.e.,
+    else its mean fit sigma ('fit'). 'pooled': the s.e. from the seed spread pooled over the
+    replicated groups, but never below what the fits alone give the mean (mean fit sigma /
+    sqrt(n)): a spread estimated from few seeds can come out below the fits' own errors, which
+    are lower bounds themselves. 'none' where neither exists."""
+    se, pse = fnum(r.get(f"se_{key}")), fnum(r.get(f"pooled_se_{key}"))
+    fs = fnum(r.get(f"mean_fit_sigma_{key}"))
+    n = fnum(r.get(f"n_{key}"))
+    fit = fs / math.sqrt(n) if n >= 1 else fs
+    if mode == "pooled" and not math.isnan(pse):
+        return (fit, "fit") if fit > pse else (pse, "pooled")
+    if not math.isnan(se):
+        return se, "seeds"
+    if not math.isnan(fs):
+        return fs, "fit"
     return 0.0, "none"
 
 

@@ -84,9 +84,14 @@ for r in t:
     assert abs(float(r["slope per unit of x"]) - want) <= 1e-9 * abs(want), (r, want)
     # one step: its sign is the slope's, in brackets when within twice the combined s.e.
     # (the seeds' own s.e. against rpm, the pooled seed spread against fill: errors: pooled)
-    col = "se_tm_xy" if r["x"] == "rpm" else "pooled_se_tm_xy"
-    assert r["errors"] == ("seeds" if r["x"] == "rpm" else "pooled"), r
-    e = {(float(q["axis:fill"]), float(q["axis:rpm"])): float(q[col]) for q in g}
+    # (the pooled s.e. is never below the fits' error of the mean, mean fit sigma / sqrt(n))
+    def err(q):
+        if r["x"] == "rpm":
+            return float(q["se_tm_xy"])
+        return max(float(q["pooled_se_tm_xy"]), float(q["mean_fit_sigma_tm_xy"]) / 2 ** 0.5)
+    assert r["errors"] == "seeds" if r["x"] == "rpm" else r["errors"] in ("pooled", "fit",
+                                                                         "fit/pooled"), r
+    e = {(float(q["axis:fill"]), float(q["axis:rpm"])): err(q) for q in g}
     pair = [(v, 30.0), (v, 60.0)] if r["x"] == "rpm" else [(0.3, v), (0.5, v)]
     sgn = "+" if want > 0 else "-"
     d = abs(m[pair[1]] - m[pair[0]])
@@ -142,13 +147,19 @@ for c in cases:
     assert abs(float(c["window_over_tm_z"]) - T / want) < 1e-12 * T / want
 EOF
   # pooled error bars: every point of a figure set with errors: pooled carries the pooled s.e.
-  if PYTHONDONTWRITEBYTECODE=1 $py - "$src/apps/study" "$A/groups.csv" <<'EOF'; then ok "error_bar: pooled s.e. for errors: pooled, the group's own seeds otherwise, fit sigma last"; else bad "error_bar"; fi
+  if PYTHONDONTWRITEBYTECODE=1 $py - "$src/apps/study" "$A/groups.csv" <<'EOF'; then ok "error_bar: pooled s.e. (never below the fits' error of the mean) for errors: pooled, the group's own seeds otherwise, fit sigma last"; else bad "error_bar"; fi
 import csv, sys
 sys.path.insert(0, sys.argv[1])
 import gmix_study as g
 r = next(csv.DictReader(open(sys.argv[2])))
-assert g.error_bar(r, "tm_xy", "pooled") == (float(r["pooled_se_tm_xy"]), "pooled")
+pse, fit = float(r["pooled_se_tm_xy"]), float(r["mean_fit_sigma_tm_xy"]) / 2 ** 0.5
+assert r["n_tm_xy"] == "2"
+assert g.error_bar(r, "tm_xy", "pooled") == ((fit, "fit") if fit > pse else (pse, "pooled"))
 assert g.error_bar(r, "tm_xy", "seeds") == (float(r["se_tm_xy"]), "seeds")
+# the pooled s.e. never below the fits' own error of the mean
+low = {"pooled_se_tm_xy": "0.01", "mean_fit_sigma_tm_xy": "0.4", "n_tm_xy": "4"}
+assert g.error_bar(low, "tm_xy", "pooled") == (0.2, "fit")
+assert g.error_bar(dict(low, pooled_se_tm_xy="0.3"), "tm_xy", "pooled") == (0.3, "pooled")
 assert g.error_bar({"mean_fit_sigma_tm_xy": "0.5"}, "tm_xy", "pooled") == (0.5, "fit")
 assert g.error_bar({}, "tm_xy", "seeds") == (0.0, "none")
 EOF

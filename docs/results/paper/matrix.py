@@ -5,8 +5,8 @@ groups.csv (gmix study, or gmix study --interim while it runs).
 usage: matrix.py GROUPS.csv [SEED_SPREAD.csv] > matrix.md
 
 Each cell is the group mean with its error: the standard error from the seed spread pooled
-over the replicated groups (pooled_se_*), the group's own seed s.e. in brackets where it has
-two or more seeds, and the number of seeds (xN) where it is above one.
+over the replicated groups (pooled_se_*), or the fits' error of the mean where that is larger;
+in brackets the group's own seed s.e. and its number of seeds where it has two or more.
 The axial mixing time carries "p" where it is the diffusion model's prediction (the
 production covers less than two mixing times) and "f" where it is the Lacey fit; "-" is a
 case not run yet.
@@ -40,13 +40,18 @@ def cell(r, key, scale, fmt):
     if math.isnan(v):
         return "-"
     s = fmt.format(v)
-    pse = num(r.get(f"pooled_se_{key}")) * scale
-    if not math.isnan(pse):
-        s += " ± " + fmt.format(pse)
     n = int(num(r.get("replicates")) or 1)
+    # as the figures' errors: pooled: the pooled seed s.e., never below the fits' error of
+    # the mean (mean fit sigma / sqrt(n))
+    err = num(r.get(f"pooled_se_{key}")) * scale
+    fit = num(r.get(f"mean_fit_sigma_{key}")) * scale / math.sqrt(n)
+    if not math.isnan(fit) and not fit <= err:
+        err = fit
+    if not math.isnan(err):
+        s += f" ± {err:.2g}"
     se = num(r.get(f"se_{key}")) * scale
     if n > 1 and not math.isnan(se):
-        s += f" ({fmt.format(se)}, x{n})"
+        s += f" ({se:.2g}, x{n})"
     if key == "tm_z_reported":
         src = str(r.get("tm_z_source", ""))
         s += " " + "/".join({"fitted": "f", "predicted": "p"}.get(x, x) for x in src.split("/"))
@@ -61,13 +66,14 @@ def main(argv):
     rpms = sorted({num(r["axis:rpm"]) for r in rows})
     by = {(num(r["axis:fill"]), num(r["axis:rpm"])): r for r in rows}
     out = [f"{len(rows)} groups of the matrix finished. Error: the s.e. from the seed spread "
-           "pooled over the replicated groups; in brackets the group's own s.e. and its seeds.", ""]
+           "pooled over the replicated groups, or the fits' error of the mean where that is "
+           "larger; in brackets the group's own s.e. and its seeds.", ""]
     if len(argv) > 2:
         sp = {r["answer"]: r for r in csv.DictReader(open(argv[2]))}
         out += ["Pooled relative seed spread of one case (dof):", ""]
         out += ["| " + " | ".join(a for a, *_ in ANSWERS if a in sp) + " |",
                 "|" + "---|" * sum(a in sp for a, *_ in ANSWERS)]
-        out += ["| " + " | ".join(f"{100 * num(sp[a]['relative_sd']):.1f} % ({sp[a]['dof']})"
+        out += ["| " + " | ".join(f"{100 * num(sp[a]['relative_sd']):.2g} % ({sp[a]['dof']})"
                                   for a, *_ in ANSWERS if a in sp) + " |", ""]
     for key, label, scale, fmt in ANSWERS:
         out += [f"**{label}**", "",
