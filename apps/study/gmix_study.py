@@ -531,8 +531,11 @@ def cmd_study(argv):
     plan_resources(cases, S)
     proto_ids = [c["id"] for c in cases if S["protocol"] and all(
         c["axes"].get(k) == v for k, v in S["protocol"]["where"].items())]
+    stale = {}
     for c in cases:
-        c["kept"] = kept_case(keep, out, c, c["id"] in proto_ids)
+        c["kept"], why = kept_case(keep, out, c, c["id"] in proto_ids)
+        if why:
+            stale[c["id"]] = why
     state = {
         "study": S["study"], "description": S["description"], "study_file": os.path.abspath(a.study),
         "gmix": gmix, "python": sys.executable or "python3",
@@ -546,7 +549,7 @@ def cmd_study(argv):
     if len(sample) == len(cases):  # a sampled --table-only writes nothing the workflow reads
         write_state(out, state, S["figures"])
     sj = os.path.join(out, "study.json")
-    print_cases(S, cases, sample, out, keep)
+    print_cases(S, cases, sample, out, keep, stale)
     if a.table_only:
         return 0
     if a.interim:
@@ -595,7 +598,7 @@ def write_state(out, state, figures):
             os.replace(fp + ".tmp", fp)
 
 
-def print_cases(S, cases, sample, out, keep):
+def print_cases(S, cases, sample, out, keep, stale):
     """The case table: axes, particles, steps, predicted time; what is finished, kept, to run."""
     pss = S["throughput"]["particle_steps_per_second"]
     names = list(S["axes"])
@@ -626,10 +629,8 @@ def print_cases(S, cases, sample, out, keep):
     kept = sum(bool(c["kept"]) for c in cases)
     print(f"  finished {done}" + (f" (and {kept} kept in {keep})" if kept else "") +
           f", with a checkpoint {part}, to run {len(cases) - done - part - kept}")
-    for c in cases:
-        why = stale_kept(keep, out, c)
-        if why:
-            print(f"  {c['id']}: kept in {keep} for another config ({why}): it runs again")
+    for cid, why in stale.items():
+        print(f"  {cid}: kept in {keep} for another config ({why}): it runs again")
 
 
 def snakemake_cmd(a, out, sj, rest):
@@ -688,35 +689,24 @@ KEPT_FILES = ["config.yaml", "summary.json", "segments.json"]
 
 
 def kept_case(keep, out, c, protocol):
-    if not keep:
-        return None
+    """(the keep folder of the case, None) when its answers are taken from there; else (None,
+    why it is not) where something is kept for it, (None, None) where nothing is."""
+    if not keep or os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")):
+        return None, None
     d = os.path.join(keep, "cases", c["id"])
-    need = KEPT_FILES + (["short.json"] if protocol else [])
-    if os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")):
-        return None
-    if not all(os.path.isfile(os.path.join(d, f)) for f in need):
-        return None
-    with open(os.path.join(d, "config.yaml"), "rb") as f1, \
-            open(os.path.join(out, c["config"]), "rb") as f2:
-        if f1.read() != f2.read():
-            return None
-    return d
-
-
-def stale_kept(keep, out, c):
-    """Why a case that has a kept config does not take its answers from it: the first line
-    where the kept config and this call's differ (None when it is taken, or nothing is kept)."""
-    if not keep or c.get("kept"):
-        return None
-    d = os.path.join(keep, "cases", c["id"], "config.yaml")
-    if not os.path.isfile(d) or os.path.exists(os.path.join(out, "cases", c["id"], "results.h5")):
-        return None
-    with open(d) as f1, open(os.path.join(out, c["config"])) as f2:
+    if not os.path.isfile(os.path.join(d, "config.yaml")):
+        return None, None
+    with open(os.path.join(d, "config.yaml")) as f1, open(os.path.join(out, c["config"])) as f2:
         a, b = f1.read().splitlines(), f2.read().splitlines()
     for i, (x, y) in enumerate(zip(a, b)):
         if x != y:
-            return f"line {i + 1} differs: {x.strip()[:60]!r} kept, {y.strip()[:60]!r} now"
-    return "the kept files are incomplete" if a == b else f"{len(a)} lines kept, {len(b)} now"
+            return None, f"line {i + 1} differs: {x.strip()[:60]!r} kept, {y.strip()[:60]!r} now"
+    if len(a) != len(b):
+        return None, f"{len(a)} lines kept, {len(b)} now"
+    need = KEPT_FILES + (["short.json"] if protocol else [])
+    if not all(os.path.isfile(os.path.join(d, f)) for f in need):
+        return None, "the kept files are incomplete"
+    return d, None
 
 
 def keep_files(st, case_dir, names):
